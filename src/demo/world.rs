@@ -524,6 +524,36 @@ mod tests {
     }
 
     #[test]
+    fn every_surface_moves_between_configurations() {
+        let w = household();
+        for s in w.configurations[0].surfaces() {
+            let poses: Vec<Pose> = w
+                .configurations
+                .iter()
+                .map(|l| l.surface(&s.name).unwrap().1.position)
+                .collect();
+            let distinct = poses
+                .iter()
+                .enumerate()
+                .filter(|(i, p)| !poses[..*i].contains(p))
+                .count();
+            assert!(
+                distinct >= 12,
+                "{} has only {distinct} distinct poses",
+                s.name
+            );
+        }
+        for r in 0..4 {
+            let cells: HashSet<(bool, bool)> = w
+                .configurations
+                .iter()
+                .map(|l| (l.rooms[r].position.x > 0.0, l.rooms[r].position.y > 0.0))
+                .collect();
+            assert_eq!(cells.len(), 4, "room {r} does not visit every cell");
+        }
+    }
+
+    #[test]
     fn deterministic() {
         assert_eq!(household(), household());
     }
