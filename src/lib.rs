@@ -5,10 +5,18 @@
 //! I/O and builds without the `server` feature; the service ([`store`], [`api`], [`jobs`])
 //! needs it.
 
+#[cfg(feature = "server")]
+pub mod api;
 pub mod bench;
 pub mod demo;
+#[cfg(feature = "server")]
+pub mod demo_load;
 pub mod eval;
 pub mod geometry;
 pub mod learn;
 pub mod model;
+#[cfg(feature = "server")]
+pub mod pages;
 pub mod search;
+#[cfg(feature = "server")]
+pub mod store;

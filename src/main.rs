@@ -1,3 +1,191 @@
-fn main() {
-    println!("spat");
+//! `spat`: the service, the demo loader, the thesis experiments and the benchmarks.
+
+use clap::{Parser, Subcommand};
+use spat::api::support::{hash_token, new_token};
+use spat::api::{self, ApiConfig, AppState};
+use spat::eval::EvalOptions;
+use std::net::SocketAddr;
+
+#[derive(Parser)]
+#[command(
+    name = "spat",
+    version,
+    about = "Spatial and temporal pick-and-place templates for robots"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(clap::Args, Clone)]
+struct DbArgs {
+    /// Database: a SQLite file path or `sqlite://…`, or `postgres://…`.
+    #[arg(long, env = "DATABASE_URL", default_value = "sqlite://spat.db")]
+    database_url: String,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the HTTP service.
+    Serve {
+        #[command(flatten)]
+        db: DbArgs,
+        /// Address to listen on.
+        #[arg(long, env = "SPAT_BIND", default_value = "127.0.0.1:8080")]
+        bind: SocketAddr,
+        /// Load the demo world, tasks and crowd data first (skipped when present).
+        #[arg(long)]
+        demo: bool,
+        /// Largest request body in bytes.
+        #[arg(long, env = "SPAT_BODY_LIMIT", default_value_t = 1 << 20)]
+        body_limit: usize,
+        /// Placements per second allowed per crowd session and per client address.
+        #[arg(long, env = "SPAT_PLACEMENT_RATE", default_value_t = 20.0)]
+        placement_rate: f64,
+    },
+    /// Load the demo world, tasks and crowd data into the database.
+    Demo {
+        #[command(flatten)]
+        db: DbArgs,
+        /// Seed of the generated crowd.
+        #[arg(long, default_value_t = 7)]
+        seed: u64,
+    },
+    /// Re-run a thesis experiment: tower, pyramid, household, apartment, mobility.
+    Eval {
+        experiment: String,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Number of seeds for mean ± std.
+        #[arg(long, default_value_t = 5)]
+        seeds: usize,
+        /// Print JSON instead of tables.
+        #[arg(long)]
+        json: bool,
+    },
+    /// In-process benchmarks that print medians: learn, search.
+    Bench {
+        which: String,
+        /// Smaller sizes, for a quick look.
+        #[arg(long)]
+        quick: bool,
+    },
+    /// Print the OpenAPI document.
+    Openapi,
+}
+
+fn init_tracing() {
+    use tracing_subscriber::EnvFilter;
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(
+            EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info")),
+        )
+        .try_init();
+}
+
+/// The admin token's hash: from `SPAT_ADMIN_TOKEN`, else generated at first start, stored
+/// as a hash only, and printed once.
+async fn admin_token_hash(store: &dyn spat::store::Store) -> anyhow::Result<String> {
+    if let Ok(t) = std::env::var("SPAT_ADMIN_TOKEN") {
+        if t.len() < 16 {
+            anyhow::bail!("SPAT_ADMIN_TOKEN must be at least 16 characters");
+        }
+        return Ok(hash_token(&t));
+    }
+    let token = new_token();
+    let hash = hash_token(&token);
+    let stored = store.init_setting("admin_token_sha256", &hash).await?;
+    if stored == hash {
+        eprintln!("Generated the admin token (printed once; only its hash is stored):\n  {token}");
+    }
+    Ok(stored)
+}
+
+async fn serve(db: DbArgs, bind: SocketAddr, demo: bool, config: ApiConfig) -> anyhow::Result<()> {
+    let store = spat::store::connect(&db.database_url).await?;
+    tracing::info!(backend = store.backend(), "database ready");
+    if demo {
+        let s = spat::demo_load::load(store.as_ref(), 7).await?;
+        tracing::info!(
+            created = s.created,
+            placements = s.placements,
+            "demo loaded"
+        );
+    }
+    let hash = admin_token_hash(store.as_ref()).await?;
+    let state = AppState::new(store, hash, config);
+    let app = api::app(state);
+    let listener = tokio::net::TcpListener::bind(bind).await?;
+    tracing::info!("listening on http://{}", listener.local_addr()?);
+    axum::serve(
+        listener,
+        app.into_make_service_with_connect_info::<SocketAddr>(),
+    )
+    .with_graceful_shutdown(async {
+        let _ = tokio::signal::ctrl_c().await;
+    })
+    .await?;
+    Ok(())
+}
+
+fn main() -> anyhow::Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Serve {
+            db,
+            bind,
+            demo,
+            body_limit,
+            placement_rate,
+        } => {
+            init_tracing();
+            let config = ApiConfig {
+                body_limit,
+                placement_rate,
+                ..ApiConfig::default()
+            };
+            tokio::runtime::Runtime::new()?.block_on(serve(db, bind, demo, config))
+        }
+        Command::Demo { db, seed } => {
+            init_tracing();
+            tokio::runtime::Runtime::new()?.block_on(async {
+                let store = spat::store::connect(&db.database_url).await?;
+                let s = spat::demo_load::load(store.as_ref(), seed).await?;
+                println!("{}", serde_json::to_string_pretty(&s)?);
+                Ok(())
+            })
+        }
+        Command::Eval {
+            experiment,
+            seed,
+            seeds,
+            json,
+        } => {
+            let opts = EvalOptions { seed, seeds, json };
+            let report = match experiment.as_str() {
+                "tower" | "pyramid" | "household" => {
+                    spat::eval::templates::run(&experiment, &opts)?
+                }
+                "apartment" | "mobility" => spat::eval::search_eval::run(&experiment, &opts)?,
+                other => anyhow::bail!(
+                    "unknown experiment {other:?}: choose tower, pyramid, household, apartment or mobility"
+                ),
+            };
+            println!("{report}");
+            Ok(())
+        }
+        Command::Bench { which, quick } => {
+            let report = match which.as_str() {
+                "learn" => spat::bench::learn::run(quick)?,
+                "search" => spat::bench::search::run(quick)?,
+                other => anyhow::bail!("unknown benchmark {other:?}: choose learn or search"),
+            };
+            println!("{report}");
+            Ok(())
+        }
+        Command::Openapi => {
+            println!("{}", api::openapi().to_pretty_json()?);
+            Ok(())
+        }
+    }
 }

@@ -1,0 +1,348 @@
+//! The HTTP API: thin handlers per resource, one problem+json error type, and [`app`], the
+//! router factory tests drive without a socket.
+
+pub mod environments;
+pub mod error;
+pub mod persistence;
+pub mod support;
+pub mod tasks;
+pub mod worlds;
+
+use crate::store::Store;
+use axum::Router;
+use axum::extract::{ConnectInfo, FromRequestParts, MatchedPath, Request, State};
+use axum::http::request::Parts;
+use axum::http::{HeaderValue, StatusCode, header};
+use axum::middleware::{self, Next};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{get, post};
+use error::{ApiError, Problem, problem_response};
+use std::net::SocketAddr;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use support::{Metrics, RateLimiter, require_token};
+use utoipa::OpenApi;
+use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
+
+/// Limits and knobs of the HTTP layer.
+#[derive(Debug, Clone)]
+pub struct ApiConfig {
+    /// Largest request body, bytes (imports may use `import_body_limit`).
+    pub body_limit: usize,
+    pub import_body_limit: usize,
+    pub request_timeout: Duration,
+    /// Placements per second per session and per client address (burst is 4×).
+    pub placement_rate: f64,
+    /// Crowd sessions started per second per client address (burst is 10×).
+    pub session_rate: f64,
+}
+
+impl Default for ApiConfig {
+    fn default() -> Self {
+        ApiConfig {
+            body_limit: 1 << 20,
+            import_body_limit: 8 << 20,
+            request_timeout: Duration::from_secs(30),
+            placement_rate: 20.0,
+            session_rate: 2.0,
+        }
+    }
+}
+
+/// Hook the serving layer installs to hear that a task received placements.
+pub type PlacementHook = Arc<dyn Fn(i64) -> futures::future::BoxFuture<'static, ()> + Send + Sync>;
+
+/// Everything a handler needs.
+#[derive(Clone)]
+pub struct AppState {
+    pub store: Arc<dyn Store>,
+    /// SHA-256 of the admin token.
+    pub admin_token_hash: Arc<String>,
+    pub metrics: Arc<Metrics>,
+    pub placement_limiter: Arc<RateLimiter>,
+    pub session_limiter: Arc<RateLimiter>,
+    pub config: ApiConfig,
+    pub on_placements: Option<PlacementHook>,
+}
+
+impl AppState {
+    pub fn new(store: Arc<dyn Store>, admin_token_hash: String, config: ApiConfig) -> AppState {
+        AppState {
+            store,
+            admin_token_hash: Arc::new(admin_token_hash),
+            metrics: Arc::new(Metrics::default()),
+            placement_limiter: Arc::new(RateLimiter::new(
+                config.placement_rate,
+                config.placement_rate * 4.0,
+            )),
+            session_limiter: Arc::new(RateLimiter::new(
+                config.session_rate,
+                config.session_rate * 10.0,
+            )),
+            config,
+            on_placements: None,
+        }
+    }
+
+    /// Tells the serving layer (if any) that a task has new placements.
+    pub async fn placements_arrived(&self, task_id: i64) {
+        if let Some(hook) = &self.on_placements {
+            hook(task_id).await;
+        }
+    }
+}
+
+/// Proof that the request carried the admin bearer token.
+pub struct Admin;
+
+impl FromRequestParts<AppState> for Admin {
+    type Rejection = ApiError;
+    async fn from_request_parts(parts: &mut Parts, st: &AppState) -> Result<Self, Self::Rejection> {
+        require_token(&parts.headers, &st.admin_token_hash, "admin")?;
+        Ok(Admin)
+    }
+}
+
+/// The client's address (the socket peer; `local` when driven without a socket).
+pub struct ClientAddr(pub String);
+
+impl<S: Send + Sync> FromRequestParts<S> for ClientAddr {
+    type Rejection = ApiError;
+    async fn from_request_parts(parts: &mut Parts, _: &S) -> Result<Self, Self::Rejection> {
+        Ok(ClientAddr(
+            parts
+                .extensions
+                .get::<ConnectInfo<SocketAddr>>()
+                .map(|c| c.0.ip().to_string())
+                .unwrap_or_else(|| "local".into()),
+        ))
+    }
+}
+
+/// Process is up.
+#[utoipa::path(get, path = "/healthz", tag = "operations", responses((status = 200, body = String)))]
+async fn healthz() -> &'static str {
+    "ok"
+}
+
+/// The database answers.
+#[utoipa::path(get, path = "/readyz", tag = "operations",
+    responses((status = 200, body = String), (status = 503, body = Problem)))]
+async fn readyz(State(st): State<AppState>) -> Result<&'static str, ApiError> {
+    st.store
+        .ping()
+        .await
+        .map_err(|e| ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "not-ready", e.to_string()))?;
+    Ok("ready")
+}
+
+/// Prometheus metrics: requests by route and status, latency histograms, rows stored.
+#[utoipa::path(get, path = "/metrics", tag = "operations", responses((status = 200, body = String, content_type = "text/plain")))]
+async fn metrics(State(st): State<AppState>) -> Response {
+    let c = st.store.counts().await.unwrap_or_default();
+    let rows = [
+        ("worlds", c.worlds),
+        ("tasks", c.tasks),
+        ("crowd_sessions", c.sessions),
+        ("placements", c.placements),
+        ("environments", c.environments),
+        ("snapshots", c.snapshots),
+    ];
+    let mut res = st.metrics.render(&rows).into_response();
+    res.headers_mut().insert(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static("text/plain; version=0.0.4"),
+    );
+    res
+}
+
+struct SecurityAddon;
+
+impl utoipa::Modify for SecurityAddon {
+    fn modify(&self, api: &mut utoipa::openapi::OpenApi) {
+        let c = api.components.get_or_insert_with(Default::default);
+        for (name, what) in [
+            (
+                "admin",
+                "the admin token (SPAT_ADMIN_TOKEN, or printed at first start)",
+            ),
+            ("session", "the token a crowd session got when it started"),
+            (
+                "robot",
+                "the robot token an environment got when it was created",
+            ),
+        ] {
+            c.add_security_scheme(
+                name,
+                SecurityScheme::Http(
+                    HttpBuilder::new()
+                        .scheme(HttpAuthScheme::Bearer)
+                        .description(Some(what))
+                        .build(),
+                ),
+            );
+        }
+    }
+}
+
+#[derive(OpenApi)]
+#[openapi(
+    info(title = "SPAT", description = "Spatial and temporal pick-and-place templates learned from crowd demonstrations and robot observations."),
+    paths(
+        healthz, readyz, metrics,
+        worlds::create_world, worlds::list_worlds, worlds::get_world, worlds::delete_world,
+        worlds::add_configuration, worlds::list_configurations, worlds::get_configuration,
+        worlds::create_item, worlds::list_items,
+        tasks::create_task, tasks::list_tasks, tasks::get_task, tasks::delete_task, tasks::task_placements,
+        tasks::start_session, tasks::get_session, tasks::post_placement, tasks::complete_session, tasks::import,
+        environments::create_environment, environments::list_environments, environments::get_environment,
+        environments::post_snapshot, environments::list_snapshots,
+    ),
+    modifiers(&SecurityAddon),
+)]
+struct ApiDoc;
+
+/// The OpenAPI document the code describes (`openapi/openapi.json` is this, committed).
+pub fn openapi() -> utoipa::openapi::OpenApi {
+    ApiDoc::openapi()
+}
+
+/// Records every request in the metrics.
+async fn track(State(st): State<AppState>, req: Request, next: Next) -> Response {
+    let route = req
+        .extensions()
+        .get::<MatchedPath>()
+        .map(|m| m.as_str().to_string())
+        .unwrap_or_else(|| "unmatched".into());
+    let method = req.method().to_string();
+    let start = Instant::now();
+    let res = next.run(req).await;
+    st.metrics.record(
+        &method,
+        &route,
+        res.status().as_u16(),
+        start.elapsed().as_secs_f64() * 1000.0,
+    );
+    res
+}
+
+/// Turns every error response that is not already problem+json (unknown routes, wrong
+/// methods, rejected paths or queries, timeouts) into one.
+async fn problems(req: Request, next: Next) -> Response {
+    let res = next.run(req).await;
+    let status = res.status();
+    if !(status.is_client_error() || status.is_server_error()) {
+        return res;
+    }
+    let is_problem = res
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| v.starts_with("application/problem+json"));
+    if is_problem {
+        return res;
+    }
+    let allow = res.headers().get(header::ALLOW).cloned();
+    let body = axum::body::to_bytes(res.into_body(), 64 * 1024)
+        .await
+        .unwrap_or_default();
+    let text = String::from_utf8_lossy(&body).trim().to_string();
+    let detail = if text.is_empty() {
+        status.canonical_reason().unwrap_or("error").to_string()
+    } else {
+        text
+    };
+    let kind = match status {
+        StatusCode::NOT_FOUND => "not-found",
+        StatusCode::METHOD_NOT_ALLOWED => "method-not-allowed",
+        StatusCode::REQUEST_TIMEOUT => "timeout",
+        StatusCode::PAYLOAD_TOO_LARGE => "body-too-large",
+        s if s.is_server_error() => "internal",
+        _ => "bad-request",
+    };
+    let mut out = problem_response(status, &ApiError::new(status, kind, detail).problem());
+    if let Some(a) = allow {
+        out.headers_mut().insert(header::ALLOW, a);
+    }
+    out
+}
+
+/// The whole service as a router: API, documents, pages.
+pub fn app(state: AppState) -> Router {
+    use axum::extract::DefaultBodyLimit;
+    use tower_http::timeout::TimeoutLayer;
+
+    let api = Router::new()
+        .route(
+            "/api/v1/worlds",
+            post(worlds::create_world).get(worlds::list_worlds),
+        )
+        .route(
+            "/api/v1/worlds/{id}",
+            get(worlds::get_world).delete(worlds::delete_world),
+        )
+        .route(
+            "/api/v1/worlds/{id}/configurations",
+            post(worlds::add_configuration).get(worlds::list_configurations),
+        )
+        .route(
+            "/api/v1/configurations/{id}",
+            get(worlds::get_configuration),
+        )
+        .route(
+            "/api/v1/items",
+            post(worlds::create_item).get(worlds::list_items),
+        )
+        .route(
+            "/api/v1/tasks",
+            post(tasks::create_task).get(tasks::list_tasks),
+        )
+        .route(
+            "/api/v1/tasks/{id}",
+            get(tasks::get_task).delete(tasks::delete_task),
+        )
+        .route("/api/v1/tasks/{id}/placements", get(tasks::task_placements))
+        .route("/api/v1/tasks/{id}/sessions", post(tasks::start_session))
+        .route("/api/v1/sessions/{id}", get(tasks::get_session))
+        .route(
+            "/api/v1/sessions/{id}/placements",
+            post(tasks::post_placement),
+        )
+        .route(
+            "/api/v1/sessions/{id}/complete",
+            post(tasks::complete_session),
+        )
+        .route(
+            "/api/v1/environments",
+            post(environments::create_environment).get(environments::list_environments),
+        )
+        .route(
+            "/api/v1/environments/{id}",
+            get(environments::get_environment),
+        )
+        .route(
+            "/api/v1/environments/{id}/snapshots",
+            post(environments::post_snapshot).get(environments::list_snapshots),
+        )
+        .layer(DefaultBodyLimit::max(state.config.body_limit));
+    let import = Router::new()
+        .route("/api/v1/tasks/{id}/import", post(tasks::import))
+        .layer(DefaultBodyLimit::max(state.config.import_body_limit));
+
+    let timeout = state.config.request_timeout;
+    Router::new()
+        .merge(api)
+        .merge(import)
+        .route("/healthz", get(healthz))
+        .route("/readyz", get(readyz))
+        .route("/metrics", get(metrics))
+        .merge(utoipa_swagger_ui::SwaggerUi::new("/docs").url("/openapi.json", openapi()))
+        .merge(crate::pages::router())
+        .layer(middleware::from_fn_with_state(state.clone(), track))
+        .layer(middleware::from_fn(problems))
+        .layer(TimeoutLayer::with_status_code(
+            StatusCode::REQUEST_TIMEOUT,
+            timeout,
+        ))
+        .with_state(state)
+}

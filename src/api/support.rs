@@ -1,0 +1,218 @@
+//! Cross-cutting pieces of the API: tokens, rate limits, metrics, pagination.
+
+use super::error::{ApiError, ApiResult};
+use axum::http::HeaderMap;
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+use std::collections::HashMap;
+use std::sync::Mutex;
+use std::time::Instant;
+use subtle::ConstantTimeEq;
+use utoipa::{IntoParams, ToSchema};
+
+/// A fresh random token: 32 bytes, hex.
+pub fn new_token() -> String {
+    let a: u128 = rand::random();
+    let b: u128 = rand::random();
+    format!("{a:032x}{b:032x}")
+}
+
+/// The SHA-256 of a token, hex. Only hashes are stored.
+pub fn hash_token(token: &str) -> String {
+    hex::encode(Sha256::digest(token.as_bytes()))
+}
+
+/// Compares a presented token against a stored hash in constant time.
+pub fn token_matches(presented: &str, stored_hash: &str) -> bool {
+    let h = hash_token(presented);
+    !stored_hash.is_empty() && bool::from(h.as_bytes().ct_eq(stored_hash.as_bytes()))
+}
+
+/// The bearer token of a request, if any.
+pub fn bearer(headers: &HeaderMap) -> Option<&str> {
+    let v = headers
+        .get(axum::http::header::AUTHORIZATION)?
+        .to_str()
+        .ok()?;
+    let (scheme, token) = v.split_once(' ')?;
+    scheme.eq_ignore_ascii_case("bearer").then(|| token.trim())
+}
+
+/// Requires `Authorization: Bearer <token>` matching `stored_hash`.
+pub fn require_token(headers: &HeaderMap, stored_hash: &str, what: &str) -> ApiResult<()> {
+    match bearer(headers) {
+        Some(t) if token_matches(t, stored_hash) => Ok(()),
+        Some(_) => Err(ApiError::unauthorized(format!(
+            "the {what} token is not valid"
+        ))),
+        None => Err(ApiError::unauthorized(format!(
+            "this endpoint needs `Authorization: Bearer <{what} token>`"
+        ))),
+    }
+}
+
+/// A token-bucket rate limiter keyed by string (session id, client address).
+pub struct RateLimiter {
+    per_second: f64,
+    burst: f64,
+    buckets: Mutex<HashMap<String, (f64, Instant)>>,
+}
+
+impl RateLimiter {
+    pub fn new(per_second: f64, burst: f64) -> RateLimiter {
+        RateLimiter {
+            per_second,
+            burst,
+            buckets: Mutex::new(HashMap::new()),
+        }
+    }
+
+    /// Takes one token for `key`; false when the bucket is empty.
+    pub fn check(&self, key: &str) -> bool {
+        let now = Instant::now();
+        let mut b = self.buckets.lock().unwrap_or_else(|p| p.into_inner());
+        if b.len() > 100_000 {
+            let (rate, burst) = (self.per_second, self.burst);
+            b.retain(|_, (tokens, at)| {
+                *tokens + now.duration_since(*at).as_secs_f64() * rate < burst
+            });
+        }
+        let entry = b.entry(key.to_string()).or_insert((self.burst, now));
+        let refill = now.duration_since(entry.1).as_secs_f64() * self.per_second;
+        entry.0 = (entry.0 + refill).min(self.burst);
+        entry.1 = now;
+        if entry.0 >= 1.0 {
+            entry.0 -= 1.0;
+            true
+        } else {
+            false
+        }
+    }
+}
+
+const BUCKETS_MS: [f64; 12] = [
+    0.5, 1.0, 2.0, 5.0, 10.0, 25.0, 50.0, 100.0, 250.0, 500.0, 1000.0, 5000.0,
+];
+
+#[derive(Default)]
+struct Histogram {
+    counts: [u64; BUCKETS_MS.len()],
+    sum_ms: f64,
+    count: u64,
+}
+
+/// Request counters and latency histograms, rendered in Prometheus text format.
+#[derive(Default)]
+pub struct Metrics {
+    requests: Mutex<HashMap<(String, String, u16), u64>>,
+    latency: Mutex<HashMap<String, Histogram>>,
+}
+
+impl Metrics {
+    pub fn record(&self, method: &str, route: &str, status: u16, ms: f64) {
+        *self
+            .requests
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .entry((method.to_string(), route.to_string(), status))
+            .or_default() += 1;
+        let mut l = self.latency.lock().unwrap_or_else(|p| p.into_inner());
+        let h = l.entry(route.to_string()).or_default();
+        for (i, b) in BUCKETS_MS.iter().enumerate() {
+            if ms <= *b {
+                h.counts[i] += 1;
+            }
+        }
+        h.sum_ms += ms;
+        h.count += 1;
+    }
+
+    pub fn render(&self, rows: &[(&str, i64)]) -> String {
+        use std::fmt::Write;
+        let mut out = String::new();
+        out.push_str(
+            "# HELP spat_http_requests_total HTTP requests by method, route and status.\n",
+        );
+        out.push_str("# TYPE spat_http_requests_total counter\n");
+        let reqs = self.requests.lock().unwrap_or_else(|p| p.into_inner());
+        let mut keys: Vec<_> = reqs.iter().collect();
+        keys.sort();
+        for ((m, r, s), n) in keys {
+            let _ = writeln!(
+                out,
+                "spat_http_requests_total{{method=\"{m}\",route=\"{r}\",status=\"{s}\"}} {n}"
+            );
+        }
+        drop(reqs);
+        out.push_str("# HELP spat_http_request_duration_seconds Request latency by route.\n");
+        out.push_str("# TYPE spat_http_request_duration_seconds histogram\n");
+        let lat = self.latency.lock().unwrap_or_else(|p| p.into_inner());
+        let mut routes: Vec<_> = lat.iter().collect();
+        routes.sort_by(|a, b| a.0.cmp(b.0));
+        for (r, h) in routes {
+            for (i, b) in BUCKETS_MS.iter().enumerate() {
+                let _ = writeln!(
+                    out,
+                    "spat_http_request_duration_seconds_bucket{{route=\"{r}\",le=\"{}\"}} {}",
+                    b / 1000.0,
+                    h.counts[i]
+                );
+            }
+            let _ = writeln!(
+                out,
+                "spat_http_request_duration_seconds_bucket{{route=\"{r}\",le=\"+Inf\"}} {}",
+                h.count
+            );
+            let _ = writeln!(
+                out,
+                "spat_http_request_duration_seconds_sum{{route=\"{r}\"}} {}",
+                h.sum_ms / 1000.0
+            );
+            let _ = writeln!(
+                out,
+                "spat_http_request_duration_seconds_count{{route=\"{r}\"}} {}",
+                h.count
+            );
+        }
+        out.push_str(
+            "# HELP spat_rows_stored Rows stored, by table.\n# TYPE spat_rows_stored gauge\n",
+        );
+        for (t, n) in rows {
+            let _ = writeln!(out, "spat_rows_stored{{table=\"{t}\"}} {n}");
+        }
+        out
+    }
+}
+
+/// `?offset=&limit=` of list endpoints.
+#[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct PageQuery {
+    /// Rows to skip (default 0).
+    pub offset: Option<i64>,
+    /// Rows to return, 1–500 (default 50).
+    pub limit: Option<i64>,
+}
+
+impl PageQuery {
+    pub fn page(&self) -> ApiResult<crate::store::Page> {
+        let offset = self.offset.unwrap_or(0);
+        let limit = self.limit.unwrap_or(50);
+        if offset < 0 {
+            return Err(ApiError::invalid("offset", "must be 0 or more"));
+        }
+        if !(1..=500).contains(&limit) {
+            return Err(ApiError::invalid("limit", "must be between 1 and 500"));
+        }
+        Ok(crate::store::Page { offset, limit })
+    }
+}
+
+/// A page of a list.
+#[derive(Debug, Serialize, Deserialize, ToSchema)]
+pub struct Paged<T> {
+    pub items: Vec<T>,
+    pub total: i64,
+    pub offset: i64,
+    pub limit: i64,
+}

@@ -1,0 +1,101 @@
+//! Loads the demo into a store: the household world with its 16 configurations, the item
+//! catalogue, the four thesis tasks with generated crowd demonstrations, and a robot
+//! environment (`spat demo`, `spat serve --demo`).
+
+use crate::demo::{self, DemoWorld};
+use crate::store::{ImportSession, NewPlacement, Store, StoreError};
+use std::collections::BTreeMap;
+
+/// What the demo loader created.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct DemoSummary {
+    pub world_id: i64,
+    /// Task name → id.
+    pub tasks: BTreeMap<String, i64>,
+    pub placements: i64,
+    /// False when the demo world already existed and nothing was written.
+    pub created: bool,
+}
+
+/// The demo world's name in the store.
+pub const DEMO_WORLD: &str = "Household";
+
+/// Writes the demo unless a world named [`DEMO_WORLD`] exists. `seed` fixes the crowd.
+pub async fn load(store: &dyn Store, seed: u64) -> anyhow::Result<DemoSummary> {
+    let (worlds, _) = store
+        .list_worlds(crate::store::Page {
+            offset: 0,
+            limit: 500,
+        })
+        .await?;
+    if let Some(w) = worlds.iter().find(|w| w.name == DEMO_WORLD) {
+        let (tasks, _) = store
+            .list_tasks(crate::store::Page {
+                offset: 0,
+                limit: 500,
+            })
+            .await?;
+        let tasks = tasks
+            .into_iter()
+            .filter(|t| t.world_id == w.id)
+            .map(|t| (t.name, t.id))
+            .collect();
+        return Ok(DemoSummary {
+            world_id: w.id,
+            tasks,
+            placements: 0,
+            created: false,
+        });
+    }
+    let world: DemoWorld = demo::household();
+    for item in &world.items {
+        match store.create_item(&item.name, item.footprint).await {
+            Ok(_) | Err(StoreError::Conflict(_)) => {}
+            Err(e) => return Err(e.into()),
+        }
+    }
+    let configs: Vec<(String, crate::model::Layout)> = world
+        .configurations
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (format!("Configuration {}", i + 1), l.clone()))
+        .collect();
+    let w = store
+        .create_world(DEMO_WORLD, &world.description, &configs)
+        .await?;
+    let config_ids: Vec<i64> = w.configurations.iter().map(|c| c.id).collect();
+    let mut tasks = BTreeMap::new();
+    let mut placements = 0;
+    for (task_name, demos) in demo::demo_dataset(&world, seed) {
+        let def = world
+            .task(&task_name)
+            .ok_or_else(|| anyhow::anyhow!("demo task {task_name} missing"))?;
+        let task = store
+            .create_task(&def.name, &def.description, w.id, &def.items)
+            .await?;
+        let mut sessions: BTreeMap<i64, ImportSession> = BTreeMap::new();
+        for p in demos {
+            let s = sessions.entry(p.session).or_insert_with(|| ImportSession {
+                configuration_id: config_ids[p.configuration as usize],
+                external_id: Some(format!("demo-{}", p.session)),
+                placements: Vec::new(),
+            });
+            s.placements.push(NewPlacement {
+                item: p.item,
+                surface: p.surface,
+                pose: p.pose,
+                seq: p.seq,
+            });
+        }
+        let sessions: Vec<ImportSession> = sessions.into_values().collect();
+        let outcome = store.import(task.id, &sessions, None).await?;
+        placements += outcome.placements;
+        tasks.insert(task.name, task.id);
+    }
+    Ok(DemoSummary {
+        world_id: w.id,
+        tasks,
+        placements,
+        created: true,
+    })
+}
