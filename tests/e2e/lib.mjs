@@ -1,0 +1,162 @@
+// Shared machinery of the SPAT end-to-end tests: start `spat serve --demo` on a temporary
+// database and a free port, launch headless Chromium through playwright-core, check pages
+// with axe-core, collect console errors, write screenshots.
+//
+// Environment:
+//   SPAT_BIN              the spat binary (default <repo>/target/debug/spat); never built here
+//   CHROMIUM              the browser (default /usr/bin/chromium)
+//   SPAT_E2E_SCREENSHOTS  folder for screenshots (default <repo>/target/e2e-screenshots)
+//   SPAT_E2E_DOCS         when set to a folder, also write the README screenshots there
+import { spawn } from 'node:child_process';
+import fs from 'node:fs';
+import net from 'node:net';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { createRequire } from 'node:module';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+export const repo = path.resolve(here, '..', '..');
+const require = createRequire(import.meta.url);
+const { chromium } = require('playwright-core');
+
+export const BIN = process.env.SPAT_BIN || path.join(repo, 'target', 'debug', 'spat');
+export const CHROME = process.env.CHROMIUM || '/usr/bin/chromium';
+export const SHOTS = process.env.SPAT_E2E_SCREENSHOTS || path.join(repo, 'target', 'e2e-screenshots');
+export const ADMIN = 'admin-token-for-local-tests';
+
+export function assert(cond, msg) {
+  if (!cond) throw new Error('assertion failed: ' + msg);
+}
+export function assertEq(a, b, msg) {
+  const ja = JSON.stringify(a), jb = JSON.stringify(b);
+  if (ja !== jb) throw new Error(`assertion failed: ${msg}\n  got:      ${ja}\n  expected: ${jb}`);
+}
+
+function freePort() {
+  return new Promise((resolve, reject) => {
+    const s = net.createServer();
+    s.unref();
+    s.on('error', reject);
+    s.listen(0, '127.0.0.1', () => {
+      const { port } = s.address();
+      s.close(() => resolve(port));
+    });
+  });
+}
+
+/** Starts the server with the demo; resolves to {base, stop, dir, log}. */
+export async function startServer() {
+  if (!fs.existsSync(BIN)) throw new Error(`spat binary not found at ${BIN} (build it first or set SPAT_BIN)`);
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'spat-e2e-'));
+  const port = await freePort();
+  const base = `http://127.0.0.1:${port}`;
+  const logPath = path.join(dir, 'server.log');
+  const log = fs.openSync(logPath, 'w');
+  const child = spawn(BIN, ['serve', '--database-url', path.join(dir, 'e2e.db'), '--demo', '--bind', `127.0.0.1:${port}`], {
+    env: { ...process.env, SPAT_ADMIN_TOKEN: ADMIN, RUST_LOG: process.env.RUST_LOG || 'warn' },
+    stdio: ['ignore', log, log],
+  });
+  let exited = null;
+  child.on('exit', (code, sig) => { exited = { code, sig }; });
+  const deadline = Date.now() + 60_000;
+  for (;;) {
+    if (exited) throw new Error(`server exited early (${JSON.stringify(exited)}):\n${fs.readFileSync(logPath, 'utf8')}`);
+    try {
+      const r = await fetch(base + '/readyz');
+      if (r.ok) {
+        const t = await fetch(base + '/api/v1/tasks');
+        if (t.ok && (await t.json()).total >= 4) break;
+      }
+    } catch (_) { /* not up yet */ }
+    if (Date.now() > deadline) throw new Error('server did not become ready in 60 s:\n' + fs.readFileSync(logPath, 'utf8'));
+    await new Promise((r) => setTimeout(r, 150));
+  }
+  const stop = async () => {
+    if (!exited) {
+      child.kill('SIGTERM');
+      await new Promise((r) => { const t = setTimeout(() => { child.kill('SIGKILL'); r(); }, 5000); child.on('exit', () => { clearTimeout(t); r(); }); });
+    }
+    fs.closeSync(log);
+    fs.rmSync(dir, { recursive: true, force: true });
+  };
+  return { base, stop, dir, logPath };
+}
+
+/** JSON over HTTP against the server (Node's fetch). */
+export async function http(base, p, { method = 'GET', token, body } = {}) {
+  const headers = { Accept: 'application/json' };
+  if (token) headers.Authorization = 'Bearer ' + token;
+  if (body !== undefined) headers['Content-Type'] = 'application/json';
+  const r = await fetch(base + p, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
+  const text = await r.text();
+  let data = null;
+  try { data = text ? JSON.parse(text) : null; } catch (_) { data = text; }
+  return { status: r.status, data };
+}
+
+export async function launch() {
+  if (!fs.existsSync(CHROME)) throw new Error(`chromium not found at ${CHROME} (apt-get install -y chromium, or set CHROMIUM)`);
+  const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'spat-chromium-'));
+  const browser = await chromium.launch({
+    executablePath: CHROME,
+    headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
+      '--no-first-run', '--disable-quic', '--disable-sync', '--disable-dev-shm-usage', `--user-data-dir=${userDataDir}`],
+  });
+  const close = async () => {
+    await browser.close();
+    fs.rmSync(userDataDir, { recursive: true, force: true });
+  };
+  return { browser, close };
+}
+
+/** Records console errors and uncaught exceptions of a page; `allow` filters known ones. */
+export function watchConsole(page) {
+  const errors = [];
+  const state = { allow: [] };
+  page.on('console', (m) => {
+    if (m.type() === 'error' && !state.allow.some((re) => re.test(m.text()))) errors.push('console: ' + m.text());
+  });
+  page.on('pageerror', (e) => errors.push('pageerror: ' + e.message));
+  return {
+    errors,
+    allow(re) { state.allow.push(re); },
+    clearAllow() { state.allow = []; },
+    check(what) { assert(errors.length === 0, `no console errors on ${what}, got:\n  ${errors.join('\n  ')}`); },
+  };
+}
+
+const AXE = require.resolve('axe-core/axe.min.js');
+
+/** Runs axe-core on the page; throws on serious or critical violations. */
+export async function checkA11y(page, what) {
+  await page.addScriptTag({ path: AXE });
+  const result = await page.evaluate(async () => {
+    // eslint-disable-next-line no-undef
+    const r = await axe.run(document, { resultTypes: ['violations'] });
+    return r.violations.map((v) => ({ id: v.id, impact: v.impact, help: v.help, nodes: v.nodes.slice(0, 3).map((n) => n.target.join(' ')) }));
+  });
+  const bad = result.filter((v) => v.impact === 'serious' || v.impact === 'critical');
+  const minor = result.filter((v) => !bad.includes(v));
+  if (minor.length) console.log(`  axe (${what}): minor/moderate: ${minor.map((v) => v.id).join(', ')}`);
+  assert(bad.length === 0, `no serious accessibility violations on ${what}, got:\n${JSON.stringify(bad, null, 2)}`);
+}
+
+export async function shot(page, name, opts = {}) {
+  fs.mkdirSync(SHOTS, { recursive: true });
+  const file = path.join(SHOTS, name + '.png');
+  await page.screenshot({ path: file, fullPage: !!opts.fullPage });
+  if (process.env.SPAT_E2E_DOCS && opts.docs) {
+    fs.mkdirSync(process.env.SPAT_E2E_DOCS, { recursive: true });
+    await page.screenshot({ path: path.join(process.env.SPAT_E2E_DOCS, opts.docs), fullPage: !!opts.fullPage });
+  }
+  return file;
+}
+
+export async function taskByName(base, name) {
+  const { data } = await http(base, '/api/v1/tasks?limit=500');
+  const t = data.items.find((x) => x.name === name);
+  assert(t, `task ${name} exists in the demo`);
+  return t;
+}
