@@ -61,6 +61,20 @@ const SPAT = (() => {
     return out;
   }
 
+  /** The server's OpenAPI paths, fetched once: pages use them to show only the views whose
+   *  endpoints exist (the template, plan and search endpoints arrive in later versions). */
+  let openapiPaths = null;
+  async function has(pathTemplate) {
+    if (!openapiPaths) {
+      try {
+        openapiPaths = (await api('/openapi.json')).data.paths || {};
+      } catch (_) {
+        openapiPaths = {};
+      }
+    }
+    return Object.prototype.hasOwnProperty.call(openapiPaths, pathTemplate);
+  }
+
   // ---- poses (x, y, theta): T = [[c, -s, x], [s, c, y], [0, 0, 1]] -----------------------
   function wrap(a) {
     let r = Math.atan2(Math.sin(a), Math.cos(a));
@@ -209,5 +223,5 @@ const SPAT = (() => {
     return new Date(ms).toISOString().replace('T', ' ').replace(/\.\d+Z$/, ' UTC');
   }
 
-  return { api, apiOptional, apiAll, ApiError, wrap, compose, inverse, relative, corners, flatten, bounds, el, pts, drawLayout, drawItem, colour, escapeHtml, fmtTime, SVG_NS };
+  return { api, apiOptional, apiAll, has, ApiError, wrap, compose, inverse, relative, corners, flatten, bounds, el, pts, drawLayout, drawItem, colour, escapeHtml, fmtTime, SVG_NS };
 })();

@@ -1,1 +1,68 @@
+// /dashboard: tasks with their counts and template state; environments with snapshot counts.
 'use strict';
+
+(async () => {
+  const { apiAll, apiOptional, has, escapeHtml: h, colour } = SPAT;
+  const $ = (id) => document.getElementById(id);
+  try {
+    const [tasks, envs] = await Promise.all([apiAll('/api/v1/tasks'), apiAll('/api/v1/environments')]);
+    const withTemplate = await has('/api/v1/tasks/{id}/template');
+    const templates = await Promise.all(tasks.map((t) => (withTemplate ? apiOptional(`/api/v1/tasks/${t.id}/template`).catch(() => null) : null)));
+
+    // Tasks table.
+    if (!tasks.length) {
+      $('tasks').innerHTML = '<p class="notice">No tasks yet.</p>';
+    } else {
+      const rows = tasks.map((t, i) => {
+        const tpl = templates[i];
+        const state = templateState(tpl, withTemplate);
+        return `<tr>
+          <td><a href="/dashboard/task?id=${t.id}">${h(t.name)}</a></td>
+          <td>${t.items.map((it) => `${h(it.item)}${it.count > 1 ? ' ×' + it.count : ''}`).join(', ')}</td>
+          <td class="num">${t.sessions}</td><td class="num">${t.completed_sessions}</td><td class="num">${t.placements}</td>
+          <td>${state}</td>
+          <td><a href="/crowd?task=${t.id}">Demonstrate<span class="visually-hidden"> ${h(t.name)}</span></a></td></tr>`;
+      });
+      $('tasks').innerHTML = `<table class="data" id="tasks-table"><caption class="visually-hidden">Tasks</caption>
+        <thead><tr><th scope="col">Task</th><th scope="col">Items</th><th scope="col" class="num">Sessions</th><th scope="col" class="num">Completed</th><th scope="col" class="num">Placements</th><th scope="col">Template</th><th scope="col">Crowd</th></tr></thead>
+        <tbody>${rows.join('')}</tbody></table>`;
+      $('tasks-chart').appendChild(Charts.figure(Charts.bars(tasks.map((t, i) => ({ label: t.name, value: t.placements, colour: colour(i) })), {
+        id: 'placements-per-task', label: 'Placements per task', yLabel: 'placements (count)', xLabel: 'task',
+      }), 'Crowd placements stored per task (all sessions, demo and crowd).'));
+    }
+
+    // Environments table.
+    if (!envs.length) {
+      $('envs').innerHTML = '<p class="notice">No environments yet. A robot creates one with POST /api/v1/environments.</p>';
+    } else {
+      const rows = envs.map((e) => {
+        const env = e.environment || e;
+        return `<tr><td><a href="/dashboard/environment?id=${env.id}">${h(env.name)}</a></td>
+          <td class="num">${env.surfaces.length}</td><td class="num">${env.items.length}</td><td class="num">${e.snapshots}</td></tr>`;
+      });
+      $('envs').innerHTML = `<table class="data" id="envs-table"><caption class="visually-hidden">Environments</caption>
+        <thead><tr><th scope="col">Environment</th><th scope="col" class="num">Surfaces</th><th scope="col" class="num">Items</th><th scope="col" class="num">Snapshots</th></tr></thead>
+        <tbody>${rows.join('')}</tbody></table>`;
+      $('envs-chart').appendChild(Charts.figure(Charts.bars(envs.map((e, i) => ({ label: (e.environment || e).name, value: e.snapshots, colour: colour(i + 4) })), {
+        id: 'snapshots-per-environment', label: 'Snapshots per environment', yLabel: 'snapshots (count)', xLabel: 'environment', width: 420,
+      }), 'Observation snapshots stored per environment.'));
+    }
+  } catch (e) {
+    const f = $('fatal');
+    f.textContent = 'Cannot load the dashboard: ' + e.message;
+    f.hidden = false;
+  }
+
+  function templateState(tpl, available) {
+    if (!available) return '<span class="badge none">not available on this server</span>';
+    if (!tpl) return '<span class="badge none">not trained yet</span>';
+    const models = tpl.models || [];
+    const valid = models.filter((m) => m.valid).length;
+    const bits = [];
+    if (tpl.version !== undefined) bits.push('v' + h(tpl.version));
+    bits.push(`${models.length} models, ${valid} valid`);
+    const status = tpl.status || tpl.state || (tpl.job && tpl.job.status);
+    if (status) bits.push(h(status));
+    return `<span class="badge good">${bits.join(' · ')}</span>`;
+  }
+})();

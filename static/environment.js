@@ -1,1 +1,179 @@
+// /dashboard/environment?id=: for each item, the surfaces ranked by P now (bars), the
+// persistence curves P(t) per surface (thesis Fig. 7.1), the baselines' answers beside
+// TPM's, the observation timeline and the last snapshots.
 'use strict';
+
+(async () => {
+  const { api, apiAll, has, colour, escapeHtml: h, fmtTime } = SPAT;
+  const $ = (id) => document.getElementById(id);
+  const id = Number(new URLSearchParams(location.search).get('id'));
+  const STRATEGIES = [
+    ['tpm', 'TPM (persistence)'], ['last_seen', 'Last Seen'], ['most_frequent', 'Most Frequent'], ['random', 'Random'], ['tp_random', 'TP Random'],
+  ];
+  const HOUR = 3600e3;
+  const pick = (o, keys) => { for (const k of keys) if (o && o[k] !== undefined) return o[k]; return undefined; };
+
+  let env, snaps;
+  try {
+    if (!id) throw new Error('no environment id in the address (use /dashboard/environment?id=1)');
+    const e = (await api(`/api/v1/environments/${id}`)).data;
+    env = e.environment || e;
+    snaps = await apiAll(`/api/v1/environments/${id}/snapshots`);
+    snaps.sort((a, b) => a.observed_at - b.observed_at);
+  } catch (e) {
+    const f = $('fatal');
+    f.textContent = 'Cannot load the environment: ' + e.message;
+    f.hidden = false;
+    return;
+  }
+  document.title = `SPAT — environment ${env.name}`;
+  $('title').textContent = `Environment: ${env.name}`;
+  const last = snaps.length ? snaps[snaps.length - 1].observed_at : null;
+  $('summary').innerHTML = `<p>${env.surfaces.length} surfaces, ${env.items.length} items, ${snaps.length} snapshots${snaps.length ? ` from ${h(fmtTime(snaps[0].observed_at))} to ${h(fmtTime(last))}` : ''}${snaps.some((s) => s.out_of_order) ? `; ${snaps.filter((s) => s.out_of_order).length} arrived out of order` : ''}.</p>`;
+
+  const sel = $('item-select');
+  for (const it of env.items) {
+    const o = document.createElement('option');
+    o.value = it;
+    o.textContent = it;
+    sel.appendChild(o);
+  }
+  const atInput = $('at');
+  const toLocal = (ms) => { const d = new Date(ms - new Date(ms).getTimezoneOffset() * 60e3); return d.toISOString().slice(0, 16); };
+  atInput.value = toLocal(last || Date.now());
+  const hasSearch = await has('/api/v1/environments/{id}/search');
+  sel.addEventListener('change', update);
+  atInput.addEventListener('change', update);
+  renderSnapshots();
+  update();
+
+  async function update() {
+    const item = sel.value;
+    const at = atInput.value ? new Date(atInput.value).getTime() : last || Date.now();
+    renderTimeline(item);
+    if (!item) {
+      $('search').innerHTML = '<p class="notice">The environment has no items.</p>';
+      $('curves').innerHTML = '';
+      return;
+    }
+    if (hasSearch) await renderSearch(item, at);
+    else renderObserved(item, at);
+  }
+
+  function listOf(data) {
+    const l = Array.isArray(data) ? data : data.suggestions || data.ranking || data.surfaces || data.results || [];
+    return l.map((s) => ({
+      surface: s.surface || s.name,
+      p: Number(pick(s, ['p', 'P', 'probability', 'score']) ?? 0),
+      mu: pick(s, ['mu', 'μ', 'mean_ms', 'mu_ms']),
+      seen: pick(s, ['last_seen', 't_last', 'last_seen_at', 't']),
+    }));
+  }
+
+  async function renderSearch(item, at) {
+    const box = $('search');
+    box.innerHTML = '<p class="muted">Asking the server…</p>';
+    const answers = {};
+    for (const [s] of STRATEGIES) {
+      try {
+        const { data } = await api(`/api/v1/environments/${id}/search?item=${encodeURIComponent(item)}&at=${at}&strategy=${s}`);
+        answers[s] = listOf(data);
+      } catch (e) {
+        answers[s] = { error: e.message };
+      }
+    }
+    box.innerHTML = '';
+    const tpm = answers.tpm;
+    if (Array.isArray(tpm) && tpm.length) {
+      box.appendChild(Charts.figure(Charts.hbars(tpm.map((s, i) => ({ label: s.surface, value: s.p, colour: i === 0 ? colour(2) : colour(5), title: `${s.surface}: P = ${s.p.toFixed(3)}` })), {
+        id: 'tpm-ranking', label: `P(${item} on surface) at the chosen time, by TPM`, xLabel: `P(${item} is on the surface) at ${fmtTime(at)}`, xMax: 1, valueFormat: (v) => v.toFixed(3),
+      }), 'TPM ranking (Eq. 7.3), highest first: look there first.'));
+    } else {
+      box.insertAdjacentHTML('beforeend', `<p class="notice">TPM has no answer for ${h(item)}${tpm && tpm.error ? ': ' + h(tpm.error) : ' (never seen)'}.</p>`);
+    }
+    const rows = STRATEGIES.map(([s, label]) => {
+      const a = answers[s];
+      if (!Array.isArray(a)) return `<tr><th scope="row">${h(label)}</th><td colspan="2">${h(a.error)}</td></tr>`;
+      return `<tr><th scope="row">${h(label)}</th><td>${a[0] ? h(a[0].surface) : '—'}</td><td>${a.slice(0, 4).map((x) => `${h(x.surface)} (${x.p.toFixed(2)})`).join(', ')}</td></tr>`;
+    });
+    const t = document.createElement('div');
+    t.innerHTML = `<table class="data" id="strategies"><caption>Each strategy's answer for ${h(item)}</caption><thead><tr><th scope="col">Strategy</th><th scope="col">Look first at</th><th scope="col">Ranking (score)</th></tr></thead><tbody>${rows.join('')}</tbody></table>`;
+    box.appendChild(t);
+    renderCurves(item, at, Array.isArray(tpm) ? tpm : []);
+  }
+
+  /** P(t) = exp(−(t − t_is) / μ) per surface (Eq. 7.3), from TPM's μ and last-seen times. */
+  function renderCurves(item, at, tpm) {
+    const box = $('curves');
+    box.innerHTML = '';
+    const withMu = tpm.filter((s) => s.seen !== undefined && s.seen !== null && s.mu !== undefined);
+    if (!withMu.length) {
+      box.innerHTML = `<p class="notice">No persistence model for ${h(item)} yet (it needs to be seen on a surface).</p>`;
+      return;
+    }
+    const finite = withMu.map((s) => Number(s.mu)).filter((m) => Number.isFinite(m) && m > 0);
+    const horizon = Math.min(Math.max(finite.length ? 3 * Math.max(...finite) : 24 * HOUR, 2 * HOUR), 30 * 24 * HOUR);
+    const series = withMu.map((s, i) => {
+      const mu = s.mu === null || s.mu === 'inf' || s.mu === 'Infinity' ? Infinity : Number(s.mu);
+      const pts = [];
+      for (let j = 0; j <= 80; j++) {
+        const t = at + (j / 80) * horizon;
+        const p = t < s.seen ? 1 : Number.isFinite(mu) ? Math.exp(-(t - Number(s.seen)) / mu) : 1;
+        pts.push({ x: (t - at) / HOUR, y: p });
+      }
+      return { label: `${s.surface}${Number.isFinite(mu) ? ` (μ ${(mu / HOUR).toFixed(1)} h)` : ' (μ = ∞)'}`, colour: colour(i), dash: i % 2 ? '6 3' : null, points: pts };
+    });
+    box.appendChild(Charts.figure(Charts.lines(series, {
+      id: 'persistence-curves', label: `Persistence curves of ${item}`, xLabel: 'hours after the chosen time', yLabel: `P(${item} still there)`, yMin: 0, yMax: 1, xMin: 0, width: 640, height: 320,
+    }), 'P(t) = exp(−(t − t_last seen)/μ) per surface (thesis Eq. 7.3, Fig. 7.1).'));
+  }
+
+  /** Without the search endpoint: what the snapshots say (times seen, last seen). */
+  function renderObserved(item, at) {
+    const box = $('search');
+    box.innerHTML = '<p class="notice" id="search-none">The search endpoint (GET /api/v1/environments/{id}/search) is not available on this server: below are the raw observations (how often and when the item was last seen on each surface), not TPM\'s ranking.</p>';
+    const seen = new Map(env.surfaces.map((s) => [s, { n: 0, last: null }]));
+    for (const s of snaps) {
+      if (s.observed_at > at || !s.items.includes(item)) continue;
+      const e = seen.get(s.surface) || { n: 0, last: null };
+      e.n += 1;
+      e.last = s.observed_at;
+      seen.set(s.surface, e);
+    }
+    const data = [...seen.entries()].map(([surface, e]) => ({ label: surface, value: e.n, title: `${surface}: seen ${e.n} times, last ${fmtTime(e.last)}` })).sort((a, b) => b.value - a.value);
+    box.appendChild(Charts.figure(Charts.hbars(data.map((d, i) => Object.assign(d, { colour: colour(i === 0 ? 2 : 5) })), {
+      id: 'seen-counts', label: `Times ${item} was seen per surface`, xLabel: `times ${item} was seen (count)`,
+    }), 'Most-frequent view of the observations, up to the chosen time.'));
+    $('curves').innerHTML = '<p class="notice" id="curves-none">No persistence models on this server yet (they come with the search endpoint).</p>';
+  }
+
+  function renderTimeline(item) {
+    const box = $('timeline');
+    box.innerHTML = '';
+    if (!snaps.length) {
+      box.innerHTML = '<p class="notice">No snapshots yet.</p>';
+      return;
+    }
+    const rows = [...new Set(env.surfaces.concat(snaps.map((s) => s.surface)))];
+    const t0 = snaps[0].observed_at;
+    const events = snaps.map((s) => ({
+      t: (s.observed_at - t0) / HOUR, row: s.surface,
+      colour: s.items.includes(item) ? colour(2) : '#b9c0c8', stroke: s.out_of_order ? '#b42318' : null,
+      title: `${fmtTime(s.observed_at)} ${s.surface}: ${s.items.join(', ') || 'nothing'}${s.out_of_order ? ' (out of order)' : ''}`,
+    }));
+    box.appendChild(Charts.figure(Charts.timeline(rows, events, {
+      id: 'snapshot-timeline', label: 'Observation snapshots per surface over time', xLabel: `hours since ${fmtTime(t0)}`, width: 720,
+      legend: [{ label: `${item || 'item'} seen`, colour: colour(2) }, { label: 'not seen', colour: '#b9c0c8' }],
+    }), 'One dot per snapshot; green when the chosen item was on the surface.'));
+  }
+
+  function renderSnapshots() {
+    const box = $('snapshots');
+    const lastN = snaps.slice(-15).reverse();
+    if (!lastN.length) {
+      box.innerHTML = '<p class="notice">No snapshots yet. A robot posts them to POST /api/v1/environments/{id}/snapshots.</p>';
+      return;
+    }
+    box.innerHTML = `<table class="data" id="snapshot-table"><caption class="visually-hidden">Last snapshots</caption><thead><tr><th scope="col">Observed</th><th scope="col">Surface</th><th scope="col">Items seen</th><th scope="col">Kind</th></tr></thead><tbody>${lastN.map((s) => `<tr><td>${h(fmtTime(s.observed_at))}</td><td>${h(s.surface)}</td><td>${h(s.items.join(', ') || '—')}</td><td>${h(s.kind)}${s.out_of_order ? ' (out of order)' : ''}</td></tr>`).join('')}</tbody></table>`;
+  }
+})();

@@ -1,1 +1,327 @@
+// /dashboard/task?id=: every placement of a task drawn in one configuration (Fig. 5.6), the
+// template (Fig. 5.9) with its models ranked (π, ψ, Φ, K, n, valid), the optimal and greedy
+// plans with α and δ, and each dataset D(item | reference) as a scatter plot with its
+// clusters' 2-σ ellipses and the chosen mean (Fig. 5.4).
 'use strict';
+
+(async () => {
+  const { api, apiAll, apiOptional, has, el, flatten, bounds, drawLayout, drawItem, compose, colour, escapeHtml: h } = SPAT;
+  const $ = (id) => document.getElementById(id);
+  const id = Number(new URLSearchParams(location.search).get('id'));
+  const num = (v, d = 3) => (v === null || v === undefined || Number.isNaN(Number(v)) ? '—' : Number(v).toFixed(d));
+
+  // Tolerant accessors: the template endpoints name fields π/pi, ψ/psi, Φ/phi...
+  const M = {
+    pi: (m) => pick(m, ['pi', 'π', 'rank']),
+    psi: (m) => pick(m, ['psi', 'ψ']),
+    phi: (m) => pick(m, ['phi', 'Φ', 'cost']),
+    k: (m) => pick(m, ['k', 'K', 'components']),
+    n: (m) => pick(m, ['n', 'points', 'size']),
+    refKind: (m) => (m.reference && typeof m.reference === 'object' ? m.reference.kind || m.reference.type : m.reference_kind) || '',
+    refName: (m) => (m.reference && typeof m.reference === 'object' ? m.reference.name : m.reference_name || m.reference) || '',
+    mean: (m) => vec(m.mean || (m.placement && m.placement.mean) || m.pose),
+    cov: (m) => m.covariance || (m.placement && m.placement.covariance) || null,
+  };
+  function pick(o, keys) {
+    for (const k of keys) if (o && o[k] !== undefined && o[k] !== null) return o[k];
+    return undefined;
+  }
+  function vec(v) {
+    if (!v) return null;
+    if (Array.isArray(v)) return { x: v[0], y: v[1], theta: v[2] || 0 };
+    return { x: v.x, y: v.y, theta: v.theta || 0 };
+  }
+  const refLabel = (m) => `${M.refName(m)}${M.refKind(m) ? ' (' + M.refKind(m) + ')' : ''}`;
+
+  let task, configs, placements, itemNames, footprints;
+  try {
+    if (!id) throw new Error('no task id in the address (use /dashboard/task?id=1)');
+    task = (await api(`/api/v1/tasks/${id}`)).data;
+    [configs, placements] = await Promise.all([
+      apiAll(`/api/v1/worlds/${task.world_id}/configurations`),
+      api(`/api/v1/tasks/${id}/placements`).then((r) => r.data),
+    ]);
+    footprints = new Map((await apiAll('/api/v1/items').catch(() => [])).map((i) => [i.name, i.footprint]));
+  } catch (e) {
+    const f = $('fatal');
+    f.textContent = 'Cannot load the task: ' + e.message;
+    f.hidden = false;
+    return;
+  }
+  itemNames = task.items.map((i) => i.item);
+  const itemColour = (name) => colour(Math.max(0, itemNames.indexOf(name)));
+  document.title = `SPAT — task ${task.name}`;
+  $('title').textContent = `Task: ${task.name}`;
+  $('desc').textContent = task.description || '';
+  $('summary').innerHTML = `<p>${task.sessions} sessions (${task.completed_sessions} completed), ${task.placements} placements of
+    ${task.items.map((i) => `${h(i.item)}${i.count > 1 ? ' ×' + i.count : ''}`).join(', ')}; world ${task.world_id}, ${configs.length} configurations.
+    <a href="/crowd?task=${task.id}">Demonstrate this task</a>.</p>`;
+
+  // ---- all placements in one configuration --------------------------------------------
+  const sel = $('config-select');
+  configs.forEach((c, i) => {
+    const o = document.createElement('option');
+    o.value = String(i);
+    o.textContent = `${c.name} (${placements.filter((p) => p.configuration_id === c.id).length} placed in it)`;
+    sel.appendChild(o);
+  });
+  sel.addEventListener('change', drawPlacements);
+  drawPlacements();
+
+  function surfacePose(flat, name) {
+    const s = flat.surfaces.find((x) => x.name === name);
+    return s ? s.pose : null;
+  }
+
+  function drawPlacements() {
+    const box = $('placements');
+    box.innerHTML = '';
+    if (!configs.length) {
+      box.innerHTML = '<p class="notice">The task\'s world has no configurations.</p>';
+      return;
+    }
+    const cfg = configs[Number(sel.value) || 0];
+    const flat = flatten(cfg.layout);
+    const b = bounds(flat);
+    const m = 0.3;
+    const svg = el('svg', { class: 'map-static chart', id: 'placements-map', 'data-chart': 'placements-map', role: 'img', viewBox: `${b.x0 - m} ${-b.y1 - m} ${b.x1 - b.x0 + 2 * m} ${b.y1 - b.y0 + 2 * m}`,
+      'aria-label': `All ${placements.length} placements of the task drawn in ${cfg.name}, coloured by item` });
+    drawLayout(svg, flat, { poiLabels: false });
+    const g = el('g', { class: 'marks' });
+    let drawn = 0;
+    for (const p of placements) {
+      const sp = surfacePose(flat, p.surface);
+      if (!sp) continue;
+      const it = drawItem(p.item, compose(sp, p.pose), footprints.get(p.item), 'mark', `${p.item} on ${p.surface} (session ${p.session_id})`);
+      it.style.setProperty('--c', itemColour(p.item));
+      g.appendChild(it);
+      drawn += 1;
+    }
+    svg.appendChild(g);
+    const fig = Charts.figure(svg, `${drawn} placements from every session, each drawn on the same-named surface of ${cfg.name} (thesis Fig. 5.6). Axes: metres, north up.`);
+    const legend = document.createElement('ul');
+    legend.className = 'legend-list';
+    legend.setAttribute('aria-label', 'Legend');
+    for (const name of itemNames) {
+      const li = document.createElement('li');
+      li.innerHTML = `<span class="swatch" style="background:${itemColour(name)}" aria-hidden="true"></span>${h(name)} (${placements.filter((p) => p.item === name).length})`;
+      legend.appendChild(li);
+    }
+    fig.appendChild(legend);
+    box.appendChild(fig);
+    // Where the crowd put things: counts per surface and item.
+    const surfaces = [...new Set(placements.map((p) => p.surface))].sort();
+    const rows = surfaces.map((s) => `<tr><th scope="row">${h(s)}</th>${itemNames.map((i) => `<td class="num">${placements.filter((p) => p.surface === s && p.item === i).length}</td>`).join('')}</tr>`);
+    const t = document.createElement('div');
+    t.innerHTML = `<table class="data" id="surface-counts"><caption>Placements per surface and item</caption><thead><tr><th scope="col">Surface</th>${itemNames.map((i) => `<th scope="col" class="num">${h(i)}</th>`).join('')}</tr></thead><tbody>${rows.join('')}</tbody></table>`;
+    box.appendChild(t);
+  }
+
+  // ---- template -----------------------------------------------------------------------
+  const hasTemplate = await has('/api/v1/tasks/{id}/template');
+  const template = hasTemplate ? await apiOptional(`/api/v1/tasks/${id}/template`).catch(() => null) : null;
+  renderTemplate();
+
+  function models() {
+    const ms = (template && (template.models || template.template || [])) || [];
+    return ms.slice().sort((a, b) => (M.phi(a) ?? Infinity) - (M.phi(b) ?? Infinity) || (M.pi(a) ?? Infinity) - (M.pi(b) ?? Infinity));
+  }
+
+  function renderTemplate() {
+    const box = $('template');
+    box.innerHTML = '';
+    if (!hasTemplate) {
+      box.innerHTML = '<p class="notice" id="template-none">No template yet: this server version has no template endpoint (GET /api/v1/tasks/{id}/template).</p>';
+      return;
+    }
+    if (!template) {
+      box.innerHTML = '<p class="notice" id="template-none">Not trained yet: no template has been learned for this task.</p>';
+      return;
+    }
+    const ms = models();
+    const meta = [];
+    if (template.version !== undefined) meta.push(`version ${h(template.version)}`);
+    const status = template.status || template.state || (template.job && template.job.status);
+    if (status) meta.push(h(status));
+    if (template.delta !== undefined) meta.push(`δ = ${num(template.delta, 2)}`);
+    if (template.alpha !== undefined) meta.push(`α = ${num(template.alpha, 2)}`);
+    const pinned = template.pinned || template.pinned_hypothesis;
+    if (pinned) meta.push(`pinned hypothesis: ${h(typeof pinned === 'object' ? `${pinned.item} | ${pinned.reference && pinned.reference.name ? pinned.reference.name : pinned.reference}` : pinned)}`);
+    box.innerHTML = `<p>${meta.join(' · ') || ''} ${ms.length} models, ${ms.filter((m) => m.valid).length} valid (marked green), best first.</p>`;
+    const rows = ms.map((m) => `<tr class="${m.valid ? 'valid' : ''}"><td>${h(m.item)}</td><td>${h(refLabel(m))}</td>
+      <td class="num">${num(M.pi(m))}</td><td class="num">${num(M.psi(m))}</td><td class="num">${num(M.phi(m))}</td><td class="num">${M.k(m) ?? '—'}</td><td class="num">${M.n(m) ?? '—'}</td>
+      <td>${m.valid ? '<span class="badge good">valid</span>' : 'no'}</td></tr>`);
+    const t = document.createElement('div');
+    t.innerHTML = `<table class="data" id="models-table"><caption>Models of the template, sorted by Φ then π</caption><thead><tr><th scope="col">Item</th><th scope="col">Reference</th><th scope="col" class="num">π</th><th scope="col" class="num">ψ</th><th scope="col" class="num">Φ</th><th scope="col" class="num">K</th><th scope="col" class="num">n</th><th scope="col">Valid</th></tr></thead><tbody>${rows.join('')}</tbody></table>`;
+    box.appendChild(t);
+    drawTemplateFigures(box, ms);
+  }
+
+  /** Fig. 5.9: each item at its best valid model's mean, around its reference. Item
+   *  references chain (fork | plate | chair); roots are a POI type or a surface. */
+  function drawTemplateFigures(box, ms) {
+    const best = new Map();
+    for (const m of ms) if (m.valid && !best.has(m.item) && M.mean(m)) best.set(m.item, m);
+    if (!best.size) {
+      box.insertAdjacentHTML('beforeend', '<p class="notice">No valid model yet, so no template drawing.</p>');
+      return;
+    }
+    const rootOf = (item, seen = new Set()) => {
+      const m = best.get(item);
+      if (!m) return null;
+      if (M.refKind(m).toLowerCase().startsWith('item')) {
+        if (seen.has(item)) return null;
+        seen.add(item);
+        return rootOf(M.refName(m), seen);
+      }
+      return `${M.refKind(m)}:${M.refName(m)}`;
+    };
+    const poseOf = (item, depth = 0) => {
+      const m = best.get(item);
+      const mean = M.mean(m);
+      if (M.refKind(m).toLowerCase().startsWith('item') && depth < 10) return compose(poseOf(M.refName(m), depth + 1), mean);
+      return mean;
+    };
+    const groups = new Map();
+    for (const item of best.keys()) {
+      const r = rootOf(item);
+      if (!r) continue;
+      if (!groups.has(r)) groups.set(r, []);
+      groups.get(r).push(item);
+    }
+    const cards = document.createElement('div');
+    cards.className = 'cards';
+    for (const [root, items] of groups) {
+      const [kind, name] = root.split(':');
+      const pts = items.map((i) => ({ item: i, pose: poseOf(i) }));
+      const series = pts.map((p) => ({ label: p.item, colour: itemColour(p.item), points: [{ x: p.pose.x, y: p.pose.y, title: `${p.item}: x ${num(p.pose.x, 2)} m, y ${num(p.pose.y, 2)} m, θ ${num((p.pose.theta * 180) / Math.PI, 0)}°` }] }));
+      const refFp = kind.toLowerCase().startsWith('poi') ? { x0: -0.225, y0: -0.225, x1: 0.225, y1: 0.225 } : null;
+      const svg = Charts.scatter(series, {
+        id: 'template-' + name, label: `Template about ${name}`, xLabel: `x in the ${name} frame (m)`, yLabel: 'y (m)', r: 7, extent: refFp,
+        means: [{ x: 0, y: 0, label: `${name} (reference origin)` }],
+        legend: pts.map((p) => ({ label: p.item, colour: itemColour(p.item) })), width: 420, height: 340,
+      });
+      const card = document.createElement('div');
+      card.className = 'card';
+      card.innerHTML = `<h3>${kind.toLowerCase().startsWith('poi') ? 'About a ' : 'On '}${h(name)}</h3>`;
+      card.appendChild(Charts.figure(svg, `Items at their best valid model's mean, relative to ${name} (+ marks its origin); chained through item references.`));
+      cards.appendChild(card);
+    }
+    box.appendChild(cards);
+  }
+
+  // ---- plans --------------------------------------------------------------------------
+  const hasPlan = await has('/api/v1/tasks/{id}/plan');
+  $('plan-form').addEventListener('submit', (e) => { e.preventDefault(); renderPlans(); });
+  renderPlans();
+
+  async function renderPlans() {
+    const box = $('plans');
+    if (!hasPlan) {
+      box.innerHTML = '<p class="notice" id="plan-none">No plans yet: this server version has no plan endpoint (GET /api/v1/tasks/{id}/plan).</p>';
+      $('plan-form').querySelector('button').disabled = true;
+      return;
+    }
+    if (!template) {
+      box.innerHTML = '<p class="notice" id="plan-none">Not trained yet: plans need a template.</p>';
+      return;
+    }
+    const alpha = $('alpha').value, delta = $('delta').value;
+    box.innerHTML = '<p class="muted">Computing…</p>';
+    const cards = document.createElement('div');
+    cards.className = 'cards';
+    for (const strategy of ['optimal', 'greedy']) {
+      const card = document.createElement('div');
+      card.className = 'card';
+      card.id = 'plan-' + strategy;
+      try {
+        const { data } = await api(`/api/v1/tasks/${id}/plan?strategy=${strategy}&alpha=${encodeURIComponent(alpha)}&delta=${encodeURIComponent(delta)}`);
+        const steps = data.steps || data.plan || data.order || [];
+        const cost = data.cost ?? data.total_cost;
+        card.innerHTML = `<h3>${strategy === 'optimal' ? 'Optimal (Alg. 4, by Φ)' : 'Greedy (Alg. 3, by π)'}</h3>
+          <ol class="plan">${steps.map((s) => `<li class="step">${h(s.item)} | ${h(refLabel(s.model || s))}${M.phi(s.model || s) !== undefined ? ` — Φ ${num(M.phi(s.model || s))}` : ''}${M.pi(s.model || s) !== undefined ? `, π ${num(M.pi(s.model || s))}` : ''}</li>`).join('')}</ol>
+          <p>${cost !== undefined ? `Total cost ${num(cost)}. ` : ''}${data.fallback || data.used_all_models ? '<strong>Valid models could not place every item; all models were used.</strong>' : ''}</p>`;
+      } catch (e) {
+        card.innerHTML = `<h3>${strategy}</h3><p class="notice">${h(e.message)}</p>`;
+      }
+      cards.appendChild(card);
+    }
+    box.innerHTML = '';
+    box.appendChild(cards);
+  }
+
+  // ---- datasets -----------------------------------------------------------------------
+  const hasDatasets = await has('/api/v1/tasks/{id}/template/datasets');
+  const datasets = hasDatasets && template ? await apiOptional(`/api/v1/tasks/${id}/template/datasets`).catch(() => null) : null;
+  renderDatasets();
+
+  function renderDatasets() {
+    const box = $('datasets');
+    box.innerHTML = '';
+    const cards = document.createElement('div');
+    cards.className = 'cards';
+    const list = datasets && (datasets.datasets || datasets);
+    if (Array.isArray(list) && list.length) {
+      box.insertAdjacentHTML('beforeend', `<p>${list.length} datasets, best first; clusters' 2-σ ellipses (x, y), the chosen cluster solid, its mean marked +.</p>`);
+      const modelOf = (d) => d.model || ms().find((m) => m.item === d.item && M.refName(m) === M.refName(d)) || d;
+      const ms = () => models();
+      const sorted = list.slice().sort((a, b) => (M.phi(modelOf(a)) ?? M.pi(modelOf(a)) ?? Infinity) - (M.phi(modelOf(b)) ?? M.pi(modelOf(b)) ?? Infinity));
+      for (const d of sorted) {
+        const m = modelOf(d);
+        const pts = (d.points || []).map((p) => (Array.isArray(p) ? { x: p[0], y: p[1] } : { x: p.x, y: p.y }));
+        const labels = d.labels || d.cluster_labels || [];
+        const clusters = d.clusters || [];
+        const chosen = d.chosen ?? (m && m.chosen_cluster);
+        const series = [];
+        const k = Math.max(1, clusters.length, ...labels.map((l) => l + 1));
+        for (let c = 0; c < k; c++) {
+          const cp = pts.filter((_, i) => (labels.length ? labels[i] === c : c === 0));
+          if (cp.length) series.push({ label: `cluster ${c + 1}`, colour: colour(c), points: cp });
+        }
+        const ellipses = clusters.map((c, i) => ({ mean: vecArr(c.mean), cov: c.covariance, colour: colour(i), chosen: i === chosen, title: `cluster ${i + 1}` })).filter((e) => e.cov);
+        const mean = M.mean(m);
+        const svg = Charts.scatter(series, {
+          id: `dataset-${d.item}-${M.refName(d)}`, label: `D(${d.item} | ${M.refName(d)})`, xLabel: 'x in the reference frame (m)', yLabel: 'y (m)', ellipses,
+          means: mean ? [{ x: mean.x, y: mean.y, label: 'chosen mean' }] : [], legend: series.length > 1 ? series.map((s) => ({ label: s.label, colour: s.colour })) : null,
+        });
+        const card = document.createElement('div');
+        card.className = 'card dataset' + (m && m.valid ? ' valid' : '');
+        card.innerHTML = `<h3>D(${h(d.item)} | ${h(refLabel(d))}) ${m && m.valid ? '<span class="badge good">valid</span>' : ''}</h3>
+          <p>π ${num(M.pi(m))} · ψ ${num(M.psi(m))} · Φ ${num(M.phi(m))} · K ${M.k(m) ?? clusters.length} · n ${M.n(m) ?? pts.length}</p>`;
+        card.appendChild(Charts.figure(svg));
+        cards.appendChild(card);
+      }
+      box.appendChild(cards);
+      return;
+    }
+    // Not trained: the surface datasets D(item | surface) straight from the placements.
+    box.insertAdjacentHTML('beforeend', `<p class="notice" id="datasets-raw">${template ? 'The server gives no dataset view; ' : 'Not trained yet; '}showing the raw surface datasets D(item | surface) from the placements (no clusters).</p>`);
+    const groups = new Map();
+    for (const p of placements) {
+      const key = `${p.item}\u0000${p.surface}`;
+      if (!groups.has(key)) groups.set(key, []);
+      groups.get(key).push(p);
+    }
+    const flat = configs.length ? flatten(configs[0].layout) : { surfaces: [] };
+    const sorted = [...groups.entries()].sort((a, b) => b[1].length - a[1].length);
+    for (const [key, ps] of sorted) {
+      const [item, surface] = key.split('\u0000');
+      const s = flat.surfaces.find((x) => x.name === surface);
+      const extent = s ? { x0: -s.footprint.width / 2, y0: -s.footprint.depth / 2, x1: s.footprint.width / 2, y1: s.footprint.depth / 2 } : null;
+      const svg = Charts.scatter([{ label: item, colour: itemColour(item), points: ps.map((p) => ({ x: p.pose.x, y: p.pose.y, title: `session ${p.session_id}, θ ${num((p.pose.theta * 180) / Math.PI, 0)}°` })) }], {
+        id: `raw-${item}-${surface}`, label: `D(${item} | ${surface}), ${ps.length} points`, xLabel: `x on ${surface} (m)`, yLabel: 'y (m)', extent,
+      });
+      const card = document.createElement('div');
+      card.className = 'card dataset';
+      card.innerHTML = `<h3>D(${h(item)} | ${h(surface)})</h3><p>n ${ps.length} (${Math.round((100 * ps.length) / Math.max(1, placements.length))} % of the task's placements)</p>`;
+      card.appendChild(Charts.figure(svg, 'Surface footprint shaded.'));
+      cards.appendChild(card);
+    }
+    box.appendChild(cards);
+  }
+
+  function vecArr(v) {
+    if (Array.isArray(v)) return [v[0], v[1]];
+    return [v.x, v.y];
+  }
+})();

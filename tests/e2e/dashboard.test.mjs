@@ -1,0 +1,97 @@
+// The dashboards end to end (issue 6): open each page against the demo and assert that the
+// charts exist and hold the expected number of marks, that the pages pass axe-core without
+// serious violations and log no console errors. Screenshots go to the screenshot folder.
+import { startServer, launch, http, watchConsole, checkA11y, shot, taskByName, assert, assertEq } from './lib.mjs';
+
+const marks = (page, chart) => page.locator(`svg[data-chart="${chart}"] .mark`).count();
+
+export default async function dashboards() {
+  const server = await startServer();
+  const { browser, close } = await launch();
+  try {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 900 }, deviceScaleFactor: 1 });
+    const page = await context.newPage();
+    const con = watchConsole(page);
+    // A task that is not trained answers 404/409 on its template: that is the "not trained
+    // yet" state, not an error of the page.
+    const openapi = (await http(server.base, '/openapi.json')).data;
+    const has = (p) => Object.prototype.hasOwnProperty.call(openapi.paths, p);
+    con.allow(/status of (404|409)/);
+
+    const tasks = (await http(server.base, '/api/v1/tasks?limit=500')).data.items;
+    const envs = (await http(server.base, '/api/v1/environments?limit=500')).data.items;
+
+    // /dashboard
+    await page.goto(server.base + '/dashboard');
+    await page.waitForSelector('#tasks-table');
+    assertEq(await page.locator('#tasks-table tbody tr').count(), tasks.length, 'one row per task');
+    assertEq(await marks(page, 'placements-per-task'), tasks.length, 'one bar per task');
+    assert(await page.locator('svg[data-chart="placements-per-task"] .axis-title').count() >= 1, 'the bar chart has axis titles');
+    if (envs.length) {
+      await page.waitForSelector('#envs-table');
+      assertEq(await marks(page, 'snapshots-per-environment'), envs.length, 'one bar per environment');
+    }
+    await checkA11y(page, '/dashboard');
+    await shot(page, 'dashboard', { fullPage: true, docs: 'dashboard.png' });
+
+    // /dashboard/task for the table task and the napkin task.
+    for (const name of ['table', 'napkin']) {
+      const task = await taskByName(server.base, name);
+      const placements = (await http(server.base, `/api/v1/tasks/${task.id}/placements`)).data;
+      await page.goto(`${server.base}/dashboard/task?id=${task.id}`);
+      await page.waitForSelector('svg[data-chart="placements-map"]');
+      await page.waitForSelector('#datasets .card');
+      assertEq(await marks(page, 'placements-map'), placements.length, `${name}: every placement drawn in one configuration`);
+      assertEq(await page.locator('.legend-list li').count(), task.items.length, `${name}: a legend entry per item`);
+      const pairs = new Set(placements.map((p) => `${p.item}|${p.surface}`));
+      if (await page.locator('#datasets-raw').count()) {
+        assertEq(await page.locator('#datasets .card').count(), pairs.size, `${name}: one raw dataset plot per (item, surface)`);
+        assertEq(await page.locator('#datasets svg.chart .mark').count(), placements.length, `${name}: every placement is a point of a raw dataset`);
+      } else {
+        assert(await page.locator('#datasets svg.chart .ellipse').count() > 0, `${name}: dataset plots carry 2-σ ellipses`);
+        assert(await page.locator('#datasets svg.chart .mean').count() > 0, `${name}: dataset plots mark the chosen mean`);
+      }
+      if (has('/api/v1/tasks/{id}/template')) {
+        const tpl = await http(server.base, `/api/v1/tasks/${task.id}/template`);
+        if (tpl.status === 200) {
+          assertEq(await page.locator('#models-table tbody tr').count(), (tpl.data.models || []).length, `${name}: one row per model`);
+        } else {
+          assert(await page.locator('#template-none').count() === 1, `${name}: untrained template says so`);
+        }
+      } else {
+        assert((await page.textContent('#template')).includes('No template yet'), `${name}: missing template endpoint is explained`);
+      }
+      if (has('/api/v1/tasks/{id}/plan') && (await page.locator('#plan-optimal').count())) {
+        await page.waitForSelector('#plan-optimal ol.plan li');
+        assert(await page.locator('#plan-optimal ol.plan li').count() >= task.items.length, `${name}: the optimal plan places every item`);
+      }
+      await checkA11y(page, `/dashboard/task (${name})`);
+      await shot(page, `dashboard-task-${name}`, { fullPage: true, docs: name === 'table' ? 'dashboard-task.png' : undefined });
+    }
+
+    // /dashboard/environment for every environment.
+    for (const e of envs) {
+      const env = e.environment || e;
+      const snaps = (await http(server.base, `/api/v1/environments/${env.id}/snapshots?limit=500`)).data;
+      await page.goto(`${server.base}/dashboard/environment?id=${env.id}`);
+      if (snaps.total > 0) {
+        await page.waitForSelector('svg[data-chart="snapshot-timeline"]');
+        assertEq(await marks(page, 'snapshot-timeline'), snaps.total, `${env.name}: one dot per snapshot`);
+      }
+      if (has('/api/v1/environments/{id}/search')) {
+        await page.waitForSelector('#strategies');
+        assertEq(await page.locator('#strategies tbody tr').count(), 5, `${env.name}: TPM and the four baselines answer`);
+      } else if (env.items.length) {
+        await page.waitForSelector('svg[data-chart="seen-counts"]');
+        assertEq(await marks(page, 'seen-counts'), env.surfaces.length, `${env.name}: one bar per surface`);
+      }
+      await checkA11y(page, `/dashboard/environment (${env.name})`);
+      await shot(page, `dashboard-environment-${env.id}`, { fullPage: true });
+    }
+    con.check('the dashboards');
+    await context.close();
+  } finally {
+    await close();
+    await server.stop();
+  }
+}
