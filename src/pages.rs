@@ -15,6 +15,7 @@ struct Asset {
 const HTML: &str = "text/html; charset=utf-8";
 const JS: &str = "text/javascript; charset=utf-8";
 const CSS: &str = "text/css; charset=utf-8";
+const SVG: &str = "image/svg+xml";
 
 macro_rules! asset {
     ($path:expr, $ct:expr, $file:expr) => {
@@ -33,6 +34,8 @@ const ASSETS: &[Asset] = &[
     asset!("/dashboard/task", HTML, "task.html"),
     asset!("/dashboard/environment", HTML, "environment.html"),
     asset!("/static/style.css", CSS, "style.css"),
+    asset!("/static/favicon.svg", SVG, "favicon.svg"),
+    asset!("/favicon.ico", SVG, "favicon.svg"),
     asset!("/static/common.js", JS, "common.js"),
     asset!("/static/charts.js", JS, "charts.js"),
     asset!("/static/crowd.js", JS, "crowd.js"),

@@ -97,16 +97,16 @@ export async function http(base, p, { method = 'GET', token, body } = {}) {
 
 export async function launch() {
   if (!fs.existsSync(CHROME)) throw new Error(`chromium not found at ${CHROME} (apt-get install -y chromium, or set CHROMIUM)`);
-  const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'spat-chromium-'));
+  // playwright's launch() always gives Chromium a fresh temporary --user-data-dir (and
+  // refuses one in args), so every run starts with an empty profile.
   const browser = await chromium.launch({
     executablePath: CHROME,
     headless: true,
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-      '--no-first-run', '--disable-quic', '--disable-sync', '--disable-dev-shm-usage', `--user-data-dir=${userDataDir}`],
+      '--no-first-run', '--disable-quic', '--disable-sync', '--disable-dev-shm-usage'],
   });
   const close = async () => {
     await browser.close();
-    fs.rmSync(userDataDir, { recursive: true, force: true });
   };
   return { browser, close };
 }
@@ -116,7 +116,8 @@ export function watchConsole(page) {
   const errors = [];
   const state = { allow: [] };
   page.on('console', (m) => {
-    if (m.type() === 'error' && !state.allow.some((re) => re.test(m.text()))) errors.push('console: ' + m.text());
+    const text = `${m.text()} (${(m.location() && m.location().url) || page.url()})`;
+    if (m.type() === 'error' && !state.allow.some((re) => re.test(text))) errors.push('console: ' + text);
   });
   page.on('pageerror', (e) => errors.push('pageerror: ' + e.message));
   return {
