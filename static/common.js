@@ -164,8 +164,8 @@ const SPAT = (() => {
       if (r.footprint) {
         const cs = corners(r.pose, r.footprint);
         lx = Math.min(...cs.map((c) => c.x)) + 0.1;
-        ly = Math.max(...cs.map((c) => c.y)) - 0.1 - fs * 1.2;
-        roomLabels.appendChild(el('text', { class: 'room-label', x: lx, y: -ly, 'font-size': fs * 1.3 }, r.name));
+        ly = Math.max(...cs.map((c) => c.y)) - 0.08;
+        roomLabels.appendChild(el('text', { class: 'room-label', x: lx, y: -ly, 'font-size': fs * 1.3, 'dominant-baseline': 'hanging' }, r.name));
       } else {
         roomLabels.appendChild(el('text', { class: 'room-label', x: lx, y: -ly, 'font-size': fs * 1.3, 'text-anchor': 'middle' }, r.name));
       }
@@ -189,11 +189,11 @@ const SPAT = (() => {
     const labels = el('g', { class: 'labels', 'aria-hidden': 'true' });
     if (opts.poiLabels !== false) {
       for (const p of flat.pois) {
-        labels.appendChild(el('text', { class: 'poi-label', x: p.pose.x, y: -p.pose.y + fs * 0.3, 'font-size': fs * 0.7, 'text-anchor': 'middle' }, p.name));
+        labels.appendChild(el('text', { class: 'poi-label', x: p.pose.x, y: -p.pose.y, 'font-size': fs * 0.7, 'text-anchor': 'middle', 'dominant-baseline': 'central' }, p.name));
       }
     }
     for (const s of flat.surfaces) {
-      labels.appendChild(el('text', { class: 'surface-label', x: s.pose.x, y: -s.pose.y + fs * 0.35, 'font-size': fs, 'text-anchor': 'middle' }, s.name));
+      labels.appendChild(el('text', { class: 'surface-label', x: s.pose.x, y: -s.pose.y, 'font-size': fs, 'text-anchor': 'middle', 'dominant-baseline': 'central' }, s.name));
     }
     g.appendChild(labels);
     return polys;

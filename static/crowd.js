@@ -201,11 +201,18 @@
     }
     bindInput();
     render();
+    window.addEventListener('resize', applyView);
   }
 
   function applyView() {
     const v = st.view;
     svg.setAttribute('viewBox', `${v.x} ${v.y} ${v.w} ${v.h}`);
+    // Metres per screen pixel (viewBox "meet"): keeps label sizes readable; POI names appear
+    // once zoomed in far enough to read them.
+    const r = svg.getBoundingClientRect();
+    const k = r.width > 0 && r.height > 0 ? Math.max(v.w / r.width, v.h / r.height) : 0.01;
+    svg.style.setProperty('--k', String(k));
+    svg.classList.toggle('near', k < 0.012);
   }
 
   function itemIndex(name) {
@@ -277,7 +284,7 @@
       b.style.setProperty('--c', colour(itemIndex(r.item)));
       b.innerHTML = `<span class="swatch" aria-hidden="true"></span><span class="name"></span> <span class="count"></span>`;
       b.querySelector('.name').textContent = r.item;
-      b.querySelector('.count').textContent = `× ${r.count}`;
+      b.querySelector('.count').textContent = String(r.count);
       b.setAttribute('aria-label', `${r.item}, ${r.count} left to place`);
       b.addEventListener('click', () => selectItem(r.item));
       box.appendChild(b);
@@ -291,7 +298,7 @@
     pend.hidden = !st.pending;
     if (st.pending) {
       const deg = Math.round((st.pending.pose.theta * 180) / Math.PI);
-      $('pending-text').textContent = `${st.pending.item} on ${st.pending.surface}, at x ${st.pending.pose.x.toFixed(2)} m, y ${st.pending.pose.y.toFixed(2)} m, turned ${deg}°. Confirm to save it.`;
+      $('pending-text').textContent = `${st.pending.item} on ${st.pending.surface} (x ${st.pending.pose.x.toFixed(2)} m, y ${st.pending.pose.y.toFixed(2)} m), turned ${deg}°.`;
     }
     const ol = $('placed-list');
     ol.innerHTML = '';
