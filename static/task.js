@@ -8,6 +8,7 @@
   const { api, apiAll, apiOptional, has, el, flatten, bounds, drawLayout, drawItem, compose, colour, escapeHtml: h } = SPAT;
   const $ = (id) => document.getElementById(id);
   const id = Number(new URLSearchParams(location.search).get('id'));
+  const DELTA_PRUNE = 0.05; // SPEC §2: keep a dataset with at least 5 % of the task's placements
   const num = (v, d = 3) => (v === null || v === undefined || Number.isNaN(Number(v)) ? '—' : Number(v).toFixed(d));
 
   // Tolerant accessors: the template endpoints name fields π/pi, ψ/psi, Φ/phi...
@@ -84,7 +85,7 @@
     const flat = flatten(cfg.layout);
     const b = bounds(flat);
     const m = 0.3;
-    const svg = el('svg', { class: 'map-static chart', id: 'placements-map', 'data-chart': 'placements-map', role: 'img', viewBox: `${b.x0 - m} ${-b.y1 - m} ${b.x1 - b.x0 + 2 * m} ${b.y1 - b.y0 + 2 * m}`,
+    const svg = el('svg', { class: 'map-static', id: 'placements-map', 'data-chart': 'placements-map', role: 'img', viewBox: `${b.x0 - m} ${-b.y1 - m} ${b.x1 - b.x0 + 2 * m} ${b.y1 - b.y0 + 2 * m}`,
       'aria-label': `All ${placements.length} placements of the task drawn in ${cfg.name}, coloured by item` });
     drawLayout(svg, flat, { poiLabels: false });
     const g = el('g', { class: 'marks' });
@@ -303,8 +304,11 @@
       groups.get(key).push(p);
     }
     const flat = configs.length ? flatten(configs[0].layout) : { surfaces: [] };
+    const minPoints = DELTA_PRUNE * placements.length;
     const sorted = [...groups.entries()].sort((a, b) => b[1].length - a[1].length);
-    for (const [key, ps] of sorted) {
+    const kept = sorted.filter(([, ps]) => ps.length >= minPoints);
+    const pruned = sorted.filter(([, ps]) => ps.length < minPoints);
+    for (const [key, ps] of kept) {
       const [item, surface] = key.split('\u0000');
       const s = flat.surfaces.find((x) => x.name === surface);
       const extent = s ? { x0: -s.footprint.width / 2, y0: -s.footprint.depth / 2, x1: s.footprint.width / 2, y1: s.footprint.depth / 2 } : null;
@@ -314,10 +318,13 @@
       const card = document.createElement('div');
       card.className = 'card dataset';
       card.innerHTML = `<h3>D(${h(item)} | ${h(surface)})</h3><p>n ${ps.length} (${Math.round((100 * ps.length) / Math.max(1, placements.length))} % of the task's placements)</p>`;
-      card.appendChild(Charts.figure(svg, 'Surface footprint shaded.'));
+      card.appendChild(Charts.figure(svg, 'Surface footprint shaded; axes in metres in the surface frame.'));
       cards.appendChild(card);
     }
     box.appendChild(cards);
+    if (pruned.length) {
+      box.insertAdjacentHTML('beforeend', `<p class="muted" id="datasets-pruned">Pruned (fewer than δ_prune · |D| = ${DELTA_PRUNE} × ${placements.length} = ${minPoints.toFixed(1)} points, SPEC §2): ${pruned.map(([k, ps]) => `${h(k.replace('\u0000', ' | '))} (${ps.length})`).join(', ')}.</p>`);
+    }
   }
 
   function vecArr(v) {

@@ -1,7 +1,7 @@
 // The dashboards end to end (issue 6): open each page against the demo and assert that the
 // charts exist and hold the expected number of marks, that the pages pass axe-core without
 // serious violations and log no console errors. Screenshots go to the screenshot folder.
-import { startServer, launch, http, watchConsole, checkA11y, shot, taskByName, assert, assertEq } from './lib.mjs';
+import { ADMIN, startServer, launch, http, watchConsole, checkA11y, shot, taskByName, assert, assertEq } from './lib.mjs';
 
 const marks = (page, chart) => page.locator(`svg[data-chart="${chart}"] .mark`).count();
 
@@ -17,6 +17,17 @@ export default async function dashboards() {
     const openapi = (await http(server.base, '/openapi.json')).data;
     const has = (p) => Object.prototype.hasOwnProperty.call(openapi.paths, p);
     con.allow(/status of (404|409)/);
+
+    // The demo has no robot: make one environment with a few snapshots, as a robot would.
+    const created = await http(server.base, '/api/v1/environments', { method: 'POST', token: ADMIN, body: { name: 'E2E Apartment', surfaces: ['Counter', 'Dining Table', 'Shelf'], items: ['Plate', 'Cup'] } });
+    assertEq(created.status, 201, 'environment created');
+    const envId = created.data.environment.id;
+    const t0 = Date.UTC(2026, 0, 5, 8, 0, 0);
+    const seen = [['Counter', ['Plate', 'Cup']], ['Dining Table', []], ['Shelf', []], ['Counter', ['Plate']], ['Dining Table', ['Cup']], ['Counter', []], ['Dining Table', ['Plate', 'Cup']], ['Shelf', ['Cup']], ['Dining Table', ['Plate']], ['Counter', ['Plate']]];
+    for (const [i, [surface, items]] of seen.entries()) {
+      const r = await http(server.base, `/api/v1/environments/${envId}/snapshots`, { method: 'POST', token: created.data.robot_token, body: { surface, observed_at: t0 + i * 20 * 60e3, items } });
+      assert(r.status === 201 || r.status === 200, `snapshot ${i} stored (${r.status} ${JSON.stringify(r.data)})`);
+    }
 
     const tasks = (await http(server.base, '/api/v1/tasks?limit=500')).data.items;
     const envs = (await http(server.base, '/api/v1/environments?limit=500')).data.items;
@@ -43,10 +54,12 @@ export default async function dashboards() {
       await page.waitForSelector('#datasets .card');
       assertEq(await marks(page, 'placements-map'), placements.length, `${name}: every placement drawn in one configuration`);
       assertEq(await page.locator('.legend-list li').count(), task.items.length, `${name}: a legend entry per item`);
-      const pairs = new Set(placements.map((p) => `${p.item}|${p.surface}`));
+      const pairs = new Map();
+      for (const p of placements) pairs.set(`${p.item}|${p.surface}`, (pairs.get(`${p.item}|${p.surface}`) || 0) + 1);
+      const kept = [...pairs.values()].filter((n) => n >= 0.05 * placements.length);
       if (await page.locator('#datasets-raw').count()) {
-        assertEq(await page.locator('#datasets .card').count(), pairs.size, `${name}: one raw dataset plot per (item, surface)`);
-        assertEq(await page.locator('#datasets svg.chart .mark').count(), placements.length, `${name}: every placement is a point of a raw dataset`);
+        assertEq(await page.locator('#datasets .card').count(), kept.length, `${name}: one raw dataset plot per (item, surface) with ≥ 5 % of the points`);
+        assertEq(await page.locator('#datasets svg.chart .mark').count(), kept.reduce((a, b) => a + b, 0), `${name}: every point of a kept dataset is drawn`);
       } else {
         assert(await page.locator('#datasets svg.chart .ellipse').count() > 0, `${name}: dataset plots carry 2-σ ellipses`);
         assert(await page.locator('#datasets svg.chart .mean').count() > 0, `${name}: dataset plots mark the chosen mean`);
