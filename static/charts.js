@@ -14,9 +14,10 @@ const Charts = (() => {
   }
 
   /** Linear scale from [d0, d1] to [r0, r1] with nice ticks. */
-  function linear(d0, d1, r0, r1, nTicks = 5, nice = true) {
+  function linear(d0, d1, r0, r1, nTicks = 5, nice = true, integer = false) {
     if (!(d1 > d0)) { d0 -= 0.5; d1 += 0.5; }
     let step = niceStep(d1 - d0, nTicks);
+    if (integer) step = Math.max(1, Math.round(step));
     if (nice) { d0 = Math.floor(d0 / step) * step; d1 = Math.ceil(d1 / step) * step; }
     const f = (v) => r0 + ((v - d0) / (d1 - d0)) * (r1 - r0);
     f.domain = [d0, d1];
@@ -37,7 +38,7 @@ const Charts = (() => {
   function frame(opts) {
     const W = opts.width || 560, H = opts.height || 320;
     const m = Object.assign({ top: 14, right: 16, bottom: 46, left: 58 }, opts.margin || {});
-    const svg = el('svg', { class: 'chart', viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': opts.label || opts.title || 'chart', 'data-chart': opts.id || '' });
+    const svg = el('svg', { class: 'chart', style: `max-width:${W}px`, viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': opts.label || opts.title || 'chart', 'data-chart': opts.id || '' });
     if (opts.title) svg.appendChild(el('title', {}, opts.title));
     return { svg, W, H, m, x0: m.left, x1: W - m.right, y0: H - m.bottom, y1: m.top };
   }
@@ -90,21 +91,21 @@ const Charts = (() => {
   function bars(data, opts = {}) {
     const f = frame(Object.assign({ margin: { bottom: opts.rotateLabels ? 86 : 50 } }, opts));
     const max = Math.max(1, ...data.map((d) => d.value));
-    const y = linear(0, opts.yMax !== undefined ? opts.yMax : max, f.y0, f.y1, 5);
+    const y = linear(0, opts.yMax !== undefined ? opts.yMax : max, f.y0, f.y1, 5, true, opts.integer !== false);
     const bw = (f.x1 - f.x0) / Math.max(1, data.length);
     axes(f, null, y, opts);
     const g = el('g', { class: 'marks' });
+    const barW = Math.min(bw * 0.7, 90);
     data.forEach((d, i) => {
-      const x = f.x0 + i * bw + bw * 0.15;
+      const x = f.x0 + i * bw + (bw - barW) / 2;
       const top = y(d.value);
-      const r = el('rect', { class: 'bar mark', x, y: top, width: bw * 0.7, height: Math.max(0, f.y0 - top), fill: d.colour || SPAT.colour(0) }, el('title', {}, d.title || `${d.label}: ${d.value}`));
+      const r = el('rect', { class: 'bar mark', x, y: top, width: barW, height: Math.max(0, f.y0 - top), fill: d.colour || SPAT.colour(0) }, el('title', {}, d.title || `${d.label}: ${d.value}`));
       g.appendChild(r);
-      g.appendChild(el('text', { x: x + bw * 0.35, y: top - 4, 'text-anchor': 'middle' }, opts.valueFormat ? opts.valueFormat(d.value) : String(d.value)));
-      const lx = x + bw * 0.35, ly = f.y0 + 14;
+      g.appendChild(el('text', { x: x + barW / 2, y: top - 4, 'text-anchor': 'middle' }, opts.valueFormat ? opts.valueFormat(d.value) : String(d.value)));
+      const lx = x + barW / 2, ly = f.y0 + 14;
       g.appendChild(el('text', opts.rotateLabels ? { x: lx, y: ly, 'text-anchor': 'end', transform: `rotate(-35 ${lx} ${ly})` } : { x: lx, y: ly, 'text-anchor': 'middle' }, d.label));
     });
     f.svg.appendChild(g);
-    if (opts.xLabel) f.svg.appendChild(el('text', { class: 'axis-title', x: (f.x0 + f.x1) / 2, y: f.H - 6, 'text-anchor': 'middle' }, opts.xLabel));
     if (opts.legend) legend(f, opts.legend);
     return f.svg;
   }
@@ -113,7 +114,7 @@ const Charts = (() => {
   function hbars(data, opts = {}) {
     const rowH = 24;
     const f = frame(Object.assign({}, opts, { height: Math.max(120, data.length * rowH + 70), margin: { left: opts.left || 130, bottom: 46, top: 12, right: 56 } }));
-    const x = linear(0, opts.xMax !== undefined ? opts.xMax : Math.max(1e-9, ...data.map((d) => d.value)), f.x0, f.x1, 5, opts.xMax === undefined);
+    const x = linear(0, opts.xMax !== undefined ? opts.xMax : Math.max(opts.integer ? 1 : 1e-9, ...data.map((d) => d.value)), f.x0, f.x1, 5, opts.xMax === undefined, !!opts.integer);
     axes(f, x, null, Object.assign({ gridX: true }, opts));
     const g = el('g', { class: 'marks' });
     data.forEach((d, i) => {
@@ -191,7 +192,7 @@ const Charts = (() => {
 
   /** Line chart. series: [{label, colour, dash?, points: [{x, y}]}]. */
   function lines(series, opts = {}) {
-    const f = frame(opts);
+    const f = frame(Object.assign({}, opts, { margin: Object.assign({ right: opts.legend !== false ? 175 : 16 }, opts.margin || {}) }));
     const all = series.flatMap((s) => s.points);
     const x = linear(opts.xMin !== undefined ? opts.xMin : Math.min(...all.map((p) => p.x)), opts.xMax !== undefined ? opts.xMax : Math.max(...all.map((p) => p.x)), f.x0, f.x1, 6, opts.niceX !== false);
     const y = linear(opts.yMin !== undefined ? opts.yMin : Math.min(0, ...all.map((p) => p.y)), opts.yMax !== undefined ? opts.yMax : Math.max(...all.map((p) => p.y)), f.y0, f.y1, 5, false);
@@ -202,14 +203,14 @@ const Charts = (() => {
       g.appendChild(el('path', { class: 'line mark', d, fill: 'none', stroke: s.colour, 'stroke-width': 2.2, 'stroke-dasharray': s.dash || null }, el('title', {}, s.label)));
     }
     f.svg.appendChild(g);
-    if (opts.legend !== false) legend(f, series.map((s) => ({ label: s.label, colour: s.colour, shape: 'line', dash: s.dash })), { x: f.x1 - 150 });
+    if (opts.legend !== false) legend(f, series.map((s) => ({ label: s.label, colour: s.colour, shape: 'line', dash: s.dash })), { x: f.x1 + 16 });
     return f.svg;
   }
 
   /** Timeline: one row per category, a dot per event. events: [{t, row, colour?, title}] */
   function timeline(rows, events, opts = {}) {
     const rowH = 22;
-    const f = frame(Object.assign({}, opts, { height: rows.length * rowH + 70, margin: { left: opts.left || 120, bottom: 48, top: 12, right: 20 } }));
+    const f = frame(Object.assign({}, opts, { height: Math.max(rows.length * rowH, (opts.legend || []).length * 16 + 8) + 70, margin: { left: opts.left || 120, bottom: 48, top: 12, right: opts.legend ? 175 : 20 } }));
     const ts = events.map((e) => e.t);
     const x = linear(Math.min(...ts), Math.max(...ts), f.x0, f.x1, 6, false);
     axes(f, x, null, Object.assign({ gridX: true }, opts));
@@ -225,7 +226,7 @@ const Charts = (() => {
       g.appendChild(el('circle', { class: 'event mark', cx: x(e.t), cy: yy, r: 4, fill: e.colour || SPAT.colour(0), stroke: e.stroke || 'none', 'stroke-width': 2 }, el('title', {}, e.title || '')));
     }
     f.svg.appendChild(g);
-    if (opts.legend) legend(f, opts.legend);
+    if (opts.legend) legend(f, opts.legend, { x: f.x1 + 16 });
     return f.svg;
   }
 

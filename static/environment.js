@@ -142,7 +142,7 @@
     }
     const data = [...seen.entries()].map(([surface, e]) => ({ label: surface, value: e.n, title: `${surface}: seen ${e.n} times, last ${fmtTime(e.last)}` })).sort((a, b) => b.value - a.value);
     box.appendChild(Charts.figure(Charts.hbars(data.map((d, i) => Object.assign(d, { colour: colour(i === 0 ? 2 : 5) })), {
-      id: 'seen-counts', label: `Times ${item} was seen per surface`, xLabel: `times ${item} was seen (count)`,
+      id: 'seen-counts', label: `Times ${item} was seen per surface`, xLabel: `times ${item} was seen (count)`, integer: true,
     }), 'Most-frequent view of the observations, up to the chosen time.'));
     $('curves').innerHTML = '<p class="notice" id="curves-none">No persistence models on this server yet (they come with the search endpoint).</p>';
   }
