@@ -201,7 +201,10 @@
     }
     bindInput();
     render();
-    window.addEventListener('resize', applyView);
+    if (!setup.resizeBound) {
+      setup.resizeBound = true;
+      window.addEventListener('resize', applyView);
+    }
   }
 
   function applyView() {
@@ -418,7 +421,15 @@
         const p = st.placements.find((x) => x.status === 'queued');
         if (!p) break;
         try {
-          await api(`/api/v1/sessions/${st.sessionId}/placements`, { method: 'POST', token: st.token, body: { item: p.item, surface: p.surface, pose: p.pose, seq: p.seq } });
+          const res = await api(`/api/v1/sessions/${st.sessionId}/placements`, { method: 'POST', token: st.token, body: { item: p.item, surface: p.surface, pose: p.pose, seq: p.seq } });
+          if (res.status === 200 && res.data && (res.data.item !== p.item || res.data.surface !== p.surface)) {
+            // The seq was taken by another placement (the session is open in another tab):
+            // adopt the server's placements and send ours again under a fresh seq.
+            await adoptServer();
+            p.seq = st.nextSeq++;
+            save();
+            continue;
+          }
           p.status = 'saved';
           backoff = 1000;
           save();
@@ -445,6 +456,17 @@
     const rem = remaining().reduce((a, r) => a + r.count, 0);
     setStatus(rem ? `All placements saved. ${rem} item${rem === 1 ? '' : 's'} left.` : 'All placements saved.', 'ok');
     maybeComplete();
+  }
+
+  /** Merges the server's placements of this session into ours (used on a seq clash). */
+  async function adoptServer() {
+    const { data } = await api(`/api/v1/sessions/${st.sessionId}`, { token: st.token });
+    const mine = new Set(st.placements.filter((x) => x.status === 'saved').map((x) => x.seq));
+    for (const q of data.placements) {
+      if (!mine.has(q.seq)) st.placements.push({ item: q.item, surface: q.surface, pose: q.pose, seq: q.seq, status: 'saved' });
+    }
+    st.placements.sort((a, b) => a.seq - b.seq);
+    st.nextSeq = Math.max(st.nextSeq, data.next_seq, ...st.placements.map((x) => x.seq + 1));
   }
 
   async function maybeComplete() {

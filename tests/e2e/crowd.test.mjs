@@ -75,7 +75,7 @@ export default async function crowd() {
     assertEq(await page.locator('.item-btn').count(), 4, 'four items to place');
     assertEq(await page.locator('svg .item').count(), 0, 'no placements are shown before the user places any (no bias)');
     await checkA11y(page, 'crowd page, start');
-    await shot(page, 'crowd-start', { docs: 'crowd-phone.png' });
+    await shot(page, 'crowd-start');
 
     const plan = [
       { item: 'Plate', local: { x: 0.0, y: -0.2 } },
@@ -103,7 +103,7 @@ export default async function crowd() {
     await page.keyboard.press('e');
     await page.keyboard.press('e');
     await checkA11y(page, 'crowd page, pending placement');
-    await shot(page, 'crowd-pending');
+    await shot(page, 'crowd-pending', { docs: 'crowd-phone.png' });
     await page.click('#confirm');
     await page.waitForSelector('#placed-list li.saved');
 
@@ -138,9 +138,11 @@ export default async function crowd() {
     const c2 = await screenOf(page, layout, SURFACE, { x: 0, y: 0 });
     await page.mouse.move(c2.x, c2.y);
     for (let i = 0; i < 4; i++) await page.mouse.wheel(0, -250);
-    await page.click('.item-btn[data-item="Spoon"]');
+    // (Placed with a touch tap: phones have no hover.)
+    await page.tap('.item-btn[data-item="Spoon"]');
     at = await screenOf(page, layout, SURFACE, plan[2].local);
-    await page.mouse.click(at.x, at.y);
+    await page.touchscreen.tap(at.x, at.y);
+    await page.waitForSelector('#pending:not([hidden])');
     con.allow(/ERR_INTERNET_DISCONNECTED|Failed to fetch|ERR_NETWORK_CHANGED/);
     await context.setOffline(true);
     await page.click('#confirm');
@@ -156,8 +158,16 @@ export default async function crowd() {
     await page.focus('.item-btn[data-item="Cup"]');
     await page.keyboard.press('Enter');
     assertEq(await page.getAttribute('.item-btn[data-item="Cup"]', 'aria-pressed'), 'true', 'Enter chooses the focused item');
+    const tabTo = async (id) => {
+      for (let i = 0; i < 12; i++) {
+        if ((await page.evaluate(() => document.activeElement && document.activeElement.id)) === id) return;
+        await page.keyboard.press('Tab');
+      }
+      throw new Error(`Tab never reached #${id}`);
+    };
+    await tabTo('surface-select');
     await page.selectOption('#surface-select', SURFACE);
-    await page.focus('#put-here');
+    await tabTo('put-here');
     await page.keyboard.press('Enter');
     await page.waitForSelector('#pending:not([hidden])');
     for (let i = 0; i < 3; i++) await page.keyboard.press('ArrowRight');

@@ -150,7 +150,8 @@ export async function shot(page, name, opts = {}) {
   await page.screenshot({ path: file, fullPage: !!opts.fullPage });
   if (process.env.SPAT_E2E_DOCS && opts.docs) {
     fs.mkdirSync(process.env.SPAT_E2E_DOCS, { recursive: true });
-    await page.screenshot({ path: path.join(process.env.SPAT_E2E_DOCS, opts.docs), fullPage: !!opts.fullPage });
+    // README pictures: the visible viewport only, so they stay small.
+    await page.screenshot({ path: path.join(process.env.SPAT_E2E_DOCS, opts.docs) });
   }
   return file;
 }
