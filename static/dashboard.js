@@ -56,7 +56,8 @@
   function templateState(tpl, available) {
     if (!available) return '<span class="badge none">not available on this server</span>';
     if (!tpl) return '<span class="badge none">not trained yet</span>';
-    const models = tpl.models || [];
+    const inner = tpl.template && typeof tpl.template === 'object' && !Array.isArray(tpl.template) ? tpl.template : tpl;
+    const models = inner.models || [];
     const valid = models.filter((m) => m.valid).length;
     const bits = [];
     if (tpl.version !== undefined) bits.push('v' + h(tpl.version));

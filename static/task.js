@@ -121,10 +121,13 @@
   // ---- template -----------------------------------------------------------------------
   const hasTemplate = await has('/api/v1/tasks/{id}/template');
   const template = hasTemplate ? await apiOptional(`/api/v1/tasks/${id}/template`).catch(() => null) : null;
+  const T = () => (template && template.template && typeof template.template === 'object' && !Array.isArray(template.template) ? template.template : template) || {};
   renderTemplate();
 
+  // The endpoint may wrap the trained template ({version, ..., template: {models, datasets}}).
   function models() {
-    const ms = (template && (template.models || template.template || [])) || [];
+    const t = T();
+    const ms = t.models || (Array.isArray(template && template.template) ? template.template : []) || [];
     return ms.slice().sort((a, b) => (M.phi(a) ?? Infinity) - (M.phi(b) ?? Infinity) || (M.pi(a) ?? Infinity) - (M.pi(b) ?? Infinity));
   }
 
@@ -144,8 +147,11 @@
     if (template.version !== undefined) meta.push(`version ${h(template.version)}`);
     const status = template.status || template.state || (template.job && template.job.status);
     if (status) meta.push(h(status));
-    if (template.delta !== undefined) meta.push(`δ = ${num(template.delta, 2)}`);
-    if (template.alpha !== undefined) meta.push(`α = ${num(template.alpha, 2)}`);
+    const params = T().params || template.params || template;
+    if (params.delta !== undefined) meta.push(`δ = ${num(params.delta, 2)}`);
+    if (params.alpha !== undefined) meta.push(`α = ${num(params.alpha, 2)}`);
+    if (T().total_placements !== undefined) meta.push(`|D| = ${T().total_placements}`);
+    if (template.trained_at || template.created_at) meta.push(`trained ${h(SPAT.fmtTime(template.trained_at || template.created_at))}`);
     const pinned = template.pinned || template.pinned_hypothesis;
     if (pinned) meta.push(`pinned hypothesis: ${h(typeof pinned === 'object' ? `${pinned.item} | ${pinned.reference && pinned.reference.name ? pinned.reference.name : pinned.reference}` : pinned)}`);
     box.innerHTML = `<p>${meta.join(' · ') || ''} ${ms.length} models, ${ms.filter((m) => m.valid).length} valid (marked green), best first.</p>`;
@@ -236,12 +242,13 @@
       card.className = 'card';
       card.id = 'plan-' + strategy;
       try {
-        const { data } = await api(`/api/v1/tasks/${id}/plan?strategy=${strategy}&alpha=${encodeURIComponent(alpha)}&delta=${encodeURIComponent(delta)}`);
+        const res = await api(`/api/v1/tasks/${id}/plan?strategy=${strategy}&alpha=${encodeURIComponent(alpha)}&delta=${encodeURIComponent(delta)}`);
+        const data = (res.data && res.data[strategy] && typeof res.data[strategy] === 'object' ? res.data[strategy] : res.data.plan && !Array.isArray(res.data.plan) ? res.data.plan : res.data) || {};
         const steps = data.steps || data.plan || data.order || [];
         const cost = data.cost ?? data.total_cost;
         card.innerHTML = `<h3>${strategy === 'optimal' ? 'Optimal (Alg. 4, by Φ)' : 'Greedy (Alg. 3, by π)'}</h3>
-          <ol class="plan">${steps.map((s) => `<li class="step">${h(s.item)} | ${h(refLabel(s.model || s))}${M.phi(s.model || s) !== undefined ? ` — Φ ${num(M.phi(s.model || s))}` : ''}${M.pi(s.model || s) !== undefined ? `, π ${num(M.pi(s.model || s))}` : ''}</li>`).join('')}</ol>
-          <p>${cost !== undefined ? `Total cost ${num(cost)}. ` : ''}${data.fallback || data.used_all_models ? '<strong>Valid models could not place every item; all models were used.</strong>' : ''}</p>`;
+          <ol class="plan">${steps.map((s) => `<li class="step">${h(s.item)} | ${h(refLabel(s.model || s))}${s.pinned ? ' <span class="badge">pinned</span>' : ''}${M.phi(s.model || s) !== undefined ? ` — Φ ${num(M.phi(s.model || s))}` : ''}${M.pi(s.model || s) !== undefined ? `, π ${num(M.pi(s.model || s))}` : ''}</li>`).join('')}</ol>
+          <p>${cost !== undefined ? `Total cost ${num(cost)}. ` : ''}${data.fallback || data.used_all_models ? '<strong>Valid models could not place every item; all models were used.</strong> ' : ''}${data.unplaced && data.unplaced.length ? `Unplaced: ${data.unplaced.map(h).join(', ')}. ` : ''}${data.note ? h(data.note) : ''}</p>`;
       } catch (e) {
         card.innerHTML = `<h3>${strategy}</h3><p class="notice">${h(e.message)}</p>`;
       }
@@ -253,7 +260,7 @@
 
   // ---- datasets -----------------------------------------------------------------------
   const hasDatasets = await has('/api/v1/tasks/{id}/template/datasets');
-  const datasets = hasDatasets && template ? await apiOptional(`/api/v1/tasks/${id}/template/datasets`).catch(() => null) : null;
+  const datasets = hasDatasets && template && !T().datasets ? await apiOptional(`/api/v1/tasks/${id}/template/datasets`).catch(() => null) : null;
   renderDatasets();
 
   function renderDatasets() {
@@ -261,34 +268,39 @@
     box.innerHTML = '';
     const cards = document.createElement('div');
     cards.className = 'cards';
-    const list = datasets && (datasets.datasets || datasets);
+    const raw = datasets || (template ? T().datasets : null);
+    const list = raw && (Array.isArray(raw) ? raw : raw.datasets);
     if (Array.isArray(list) && list.length) {
-      box.insertAdjacentHTML('beforeend', `<p>${list.length} datasets, best first; clusters' 2-σ ellipses (x, y), the chosen cluster solid, its mean marked +.</p>`);
-      const modelOf = (d) => d.model || ms().find((m) => m.item === d.item && M.refName(m) === M.refName(d)) || d;
-      const ms = () => models();
-      const sorted = list.slice().sort((a, b) => (M.phi(modelOf(a)) ?? M.pi(modelOf(a)) ?? Infinity) - (M.phi(modelOf(b)) ?? M.pi(modelOf(b)) ?? Infinity));
+      box.insertAdjacentHTML('beforeend', `<p id="datasets-fitted">${list.length} datasets, best first. Points coloured by hard cluster; dashed ellipses: each cluster's 2-σ region in (x, y); solid: the chosen cluster; +: the chosen mean.</p>`);
+      const ms = models();
+      const dsOf = (d) => d.dataset || d;
+      const modelOf = (d) => d.model || ms.find((m) => (m.key && m.key === dsOf(d).key) || (m.item === dsOf(d).item && M.refName(m) === M.refName(dsOf(d)) && M.refKind(m) === M.refKind(dsOf(d)))) || null;
+      const rank = (d) => { const m = modelOf(d); return m ? (M.phi(m) ?? M.pi(m) ?? Infinity) : Infinity; };
+      const sorted = list.slice().sort((a, b) => rank(a) - rank(b));
       for (const d of sorted) {
+        const ds = dsOf(d);
         const m = modelOf(d);
-        const pts = (d.points || []).map((p) => (Array.isArray(p) ? { x: p[0], y: p[1] } : { x: p.x, y: p.y }));
+        const pts = (ds.points || []).map((p) => (Array.isArray(p) ? { x: p[0], y: p[1] } : p.pose ? { x: p.pose.x, y: p.pose.y, title: `session ${p.session}${p.before ? ', placed before the reference' : ''}` } : { x: p.x, y: p.y }));
         const labels = d.labels || d.cluster_labels || [];
-        const clusters = d.clusters || [];
-        const chosen = d.chosen ?? (m && m.chosen_cluster);
+        const clusters = d.components || d.clusters || [];
+        const chosen = m && m.cluster !== undefined ? m.cluster : d.chosen;
         const series = [];
         const k = Math.max(1, clusters.length, ...labels.map((l) => l + 1));
         for (let c = 0; c < k; c++) {
           const cp = pts.filter((_, i) => (labels.length ? labels[i] === c : c === 0));
-          if (cp.length) series.push({ label: `cluster ${c + 1}`, colour: colour(c), points: cp });
+          if (cp.length) series.push({ label: `cluster ${c + 1}${c === chosen ? ' (chosen)' : ''}`, colour: colour(c), points: cp });
         }
-        const ellipses = clusters.map((c, i) => ({ mean: vecArr(c.mean), cov: c.covariance, colour: colour(i), chosen: i === chosen, title: `cluster ${i + 1}` })).filter((e) => e.cov);
-        const mean = M.mean(m);
+        const ellipses = clusters.map((c, i) => ({ mean: vecArr(c.mean), cov: c.covariance, colour: colour(i), chosen: i === chosen, title: `cluster ${i + 1}${d.cluster_pis && d.cluster_pis[i] !== null && d.cluster_pis[i] !== undefined ? `, π_c ${num(d.cluster_pis[i])}` : ''}` })).filter((e) => e.cov);
+        const mean = m ? M.mean(m) : null;
+        const name = `${ds.item} | ${M.refName(ds)}`;
         const svg = Charts.scatter(series, {
-          id: `dataset-${d.item}-${M.refName(d)}`, label: `D(${d.item} | ${M.refName(d)})`, xLabel: 'x in the reference frame (m)', yLabel: 'y (m)', ellipses,
-          means: mean ? [{ x: mean.x, y: mean.y, label: 'chosen mean' }] : [], legend: series.length > 1 ? series.map((s) => ({ label: s.label, colour: s.colour })) : null,
+          id: `dataset-${ds.key || name}`, label: `D(${name}), ${pts.length} points`, xLabel: `x in the ${M.refName(ds)} frame (m)`, yLabel: 'y (m)', ellipses,
+          means: mean ? [{ x: mean.x, y: mean.y, label: 'chosen mean' }] : [], legend: series.length > 1 ? series.map((x) => ({ label: x.label, colour: x.colour })) : null,
         });
         const card = document.createElement('div');
         card.className = 'card dataset' + (m && m.valid ? ' valid' : '');
-        card.innerHTML = `<h3>D(${h(d.item)} | ${h(refLabel(d))}) ${m && m.valid ? '<span class="badge good">valid</span>' : ''}</h3>
-          <p>π ${num(M.pi(m))} · ψ ${num(M.psi(m))} · Φ ${num(M.phi(m))} · K ${M.k(m) ?? clusters.length} · n ${M.n(m) ?? pts.length}</p>`;
+        card.innerHTML = `<h3>D(${h(ds.item)} | ${h(refLabel(ds))}) ${m && m.valid ? '<span class="badge good">valid</span>' : m ? '<span class="badge">not valid</span>' : '<span class="badge none">no model</span>'}</h3>
+          <p>π ${num(m && M.pi(m))} · ψ ${num(m && M.psi(m))} · Φ ${num(m && M.phi(m))} · K ${(m && M.k(m)) ?? clusters.length} · n ${(m && M.n(m)) ?? pts.length}</p>`;
         card.appendChild(Charts.figure(svg));
         cards.appendChild(card);
       }
