@@ -77,7 +77,7 @@ const Charts = (() => {
   function legend(f, entries, opts = {}) {
     if (!entries.length) return;
     const g = el('g', { class: 'legend', transform: `translate(${opts.x !== undefined ? opts.x : f.x1 - 150},${f.y1 + 4})` });
-    g.appendChild(el('rect', { x: -4, y: -4, width: 150, height: entries.length * 16 + 6, fill: '#fff', 'fill-opacity': 0.85, stroke: '#ccc' }));
+    g.appendChild(el('rect', { x: -4, y: -4, width: opts.width || 150, height: entries.length * 16 + 6, fill: '#fff', 'fill-opacity': 0.85, stroke: '#ccc' }));
     entries.forEach((e, i) => {
       const yy = i * 16;
       if (e.shape === 'line') g.appendChild(el('line', { x1: 0, x2: 14, y1: yy + 6, y2: yy + 6, stroke: e.colour, 'stroke-width': 3, 'stroke-dasharray': e.dash || null }));
@@ -147,7 +147,8 @@ const Charts = (() => {
   /** Scatter plot with equal metric axes. series: [{label, colour, points: [{x, y, title?}]}],
    *  ellipses: [{mean: [x, y], cov: [[..],[..]], colour, chosen}], means: [{x, y, label}]. */
   function scatter(series, opts = {}) {
-    const f = frame(Object.assign({ width: 420, height: 360 }, opts));
+    const lw = opts.legend && opts.legend.length ? 130 : 0; // legend column right of the plot
+    const f = frame(Object.assign({ width: 420 + lw, height: 360 }, opts, opts.width ? { width: opts.width + lw } : {}, { margin: Object.assign({ right: 16 + lw }, opts.margin || {}) }));
     const all = series.flatMap((s) => s.points);
     for (const e of opts.ellipses || []) {
       const sx = 2 * Math.sqrt(Math.max(0, e.cov[0][0])), sy = 2 * Math.sqrt(Math.max(0, e.cov[1][1]));
@@ -186,7 +187,7 @@ const Charts = (() => {
       g.appendChild(el('path', { class: 'mean', d: `M${px - 7},${py}L${px + 7},${py}M${px},${py - 7}L${px},${py + 7}`, stroke: '#000', 'stroke-width': 2.5 }, el('title', {}, mpt.label || 'chosen mean')));
     }
     f.svg.appendChild(g);
-    if (opts.legend) legend(f, opts.legend);
+    if (opts.legend) legend(f, opts.legend, { x: f.x1 + 12, width: lw - 16 });
     return f.svg;
   }
 
