@@ -1,7 +1,7 @@
 //! Robot environments and observation snapshots (thesis Ch. 7).
 
 use super::error::{ApiError, ApiJson, ApiResult, name};
-use super::support::{PageQuery, Paged, hash_token, new_token, require_token};
+use super::support::{PageQuery, Paged, hash_token, idempotency_key, new_token, require_token};
 use super::{Admin, AppState};
 use crate::store::{EnvironmentRecord, NewSnapshot, SnapshotRecord, now_ms};
 use axum::Json;
@@ -170,22 +170,6 @@ pub(super) fn check_time(field: &str, t: i64) -> ApiResult<i64> {
         ));
     }
     Ok(t)
-}
-
-fn idempotency_key(headers: &HeaderMap) -> ApiResult<Option<String>> {
-    let Some(v) = headers.get("idempotency-key") else {
-        return Ok(None);
-    };
-    let k = v
-        .to_str()
-        .map_err(|_| ApiError::invalid("Idempotency-Key", "must be visible ASCII"))?;
-    if k.is_empty() || k.len() > 200 {
-        return Err(ApiError::invalid(
-            "Idempotency-Key",
-            "must be 1 to 200 characters",
-        ));
-    }
-    Ok(Some(k.to_string()))
 }
 
 /// Post an observation snapshot (robot token). The persistence models update in the same

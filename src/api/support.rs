@@ -216,3 +216,20 @@ pub struct Paged<T> {
     pub offset: i64,
     pub limit: i64,
 }
+
+/// The `Idempotency-Key` header, if any: 1 to 200 visible ASCII characters.
+pub fn idempotency_key(headers: &HeaderMap) -> ApiResult<Option<String>> {
+    let Some(v) = headers.get("idempotency-key") else {
+        return Ok(None);
+    };
+    let k = v
+        .to_str()
+        .map_err(|_| ApiError::invalid("Idempotency-Key", "must be visible ASCII"))?;
+    if k.is_empty() || k.len() > 200 {
+        return Err(ApiError::invalid(
+            "Idempotency-Key",
+            "must be 1 to 200 characters",
+        ));
+    }
+    Ok(Some(k.to_string()))
+}

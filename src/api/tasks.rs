@@ -1,7 +1,7 @@
 //! Tasks, crowd sessions, placements and bulk import (thesis §5.3.1).
 
 use super::error::{ApiError, ApiJson, ApiResult, finite_pose, name, parse_json, read_body};
-use super::support::{PageQuery, Paged, hash_token, new_token, require_token};
+use super::support::{PageQuery, Paged, hash_token, idempotency_key, new_token, require_token};
 use super::{Admin, AppState, ClientAddr};
 use crate::geometry::Pose;
 use crate::model::{Layout, TaskItem};
@@ -464,20 +464,7 @@ pub async fn import(
     Path(id): Path<i64>,
     req: Request,
 ) -> ApiResult<(StatusCode, Json<ImportOutcome>)> {
-    let key = req
-        .headers()
-        .get("idempotency-key")
-        .map(|v| v.to_str().map(str::to_string))
-        .transpose()
-        .map_err(|_| ApiError::invalid("Idempotency-Key", "must be visible ASCII"))?;
-    if let Some(k) = &key {
-        if k.is_empty() || k.len() > 200 {
-            return Err(ApiError::invalid(
-                "Idempotency-Key",
-                "must be 1 to 200 characters",
-            ));
-        }
-    }
+    let key = idempotency_key(req.headers())?;
     let ndjson = req
         .headers()
         .get(axum::http::header::CONTENT_TYPE)
