@@ -224,6 +224,84 @@ pub struct Counts {
     pub snapshots: i64,
 }
 
+/// A background job (a retrain of a task's template).
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema, PartialEq)]
+pub struct JobRecord {
+    pub id: i64,
+    /// `retrain`.
+    pub kind: String,
+    pub task_id: i64,
+    /// `pending`, `running`, `succeeded` or `failed`.
+    pub state: String,
+    pub attempts: i64,
+    pub max_attempts: i64,
+    /// Not before this time (epoch ms).
+    pub run_at: i64,
+    /// The lease of a running job.
+    pub locked_until: Option<i64>,
+    /// The worker holding the lease.
+    pub owner: Option<String>,
+    pub last_error: Option<String>,
+    pub progress: Option<String>,
+    /// What the job produced (JSON), e.g. the template version.
+    #[schema(value_type = Option<Object>)]
+    pub result: Option<serde_json::Value>,
+    pub created_at: i64,
+    pub updated_at: i64,
+    pub finished_at: Option<i64>,
+}
+
+/// A template version to store.
+#[derive(Debug, Clone)]
+pub struct NewTemplateVersion {
+    pub task_id: i64,
+    /// Largest placement id the training saw.
+    pub watermark: i64,
+    /// Number of placements it saw.
+    pub placements: i64,
+    pub code_version: String,
+    pub etag: String,
+    pub template: String,
+    pub datasets: String,
+    pub duration_ms: i64,
+}
+
+/// A stored, immutable template version (without its datasets).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TemplateVersionRecord {
+    pub id: i64,
+    pub task_id: i64,
+    pub version: i64,
+    pub watermark: i64,
+    pub placements: i64,
+    pub code_version: String,
+    pub etag: String,
+    pub template: String,
+    pub job_id: Option<i64>,
+    pub duration_ms: i64,
+    pub trained_at: i64,
+}
+
+/// How a job ended.
+#[derive(Debug, Clone)]
+pub enum JobOutcome {
+    /// Done; `version` is written in the same transaction.
+    Succeeded { result: serde_json::Value, version: Option<NewTemplateVersion>, started_at: i64 },
+    /// Failed; retried at `retry_at`, or given up when None.
+    Failed { error: String, retry_at: Option<i64> },
+}
+
+/// A caller's preferred hypothesis for an item of a task.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema, PartialEq)]
+pub struct Pin {
+    pub task_id: i64,
+    pub item: String,
+    /// `surface`, `poi` or `item`.
+    pub reference_kind: String,
+    pub reference_name: String,
+    pub created_at: i64,
+}
+
 /// Everything SPAT keeps. Both backends implement it from the same SQL.
 pub trait Store: Send + Sync + 'static {
     /// `sqlite` or `postgres`.
@@ -334,6 +412,43 @@ pub trait Store: Send + Sync + 'static {
         &self,
         environment_id: i64,
     ) -> BoxFut<'_, (String, Vec<(String, String, String)>)>;
+    /// `(count, largest id)` of a task's placements: the watermark a training records.
+    fn task_watermark(&self, task_id: i64) -> BoxFut<'_, (i64, i64)>;
+
+    /// Queues a job due at `run_at`. With `dedupe`, a pending job of the same kind and task
+    /// absorbs this one (and is returned).
+    fn enqueue_job<'a>(
+        &'a self,
+        kind: &'a str,
+        task_id: i64,
+        run_at: i64,
+        max_attempts: i64,
+        dedupe: bool,
+    ) -> BoxFut<'a, JobRecord>;
+    /// Claims the oldest due job (pending, or running with an expired lease) whose task has
+    /// no other live running job, leasing it to `owner` until `now + lease_ms`.
+    fn claim_job<'a>(&'a self, owner: &'a str, now: i64, lease_ms: i64) -> BoxFut<'a, Option<JobRecord>>;
+    /// Extends the lease; false when `owner` no longer holds the job.
+    fn renew_lease<'a>(&'a self, job_id: i64, owner: &'a str, until: i64, progress: &'a str) -> BoxFut<'a, bool>;
+    /// Ends a job `owner` holds, writing the template version (if any) in the same
+    /// transaction. False when the lease was lost: nothing is written.
+    fn finish_job<'a>(&'a self, job_id: i64, owner: &'a str, outcome: JobOutcome) -> BoxFut<'a, bool>;
+    fn get_job(&self, id: i64) -> BoxFut<'_, JobRecord>;
+    fn list_jobs(&self, task_id: i64, page: Page) -> BoxFut<'_, (Vec<JobRecord>, i64)>;
+    /// Number of accepted trainings of a task (rows of `job_runs`).
+    fn count_job_runs(&self, task_id: i64) -> BoxFut<'_, i64>;
+
+    /// The newest template version of a task, or a given one.
+    fn get_template(&self, task_id: i64, version: Option<i64>) -> BoxFut<'_, Option<TemplateVersionRecord>>;
+    /// `(version, etag, watermark, placements, trained_at)` of every version, newest first.
+    #[allow(clippy::type_complexity)]
+    fn list_template_versions(&self, task_id: i64) -> BoxFut<'_, Vec<(i64, String, i64, i64, i64)>>;
+    /// The datasets JSON of a version.
+    fn template_datasets(&self, task_id: i64, version: i64) -> BoxFut<'_, Option<String>>;
+
+    fn set_pin<'a>(&'a self, pin: &'a Pin) -> BoxFut<'a, Pin>;
+    fn delete_pin<'a>(&'a self, task_id: i64, item: &'a str) -> BoxFut<'a, ()>;
+    fn list_pins(&self, task_id: i64) -> BoxFut<'_, Vec<Pin>>;
 }
 
 /// Opens the store a database URL names (`sqlite://…`, a file path, or `postgres://…`),

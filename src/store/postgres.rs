@@ -22,6 +22,11 @@ impl PgStore {
         Ok(PgStore { pool })
     }
 
+    /// Due job to claim.
+    const CLAIM_CANDIDATE_SQL: &'static str = crate::claim_candidate_sql!(" FOR UPDATE OF j SKIP LOCKED");
+    /// Serialises claimers of one task.
+    const LOCK_TASK_SQL: &'static str = "SELECT id FROM tasks WHERE id = $1 FOR UPDATE";
+
     async fn write_tx(&self) -> Result<Transaction<'static, Postgres>, sqlx::Error> {
         self.pool.begin().await
     }

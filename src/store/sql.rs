@@ -895,6 +895,362 @@ macro_rules! impl_store {
                     Ok((stats, pairs))
                 })
             }
+            fn task_watermark(&self, task_id: i64) -> BoxFut<'_, (i64, i64)> {
+                Box::pin(async move {
+                    let (n, max): (i64, Option<i64>) =
+                        sqlx::query_as("SELECT COUNT(*), MAX(id) FROM placements WHERE task_id = $1")
+                            .bind(task_id)
+                            .fetch_one(&self.pool)
+                            .await?;
+                    Ok((n, max.unwrap_or(0)))
+                })
+            }
+
+            fn enqueue_job<'a>(
+                &'a self,
+                kind: &'a str,
+                task_id: i64,
+                run_at: i64,
+                max_attempts: i64,
+                dedupe: bool,
+            ) -> BoxFut<'a, JobRecord> {
+                Box::pin(async move {
+                    let now = now_ms();
+                    let key = dedupe.then(|| format!("{kind}:{task_id}"));
+                    let mut tx = self.write_tx().await?;
+                    let row: Option<JobRow> = sqlx::query_as(
+                        "INSERT INTO jobs (kind, task_id, state, attempts, max_attempts, run_at, dedupe_key, \
+                         created_at, updated_at) VALUES ($1, $2, 'pending', 0, $3, $4, $5, $6, $6) \
+                         ON CONFLICT (dedupe_key) DO NOTHING RETURNING id, kind, task_id, state, attempts, \
+                         max_attempts, run_at, locked_until, owner, last_error, progress, result, created_at, \
+                         updated_at, finished_at",
+                    )
+                    .bind(kind)
+                    .bind(task_id)
+                    .bind(max_attempts)
+                    .bind(run_at)
+                    .bind(&key)
+                    .bind(now)
+                    .fetch_optional(&mut *tx)
+                    .await
+                    .map_err(|e| conflict_on_unique(e, || format!("task {task_id} does not exist")))?;
+                    let row = match row {
+                        Some(r) => r,
+                        None => {
+                            sqlx::query_as(SELECT_JOB_BY_DEDUPE)
+                                .bind(&key)
+                                .fetch_one(&mut *tx)
+                                .await?
+                        }
+                    };
+                    tx.commit().await?;
+                    job_from_row(row)
+                })
+            }
+
+            fn claim_job<'a>(&'a self, owner: &'a str, now: i64, lease_ms: i64) -> BoxFut<'a, Option<JobRecord>> {
+                Box::pin(async move {
+                    let mut tx = self.write_tx().await?;
+                    let cand: Option<(i64, i64)> = sqlx::query_as(Self::CLAIM_CANDIDATE_SQL)
+                        .bind(now)
+                        .fetch_optional(&mut *tx)
+                        .await?;
+                    let Some((job_id, task_id)) = cand else {
+                        tx.commit().await?;
+                        return Ok(None);
+                    };
+                    // Serialise claimers of one task, then make sure no other job of it runs.
+                    sqlx::query(Self::LOCK_TASK_SQL).bind(task_id).fetch_optional(&mut *tx).await?;
+                    let busy: i64 = sqlx::query_scalar(
+                        "SELECT COUNT(*) FROM jobs WHERE task_id = $1 AND id <> $2 AND state = 'running' \
+                         AND locked_until >= $3",
+                    )
+                    .bind(task_id)
+                    .bind(job_id)
+                    .bind(now)
+                    .fetch_one(&mut *tx)
+                    .await?;
+                    if busy > 0 {
+                        tx.commit().await?;
+                        return Ok(None);
+                    }
+                    let row: JobRow = sqlx::query_as(CLAIM_UPDATE_SQL)
+                        .bind(job_id)
+                        .bind(owner)
+                        .bind(now + lease_ms)
+                        .bind(now)
+                        .fetch_one(&mut *tx)
+                        .await?;
+                    let job = job_from_row(row)?;
+                    if job.attempts > job.max_attempts {
+                        sqlx::query(
+                            "UPDATE jobs SET state = 'failed', owner = NULL, locked_until = NULL, finished_at = $2, \
+                             updated_at = $2, last_error = COALESCE(last_error, 'the worker lease expired too many times') \
+                             WHERE id = $1",
+                        )
+                        .bind(job_id)
+                        .bind(now)
+                        .execute(&mut *tx)
+                        .await?;
+                        tx.commit().await?;
+                        return Ok(None);
+                    }
+                    tx.commit().await?;
+                    Ok(Some(job))
+                })
+            }
+
+            fn renew_lease<'a>(&'a self, job_id: i64, owner: &'a str, until: i64, progress: &'a str) -> BoxFut<'a, bool> {
+                Box::pin(async move {
+                    let mut tx = self.write_tx().await?;
+                    let n = sqlx::query(
+                        "UPDATE jobs SET locked_until = $3, progress = $4, updated_at = $5 \
+                         WHERE id = $1 AND owner = $2 AND state = 'running'",
+                    )
+                    .bind(job_id)
+                    .bind(owner)
+                    .bind(until)
+                    .bind(progress)
+                    .bind(now_ms())
+                    .execute(&mut *tx)
+                    .await?
+                    .rows_affected();
+                    tx.commit().await?;
+                    Ok(n == 1)
+                })
+            }
+
+            fn finish_job<'a>(&'a self, job_id: i64, owner: &'a str, outcome: JobOutcome) -> BoxFut<'a, bool> {
+                Box::pin(async move {
+                    let now = now_ms();
+                    let mut tx = self.write_tx().await?;
+                    let held: Option<(i64, i64)> = sqlx::query_as(
+                        "SELECT task_id, attempts FROM jobs WHERE id = $1 AND owner = $2 AND state = 'running'",
+                    )
+                    .bind(job_id)
+                    .bind(owner)
+                    .fetch_optional(&mut *tx)
+                    .await?;
+                    let Some((task_id, attempt)) = held else {
+                        tx.commit().await?;
+                        return Ok(false);
+                    };
+                    match outcome {
+                        JobOutcome::Succeeded { mut result, version, started_at } => {
+                            if let Some(v) = version {
+                                let next: i64 = sqlx::query_scalar(
+                                    "SELECT COALESCE(MAX(version), 0) + 1 FROM template_versions WHERE task_id = $1",
+                                )
+                                .bind(v.task_id)
+                                .fetch_one(&mut *tx)
+                                .await?;
+                                sqlx::query(
+                                    "INSERT INTO template_versions (task_id, version, watermark, placements, code_version, \
+                                     etag, template, datasets, job_id, duration_ms, trained_at) \
+                                     VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11)",
+                                )
+                                .bind(v.task_id)
+                                .bind(next)
+                                .bind(v.watermark)
+                                .bind(v.placements)
+                                .bind(&v.code_version)
+                                .bind(&v.etag)
+                                .bind(&v.template)
+                                .bind(&v.datasets)
+                                .bind(job_id)
+                                .bind(v.duration_ms)
+                                .bind(now)
+                                .execute(&mut *tx)
+                                .await?;
+                                if let Some(o) = result.as_object_mut() {
+                                    o.insert("version".into(), serde_json::json!(next));
+                                }
+                            }
+                            sqlx::query(
+                                "INSERT INTO job_runs (job_id, task_id, owner, attempt, started_at, finished_at, outcome) \
+                                 VALUES ($1, $2, $3, $4, $5, $6, $7)",
+                            )
+                            .bind(job_id)
+                            .bind(task_id)
+                            .bind(owner)
+                            .bind(attempt)
+                            .bind(started_at)
+                            .bind(now)
+                            .bind(result.to_string())
+                            .execute(&mut *tx)
+                            .await?;
+                            sqlx::query(
+                                "UPDATE jobs SET state = 'succeeded', result = $2, finished_at = $3, updated_at = $3, \
+                                 locked_until = NULL WHERE id = $1",
+                            )
+                            .bind(job_id)
+                            .bind(result.to_string())
+                            .bind(now)
+                            .execute(&mut *tx)
+                            .await?;
+                        }
+                        JobOutcome::Failed { error, retry_at } => match retry_at {
+                            Some(at) => {
+                                sqlx::query(
+                                    "UPDATE jobs SET state = 'pending', run_at = $2, owner = NULL, locked_until = NULL, \
+                                     last_error = $3, updated_at = $4 WHERE id = $1",
+                                )
+                                .bind(job_id)
+                                .bind(at)
+                                .bind(&error)
+                                .bind(now)
+                                .execute(&mut *tx)
+                                .await?;
+                            }
+                            None => {
+                                sqlx::query(
+                                    "UPDATE jobs SET state = 'failed', owner = NULL, locked_until = NULL, last_error = $2, \
+                                     finished_at = $3, updated_at = $3 WHERE id = $1",
+                                )
+                                .bind(job_id)
+                                .bind(&error)
+                                .bind(now)
+                                .execute(&mut *tx)
+                                .await?;
+                            }
+                        },
+                    }
+                    tx.commit().await?;
+                    Ok(true)
+                })
+            }
+
+            fn get_job(&self, id: i64) -> BoxFut<'_, JobRecord> {
+                Box::pin(async move {
+                    let row: Option<JobRow> = sqlx::query_as(SELECT_JOB_BY_ID).bind(id).fetch_optional(&self.pool).await?;
+                    job_from_row(row.ok_or_else(|| not_found("job", id))?)
+                })
+            }
+
+            fn list_jobs(&self, task_id: i64, page: Page) -> BoxFut<'_, (Vec<JobRecord>, i64)> {
+                Box::pin(async move {
+                    let rows: Vec<JobRow> = sqlx::query_as(SELECT_JOBS_OF_TASK)
+                        .bind(task_id)
+                        .bind(page.limit)
+                        .bind(page.offset)
+                        .fetch_all(&self.pool)
+                        .await?;
+                    let total: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM jobs WHERE task_id = $1")
+                        .bind(task_id)
+                        .fetch_one(&self.pool)
+                        .await?;
+                    Ok((rows.into_iter().map(job_from_row).collect::<Result<Vec<_>, _>>()?, total))
+                })
+            }
+
+            fn count_job_runs(&self, task_id: i64) -> BoxFut<'_, i64> {
+                Box::pin(async move {
+                    Ok(sqlx::query_scalar("SELECT COUNT(*) FROM job_runs WHERE task_id = $1")
+                        .bind(task_id)
+                        .fetch_one(&self.pool)
+                        .await?)
+                })
+            }
+
+            fn get_template(&self, task_id: i64, version: Option<i64>) -> BoxFut<'_, Option<TemplateVersionRecord>> {
+                Box::pin(async move {
+                    let row: Option<TemplateRow> = match version {
+                        Some(v) => sqlx::query_as(
+                            "SELECT id, task_id, version, watermark, placements, code_version, etag, template, job_id, \
+                             duration_ms, trained_at FROM template_versions WHERE task_id = $1 AND version = $2",
+                        )
+                        .bind(task_id)
+                        .bind(v)
+                        .fetch_optional(&self.pool)
+                        .await?,
+                        None => sqlx::query_as(
+                            "SELECT id, task_id, version, watermark, placements, code_version, etag, template, job_id, \
+                             duration_ms, trained_at FROM template_versions WHERE task_id = $1 ORDER BY version DESC LIMIT 1",
+                        )
+                        .bind(task_id)
+                        .fetch_optional(&self.pool)
+                        .await?,
+                    };
+                    Ok(row.map(template_from_row))
+                })
+            }
+
+            fn list_template_versions(&self, task_id: i64) -> BoxFut<'_, Vec<(i64, String, i64, i64, i64)>> {
+                Box::pin(async move {
+                    Ok(sqlx::query_as(
+                        "SELECT version, etag, watermark, placements, trained_at FROM template_versions \
+                         WHERE task_id = $1 ORDER BY version DESC",
+                    )
+                    .bind(task_id)
+                    .fetch_all(&self.pool)
+                    .await?)
+                })
+            }
+
+            fn template_datasets(&self, task_id: i64, version: i64) -> BoxFut<'_, Option<String>> {
+                Box::pin(async move {
+                    Ok(sqlx::query_scalar("SELECT datasets FROM template_versions WHERE task_id = $1 AND version = $2")
+                        .bind(task_id)
+                        .bind(version)
+                        .fetch_optional(&self.pool)
+                        .await?)
+                })
+            }
+
+            fn set_pin<'a>(&'a self, pin: &'a Pin) -> BoxFut<'a, Pin> {
+                Box::pin(async move {
+                    let mut tx = self.write_tx().await?;
+                    sqlx::query(
+                        "INSERT INTO template_pins (task_id, item, reference_kind, reference_name, created_at) \
+                         VALUES ($1, $2, $3, $4, $5) ON CONFLICT (task_id, item) DO UPDATE SET \
+                         reference_kind = excluded.reference_kind, reference_name = excluded.reference_name, \
+                         created_at = excluded.created_at",
+                    )
+                    .bind(pin.task_id)
+                    .bind(&pin.item)
+                    .bind(&pin.reference_kind)
+                    .bind(&pin.reference_name)
+                    .bind(pin.created_at)
+                    .execute(&mut *tx)
+                    .await
+                    .map_err(|e| conflict_on_unique(e, || "pin exists".into()))?;
+                    tx.commit().await?;
+                    Ok(pin.clone())
+                })
+            }
+
+            fn delete_pin<'a>(&'a self, task_id: i64, item: &'a str) -> BoxFut<'a, ()> {
+                Box::pin(async move {
+                    let mut tx = self.write_tx().await?;
+                    let n = sqlx::query("DELETE FROM template_pins WHERE task_id = $1 AND item = $2")
+                        .bind(task_id)
+                        .bind(item)
+                        .execute(&mut *tx)
+                        .await?
+                        .rows_affected();
+                    tx.commit().await?;
+                    if n == 0 {
+                        return Err(not_found("pin for item", item));
+                    }
+                    Ok(())
+                })
+            }
+
+            fn list_pins(&self, task_id: i64) -> BoxFut<'_, Vec<Pin>> {
+                Box::pin(async move {
+                    let rows: Vec<(i64, String, String, String, i64)> = sqlx::query_as(
+                        "SELECT task_id, item, reference_kind, reference_name, created_at FROM template_pins \
+                         WHERE task_id = $1 ORDER BY item",
+                    )
+                    .bind(task_id)
+                    .fetch_all(&self.pool)
+                    .await?;
+                    Ok(rows
+                        .into_iter()
+                        .map(|r| Pin { task_id: r.0, item: r.1, reference_kind: r.2, reference_name: r.3, created_at: r.4 })
+                        .collect())
+                })
+            }
         }
 
         impl $ty {
@@ -972,4 +1328,90 @@ pub(super) fn snapshot_from_row(r: SnapshotRow) -> Result<super::SnapshotRecord,
         out_of_order: r.6 != 0,
         created_at: r.7,
     })
+}
+
+pub(super) const SELECT_JOB_BY_ID: &str = "SELECT id, kind, task_id, state, attempts, max_attempts, run_at, \
+     locked_until, owner, last_error, progress, result, created_at, updated_at, finished_at FROM jobs WHERE id = $1";
+
+pub(super) const SELECT_JOB_BY_DEDUPE: &str = "SELECT id, kind, task_id, state, attempts, max_attempts, run_at, \
+     locked_until, owner, last_error, progress, result, created_at, updated_at, finished_at FROM jobs WHERE dedupe_key = $1";
+
+pub(super) const SELECT_JOBS_OF_TASK: &str = "SELECT id, kind, task_id, state, attempts, max_attempts, run_at, \
+     locked_until, owner, last_error, progress, result, created_at, updated_at, finished_at FROM jobs \
+     WHERE task_id = $1 ORDER BY id DESC LIMIT $2 OFFSET $3";
+
+pub(super) const CLAIM_UPDATE_SQL: &str = "UPDATE jobs SET state = 'running', owner = $2, locked_until = $3, \
+     attempts = attempts + 1, dedupe_key = NULL, updated_at = $4 WHERE id = $1 RETURNING id, kind, task_id, state, \
+     attempts, max_attempts, run_at, locked_until, owner, last_error, progress, result, created_at, updated_at, finished_at";
+
+/// Due jobs whose task has no other live running job, oldest first. Each backend appends
+/// its own locking clause.
+#[macro_export]
+#[doc(hidden)]
+macro_rules! claim_candidate_sql {
+    ($suffix:literal) => {
+        concat!(
+            "SELECT j.id, j.task_id FROM jobs j WHERE ((j.state = 'pending' AND j.run_at <= $1) \
+             OR (j.state = 'running' AND j.locked_until < $1)) AND NOT EXISTS (SELECT 1 FROM jobs r \
+             WHERE r.task_id = j.task_id AND r.id <> j.id AND r.state = 'running' AND r.locked_until >= $1) \
+             ORDER BY j.run_at, j.id LIMIT 1",
+            $suffix
+        )
+    };
+}
+
+pub(super) type JobRow = (
+    i64,
+    String,
+    i64,
+    String,
+    i64,
+    i64,
+    i64,
+    Option<i64>,
+    Option<String>,
+    Option<String>,
+    Option<String>,
+    Option<String>,
+    i64,
+    i64,
+    Option<i64>,
+);
+
+pub(super) fn job_from_row(r: JobRow) -> Result<super::JobRecord, StoreError> {
+    Ok(super::JobRecord {
+        id: r.0,
+        kind: r.1,
+        task_id: r.2,
+        state: r.3,
+        attempts: r.4,
+        max_attempts: r.5,
+        run_at: r.6,
+        locked_until: r.7,
+        owner: r.8,
+        last_error: r.9,
+        progress: r.10,
+        result: r.11.map(|s| serde_json::from_str(&s)).transpose()?,
+        created_at: r.12,
+        updated_at: r.13,
+        finished_at: r.14,
+    })
+}
+
+pub(super) type TemplateRow = (i64, i64, i64, i64, i64, String, String, String, Option<i64>, i64, i64);
+
+pub(super) fn template_from_row(r: TemplateRow) -> super::TemplateVersionRecord {
+    super::TemplateVersionRecord {
+        id: r.0,
+        task_id: r.1,
+        version: r.2,
+        watermark: r.3,
+        placements: r.4,
+        code_version: r.5,
+        etag: r.6,
+        template: r.7,
+        job_id: r.8,
+        duration_ms: r.9,
+        trained_at: r.10,
+    }
 }

@@ -42,6 +42,11 @@ impl SqliteStore {
         Ok(SqliteStore { pool })
     }
 
+    /// Due job to claim.
+    const CLAIM_CANDIDATE_SQL: &'static str = crate::claim_candidate_sql!("");
+    /// Serialises claimers of one task.
+    const LOCK_TASK_SQL: &'static str = "SELECT id FROM tasks WHERE id = $1";
+
     async fn write_tx(&self) -> Result<Transaction<'static, Sqlite>, sqlx::Error> {
         self.pool.begin_with("BEGIN IMMEDIATE").await
     }
