@@ -1,0 +1,113 @@
+//! K by n-fold cross-validation (thesis Alg. 1, SPEC §3).
+//!
+//! n = `folds` (leave-one-out below `folds` points); a fresh random partition for each K;
+//! the summed held-out log-likelihood L starts from −∞ (the listing's `L ← 0` is a typo);
+//! K grows while L rises, capped at `k_max` and at the smallest training fold. A fold whose
+//! EM fails (a singular covariance) scores −∞ for that K, which stops the search.
+
+use super::gmm::{self, EmSettings, GmmError, Point};
+use super::params::{LearnParams, sub_seed};
+use rand::SeedableRng;
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::seq::SliceRandom;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+/// Held-out log-likelihood of one K.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct KScore {
+    pub k: usize,
+    /// Summed held-out log-likelihood over all folds (`null` when a fold failed).
+    pub heldout_log_likelihood: Option<f64>,
+}
+
+/// The K chosen by Alg. 1 and the scores that chose it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct KSelection {
+    pub k: usize,
+    /// Folds used (n, or the number of points for leave-one-out).
+    pub folds: usize,
+    /// Largest K that could be tried (`k_max`, the smallest training fold).
+    pub cap: usize,
+    pub scores: Vec<KScore>,
+}
+
+/// EM settings of a parameter set.
+pub fn em_settings(p: &LearnParams) -> EmSettings {
+    EmSettings {
+        reg_covar: p.reg_covar,
+        tol: p.tol,
+        max_iter: p.max_iter,
+    }
+}
+
+/// Runs Alg. 1 on `points` with the dataset seed `seed`.
+pub fn select_k(points: &[Point], params: &LearnParams, seed: u64) -> Result<KSelection, GmmError> {
+    gmm::check_points(points, 1)?;
+    let n = points.len();
+    if n < 2 {
+        return Ok(KSelection {
+            k: 1,
+            folds: 0,
+            cap: 1,
+            scores: vec![],
+        });
+    }
+    let folds = params.folds.min(n);
+    let largest_val = n.div_ceil(folds);
+    let cap = params.k_max.min(n - largest_val).max(1);
+    let settings = em_settings(params);
+    let mut best_l = f64::NEG_INFINITY;
+    let mut best_k = 1;
+    let mut scores = Vec::new();
+    let mut idx: Vec<usize> = (0..n).collect();
+    let mut train: Vec<Point> = Vec::with_capacity(n);
+    let mut val: Vec<Point> = Vec::with_capacity(largest_val);
+    for k in 1..=cap {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(sub_seed(seed, k as u64, 0));
+        idx.sort_unstable();
+        idx.shuffle(&mut rng);
+        let mut total = 0.0;
+        let mut failed = false;
+        for f in 0..folds {
+            // Fold f holds the positions p of the permutation with p ≡ f (mod folds).
+            train.clear();
+            val.clear();
+            for (p, &i) in idx.iter().enumerate() {
+                if p % folds == f {
+                    val.push(points[i]);
+                } else {
+                    train.push(points[i]);
+                }
+            }
+            match gmm::fit(&train, k, &settings, sub_seed(seed, k as u64, f as u64 + 1)) {
+                Ok(fit) => total += fit.gmm.score(&val),
+                Err(_) => {
+                    failed = true;
+                    break;
+                }
+            }
+        }
+        let l = if failed || total.is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            total
+        };
+        scores.push(KScore {
+            k,
+            heldout_log_likelihood: if l.is_finite() { Some(l) } else { None },
+        });
+        if l > best_l {
+            best_l = l;
+            best_k = k;
+        } else {
+            break;
+        }
+    }
+    Ok(KSelection {
+        k: best_k,
+        folds,
+        cap,
+        scores,
+    })
+}

@@ -1,0 +1,93 @@
+//! Ranking of a fitted dataset: π (thesis Eq. 5.2, SPEC §4), ψ (Eq. 6.3 as SPEC §5 reads
+//! it) and Φ (Eq. 6.1).
+//!
+//! - Hard clusters: each point goes to its most responsible component.
+//! - `π_c = mean pairwise distance within c × |dataset| / |c|` for clusters with |c| ≥ 2,
+//!   the distance being Euclidean over (x, y, θ) with the wrapped angular difference;
+//!   `π = min_c π_c` (ties: lowest component index). Smaller is better.
+//! - `ψ = Σ w_j·before_j / Σ w_j` over the chosen cluster, `w_j = N(p_j; μ_c, Σ_c)`.
+//! - `Φ = α·π/δ + (1 − α)·ψ`.
+
+use super::gmm::{Gmm, Point, dist2};
+
+/// π_c of one cluster (Eq. 5.2); `None` below 2 points.
+pub fn cluster_pi(points: &[Point], dataset_size: usize) -> Option<f64> {
+    let m = points.len();
+    if m < 2 {
+        return None;
+    }
+    let mut sum = 0.0;
+    for (i, a) in points.iter().enumerate() {
+        for b in &points[i + 1..] {
+            sum += dist2(a, b).sqrt();
+        }
+    }
+    let mean = 2.0 * sum / (m as f64 * (m as f64 - 1.0));
+    Some(mean * dataset_size as f64 / m as f64)
+}
+
+/// The chosen cluster of a dataset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ranked {
+    /// Component index of the chosen cluster.
+    pub cluster: usize,
+    pub cluster_size: usize,
+    pub pi: f64,
+    /// π_c of every component (`None` below 2 points).
+    pub cluster_pis: Vec<Option<f64>>,
+}
+
+/// Chooses the cluster with the smallest π_c. `None` when no cluster has 2 points.
+pub fn rank(points: &[Point], labels: &[usize], k: usize) -> Option<Ranked> {
+    let mut members: Vec<Vec<Point>> = vec![Vec::new(); k];
+    for (p, &l) in points.iter().zip(labels) {
+        members[l].push(*p);
+    }
+    let cluster_pis: Vec<Option<f64>> = members
+        .iter()
+        .map(|c| cluster_pi(c, points.len()))
+        .collect();
+    let mut best: Option<(usize, f64)> = None;
+    for (c, pi) in cluster_pis.iter().enumerate() {
+        if let Some(pi) = pi
+            && best.is_none_or(|(_, b)| *pi < b)
+        {
+            best = Some((c, *pi));
+        }
+    }
+    best.map(|(cluster, pi)| Ranked {
+        cluster,
+        cluster_size: members[cluster].len(),
+        pi,
+        cluster_pis,
+    })
+}
+
+/// ψ of cluster `cluster`: the likelihood-weighted mean of the `before` flags of its points.
+pub fn psi(gmm: &Gmm, cluster: usize, points: &[Point], labels: &[usize], before: &[bool]) -> f64 {
+    let logs: Vec<(f64, bool)> = points
+        .iter()
+        .zip(labels)
+        .zip(before)
+        .filter(|((_, l), _)| **l == cluster)
+        .map(|((p, _), b)| (gmm.component_log_density(cluster, p), *b))
+        .collect();
+    let m = logs.iter().map(|x| x.0).fold(f64::NEG_INFINITY, f64::max);
+    if !m.is_finite() {
+        return 0.0;
+    }
+    let (mut num, mut den) = (0.0, 0.0);
+    for (l, b) in logs {
+        let w = (l - m).exp();
+        den += w;
+        if b {
+            num += w;
+        }
+    }
+    if den > 0.0 { num / den } else { 0.0 }
+}
+
+/// Φ = α·π/δ + (1 − α)·ψ (Eq. 6.1 with π normalised by δ).
+pub fn phi(pi: f64, psi: f64, alpha: f64, delta: f64) -> f64 {
+    alpha * pi / delta + (1.0 - alpha) * psi
+}
