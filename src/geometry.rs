@@ -31,10 +31,18 @@ pub fn wrap_angle(a: f64) -> f64 {
 }
 
 impl Pose {
-    pub const IDENTITY: Pose = Pose { x: 0.0, y: 0.0, theta: 0.0 };
+    pub const IDENTITY: Pose = Pose {
+        x: 0.0,
+        y: 0.0,
+        theta: 0.0,
+    };
 
     pub fn new(x: f64, y: f64, theta: f64) -> Pose {
-        Pose { x, y, theta: wrap_angle(theta) }
+        Pose {
+            x,
+            y,
+            theta: wrap_angle(theta),
+        }
     }
 
     /// True when every component is a finite number.
@@ -56,7 +64,11 @@ impl Pose {
     /// `self⁻¹`.
     pub fn inverse(&self) -> Pose {
         let (s, c) = self.theta.sin_cos();
-        Pose::new(-(c * self.x + s * self.y), s * self.x - c * self.y, -self.theta)
+        Pose::new(
+            -(c * self.x + s * self.y),
+            s * self.x - c * self.y,
+            -self.theta,
+        )
     }
 
     /// The pose of `b` relative to `self`: `T_self⁻¹ · T_b` (both in the same parent frame).
@@ -90,7 +102,9 @@ mod tests {
     use proptest::prelude::*;
 
     fn close(a: &Pose, b: &Pose) -> bool {
-        (a.x - b.x).abs() < 1e-9 && (a.y - b.y).abs() < 1e-9 && wrap_angle(a.theta - b.theta).abs() < 1e-9
+        (a.x - b.x).abs() < 1e-9
+            && (a.y - b.y).abs() < 1e-9
+            && wrap_angle(a.theta - b.theta).abs() < 1e-9
     }
 
     #[test]
@@ -110,7 +124,8 @@ mod tests {
     }
 
     fn pose() -> impl Strategy<Value = Pose> {
-        (-100.0f64..100.0, -100.0f64..100.0, -10.0f64..10.0).prop_map(|(x, y, t)| Pose::new(x, y, t))
+        (-100.0f64..100.0, -100.0f64..100.0, -10.0f64..10.0)
+            .prop_map(|(x, y, t)| Pose::new(x, y, t))
     }
 
     proptest! {

@@ -77,7 +77,8 @@ impl Layout {
 
     /// Pose of a surface in the world frame.
     pub fn surface_in_world(&self, name: &str) -> Option<Pose> {
-        self.surface(name).map(|(r, s)| r.position.compose(&s.position))
+        self.surface(name)
+            .map(|(r, s)| r.position.compose(&s.position))
     }
 
     /// All surfaces, in document order.

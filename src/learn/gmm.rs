@@ -664,7 +664,7 @@ mod tests {
             ..s
         };
         assert!(matches!(
-            fit(&vec![[0.5, 0.5, 0.5]; 5], 1, &no_ridge, 0),
+            fit(&[[0.5, 0.5, 0.5]; 5], 1, &no_ridge, 0),
             Err(GmmError::SingularCovariance { .. })
         ));
     }

@@ -368,9 +368,7 @@ fn dp_run(models: &[Model], cands: &[Vec<Cand>], todo: &[usize]) -> Option<Vec<C
                 continue;
             };
             let total = c.rank + cr;
-            let better = if best_c == u32::MAX {
-                true
-            } else if total < best - EPS {
+            let better = if best_c == u32::MAX || total < best - EPS {
                 true
             } else if total <= best + EPS {
                 tie_key(models, &pool[c.src]) < tie_key(models, &pool[best_c as usize])
