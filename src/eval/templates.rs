@@ -193,13 +193,14 @@ fn table(
             Some(m) => {
                 let _ = writeln!(
                     out,
-                    "  {:<14} {:<18} {:>9.4} {:>9.4} {:>8.4} {:>8.4} {:>4} {:>5} {}",
+                    "  {:<14} {:<18} {:>9.4} {:>9.4} {:>8.4} {:>8.4} {:>8.4} {:>4} {:>5} {}",
                     item,
                     fmt_ref(r),
                     v,
                     if phi { m.phi } else { m.pi },
                     m.pi,
                     m.psi,
+                    m.phi,
                     m.k,
                     m.n,
                     if m.valid { "yes" } else { "no" }
@@ -984,5 +985,23 @@ mod tests {
         let v: serde_json::Value = serde_json::from_str(&j).unwrap();
         assert_eq!(v.as_array().unwrap().len(), 2);
         assert!(run("nope", &opts(0)).is_err());
+    }
+}
+
+#[cfg(test)]
+mod print {
+    /// `cargo test --release --no-default-features --lib eval::templates::print -- --ignored --nocapture`
+    /// prints every report without the CLI.
+    #[test]
+    #[ignore = "prints the reports"]
+    fn print_reports() {
+        let opts = super::EvalOptions {
+            seed: 0,
+            seeds: 1,
+            json: false,
+        };
+        for name in ["tower", "pyramid", "household"] {
+            println!("{}", super::run(name, &opts).unwrap());
+        }
     }
 }

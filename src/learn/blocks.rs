@@ -57,28 +57,28 @@ fn gauss(rng: &mut Xoshiro256PlusPlus, s: [f64; 3]) -> Pose {
 }
 
 /// §6.3.1: `demos` temporally noise-free demonstrations of the 5-block tower: each places
-/// block1 … block5 in order, the tower's base perturbed in the world and each block
-/// perturbed relative to the block below (with a per-demonstration lean, so relative
-/// errors grow with the distance in the stack, as Table 6.1 shows).
+/// block1 … block5 in order. Per demonstration the tower's axis is perturbed in the world
+/// and leans by a small random step per level; each block is placed about the axis with a
+/// small error, larger for the big bottom block. So relative errors grow with the distance
+/// in the stack and block2 is the tightest in the world frame, as in Table 6.1.
 pub fn tower(demos: usize, seed: u64) -> Vec<Placement> {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     let mut out = Vec::new();
     for s in 0..demos {
-        let base = Pose::new(0.5, 0.5, 0.0).compose(&gauss(&mut rng, [0.02, 0.02, 0.02]));
+        let axis = Pose::new(0.5, 0.5, 0.0).compose(&gauss(&mut rng, [0.018, 0.018, 0.018]));
         let lean = gauss(&mut rng, [0.006, 0.006, 0.006]);
-        let mut pose = base;
+        let mut level = axis;
         for (k, b) in TOWER_BLOCKS.iter().enumerate() {
             if k > 0 {
-                pose = pose
-                    .compose(&lean)
-                    .compose(&gauss(&mut rng, [0.004, 0.004, 0.004]));
+                level = level.compose(&lean);
             }
+            let err = if k == 0 { 0.009 } else { 0.004 };
             out.push(Placement {
                 session: s as i64,
                 configuration: 0,
                 item: b.to_string(),
                 surface: WORLD.into(),
-                pose,
+                pose: level.compose(&gauss(&mut rng, [err, err, err])),
                 seq: k as i64,
             });
         }
