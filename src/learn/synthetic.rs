@@ -155,3 +155,58 @@ pub fn napkin_task(sessions: usize, noise: f64, seed: u64) -> Vec<Placement> {
     }
     out
 }
+
+/// A model with only the fields the planners read (the thesis's printed tables give no
+/// more): π, Φ, validity π ≤ 1.1.
+pub fn table_model(item: &str, reference: super::Reference, pi: f64, phi: f64) -> super::Model {
+    super::Model {
+        key: super::dataset::dataset_key(item, &reference),
+        item: item.into(),
+        reference,
+        pi,
+        psi: 0.0,
+        phi,
+        valid: pi <= 1.1,
+        n: 25,
+        k: 1,
+        log_likelihood: 0.0,
+        iterations: 0,
+        converged: true,
+        cluster: 0,
+        cluster_size: 25,
+        mean: Pose::IDENTITY,
+        covariance: [[0.0; 3]; 3],
+    }
+}
+
+/// A random template of `n_items` items for planner tests and benchmarks: each item has a
+/// surface model with probability 0.8 and a model relative to each other item with
+/// probability 0.4, with random π ∈ [0, 1.5) and Φ ∈ [0, 1).
+pub fn random_models(n_items: usize, seed: u64) -> (Vec<super::Model>, Vec<String>) {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let items: Vec<String> = (0..n_items).map(|i| format!("i{i:02}")).collect();
+    let mut models = Vec::new();
+    for a in &items {
+        if rng.random::<f64>() < 0.8 {
+            let pi = rng.random::<f64>() * 1.5;
+            models.push(table_model(
+                a,
+                super::Reference::surface("s"),
+                pi,
+                rng.random::<f64>(),
+            ));
+        }
+        for b in &items {
+            if a != b && rng.random::<f64>() < 0.4 {
+                let pi = rng.random::<f64>() * 1.5;
+                models.push(table_model(
+                    a,
+                    super::Reference::item(b),
+                    pi,
+                    rng.random::<f64>(),
+                ));
+            }
+        }
+    }
+    (models, items)
+}

@@ -162,26 +162,7 @@ const TABLE_6_2: [f64; 25] = [
     0.0391,
 ];
 
-pub(crate) fn table_model(item: &str, reference: Reference, pi: f64, phi: f64) -> Model {
-    Model {
-        key: dataset_key(item, &reference),
-        item: item.into(),
-        reference,
-        pi,
-        psi: 0.0,
-        phi,
-        valid: pi <= 1.1,
-        n: 25,
-        k: 1,
-        log_likelihood: 0.0,
-        iterations: 0,
-        converged: true,
-        cluster: 0,
-        cluster_size: 25,
-        mean: Pose::IDENTITY,
-        covariance: [[0.0; 3]; 3],
-    }
-}
+pub(crate) use super::synthetic::table_model;
 
 fn tower_table(phis: Option<&[f64; 25]>) -> Vec<Model> {
     TABLE_6_1
@@ -552,31 +533,7 @@ fn threads_do_not_change_results() {
     assert_eq!(a, b);
 }
 
-fn random_models(n_items: usize, seed: u64) -> (Vec<Model>, Vec<String>) {
-    use rand::rngs::Xoshiro256PlusPlus;
-    use rand::{RngExt, SeedableRng};
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let items: Vec<String> = (0..n_items).map(|i| format!("i{i:02}")).collect();
-    let mut models = Vec::new();
-    for a in &items {
-        if rng.random::<f64>() < 0.8 {
-            let pi = rng.random::<f64>() * 1.5;
-            models.push(table_model(
-                a,
-                Reference::surface("s"),
-                pi,
-                rng.random::<f64>(),
-            ));
-        }
-        for b in &items {
-            if a != b && rng.random::<f64>() < 0.4 {
-                let pi = rng.random::<f64>() * 1.5;
-                models.push(table_model(a, Reference::item(b), pi, rng.random::<f64>()));
-            }
-        }
-    }
-    (models, items)
-}
+use super::synthetic::random_models;
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(24))]
