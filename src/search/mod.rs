@@ -1,1 +1,86 @@
 //! Object search with temporal persistence models (thesis Ch. 7, SPEC §6).
+//!
+//! # What the storage/HTTP layer calls
+//!
+//! State, all `Serialize + Deserialize` (JSON; μ = ∞ is `null`):
+//! * [`PairState`] — one row per (item, surface) pair;
+//! * [`SurfaceClock`] — one row per surface (newest applied snapshot, stale count);
+//! * [`GapStats`] — one row per environment (TP Random's gap range);
+//! * the environment's seed, for [`SeededSampler`].
+//!
+//! Updates (in place, nothing changed on `Err`):
+//! * [`apply_snapshot`]`(clock, gaps, pairs_of_that_surface, snapshot, sampler, mode)` →
+//!   [`SnapshotOutcome`] (indices of changed and appended pairs, removals, `applied`);
+//! * [`robot_moved`]`(item, from, to, time, from_pair, to_pair)` → exact removal.
+//!
+//! Queries (read only):
+//! * [`suggest`]`(item, at, env_surfaces, pairs_of_that_item, &QueryContext)` →
+//!   [`Suggestion`], every surface ranked, for any [`Strategy`];
+//! * [`persistence_curve`]`(pair, from, to, points)` → [`Curve`] (Fig. 7.1).
+//!
+//! [`Environment`] holds all of it in memory (experiments, benchmark, replay reference).
+//!
+//! # Readings fixed here (SPEC §6 wins over the thesis)
+//! * t_s in Alg. 5 is the start of the *current presence run* (the time the item was seen
+//!   on the surface after being marked gone, or first seen); t_l is the last sighting.
+//! * μ̄ in the weighted update are the previous μ estimates (oldest first), and every new
+//!   estimate is appended; μ is rounded to whole microseconds so JSON round trips exactly.
+//! * The Gaussian draw is a stable hash of (environment seed, item, surface, t_c)
+//!   ([`SeededSampler`]) or comes from an injected [`RemovalSampler`].
+//! * Out-of-order snapshots (older than the newest applied snapshot of that surface) are
+//!   not applied; see [`apply_snapshot`]. Replay goes in arrival order and skips them too.
+//! * Eq. 7.3 is applied literally to every pair with a sighting (present or gone); surfaces
+//!   where the item was never seen score P = 0. Ranking uses ln P, so tiny probabilities
+//!   never tie by underflow. Ties: more recent sighting, then surface name.
+//! * TP Random draws one μ per (seed, item, surface) uniformly between the smallest and
+//!   the largest positive gap between consecutive applied snapshots of the environment.
+
+pub mod context;
+pub mod env;
+pub mod model;
+pub mod query;
+pub mod rng;
+pub mod sim;
+
+#[cfg(test)]
+mod tests;
+
+pub use env::Environment;
+pub use model::{
+    FixedSampler, GapStats, Millis, MoveOutcome, PairState, Removal, RemovalSampler, SeededSampler,
+    Snapshot, SnapshotOutcome, SurfaceClock, UpdateMode, apply_snapshot, mu_opt_serde, mu_serde,
+    probability, removal_sample, robot_moved, weighted_mu,
+};
+pub use query::{
+    Curve, CurvePoint, QueryContext, RankedSurface, Strategy, Suggestion, default_window,
+    millis_from_f64, persistence_curve, suggest, tp_random_mu,
+};
+
+/// Every error is a client error (4xx); the models are unchanged when one is returned.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SearchError {
+    #[error("unknown surface `{0}`")]
+    UnknownSurface(String),
+    #[error("unknown item `{0}`")]
+    UnknownItem(String),
+    #[error("unknown strategy `{0}` (tpm, last_seen, most_frequent, random, tp_random, context)")]
+    UnknownStrategy(String),
+    #[error("{0} name must not be empty")]
+    EmptyName(&'static str),
+    #[error("time is not a finite epoch-millisecond value")]
+    BadTime,
+    #[error("state of surface `{found}` given for surface `{expected}`")]
+    WrongSurface { expected: String, found: String },
+    #[error("state of pair `{found}` given for `{expected}`")]
+    WrongPair { expected: String, found: String },
+    #[error("two states for pair `{0}`")]
+    DuplicatePair(String),
+    #[error("duplicate surface `{0}`")]
+    DuplicateSurface(String),
+    #[error("an item cannot be moved from `{0}` to itself")]
+    SameSurface(String),
+    #[error("time {time} is before the last sighting {last_seen}")]
+    BeforeLastSeen { time: Millis, last_seen: Millis },
+    #[error("bad window: {0}")]
+    BadWindow(String),
+}

@@ -1,0 +1,240 @@
+//! An in-memory environment: the same per-pair functions the service calls, held in maps.
+//! Used by the experiments, the benchmark, replay and the tests; it is also the reference
+//! the stored state must equal after a replay.
+
+use std::collections::HashMap;
+
+use serde::{Deserialize, Serialize};
+
+use super::SearchError;
+use super::model::{
+    GapStats, Millis, MoveOutcome, PairState, RemovalSampler, SeededSampler, Snapshot,
+    SnapshotOutcome, SurfaceClock, UpdateMode, apply_snapshot, robot_moved,
+};
+use super::query::{QueryContext, Strategy, Suggestion, suggest};
+
+/// Everything a service stores for one environment, in one value.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Environment {
+    /// Seed of the removal-time draws ([`SeededSampler`]).
+    pub seed: u64,
+    /// Surfaces, in the order given.
+    pub surfaces: Vec<String>,
+    /// Known items; `None` accepts any item name.
+    pub items: Option<Vec<String>>,
+    pub gaps: GapStats,
+    /// One clock per surface, same order as `surfaces`.
+    pub clocks: Vec<SurfaceClock>,
+    /// Pair states per surface, same order as `surfaces`.
+    pub pairs: Vec<Vec<PairState>>,
+    #[serde(skip)]
+    surface_index: HashMap<String, usize>,
+    /// item → (surface index, index in `pairs[surface]`).
+    #[serde(skip)]
+    item_index: HashMap<String, Vec<(usize, usize)>>,
+}
+
+impl Environment {
+    /// An empty environment. Errors on duplicate or empty surface names.
+    pub fn new(
+        seed: u64,
+        surfaces: &[&str],
+        items: Option<&[&str]>,
+    ) -> Result<Environment, SearchError> {
+        let mut env = Environment {
+            seed,
+            surfaces: surfaces.iter().map(|s| s.to_string()).collect(),
+            items: items.map(|v| {
+                let mut v: Vec<String> = v.iter().map(|s| s.to_string()).collect();
+                v.sort();
+                v
+            }),
+            gaps: GapStats::default(),
+            clocks: surfaces.iter().map(|s| SurfaceClock::new(s)).collect(),
+            pairs: vec![Vec::new(); surfaces.len()],
+            surface_index: HashMap::new(),
+            item_index: HashMap::new(),
+        };
+        for (k, s) in surfaces.iter().enumerate() {
+            if s.is_empty() {
+                return Err(SearchError::EmptyName("surface"));
+            }
+            if env.surface_index.insert(s.to_string(), k).is_some() {
+                return Err(SearchError::DuplicateSurface(s.to_string()));
+            }
+        }
+        Ok(env)
+    }
+
+    /// Rebuilds the skipped indices after deserialisation.
+    pub fn reindex(&mut self) {
+        self.surface_index = self
+            .surfaces
+            .iter()
+            .enumerate()
+            .map(|(k, s)| (s.clone(), k))
+            .collect();
+        self.item_index.clear();
+        for (s, ps) in self.pairs.iter().enumerate() {
+            for (k, p) in ps.iter().enumerate() {
+                self.item_index
+                    .entry(p.item.clone())
+                    .or_default()
+                    .push((s, k));
+            }
+        }
+    }
+
+    /// Replays snapshots (in arrival order) into a fresh environment: the reference the
+    /// incrementally maintained state must equal.
+    pub fn replay<'a>(
+        seed: u64,
+        surfaces: &[&str],
+        items: Option<&[&str]>,
+        snapshots: impl IntoIterator<Item = &'a Snapshot>,
+    ) -> Result<Environment, SearchError> {
+        let mut env = Environment::new(seed, surfaces, items)?;
+        for s in snapshots {
+            env.ingest(s)?;
+        }
+        Ok(env)
+    }
+
+    pub fn surface_id(&self, surface: &str) -> Result<usize, SearchError> {
+        self.surface_index
+            .get(surface)
+            .copied()
+            .ok_or_else(|| SearchError::UnknownSurface(surface.to_string()))
+    }
+
+    fn check_item(&self, item: &str) -> Result<(), SearchError> {
+        match &self.items {
+            Some(items) if items.binary_search_by(|i| i.as_str().cmp(item)).is_err() => {
+                Err(SearchError::UnknownItem(item.to_string()))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// Alg. 5 for one snapshot ([`apply_snapshot`] with the environment's sampler).
+    pub fn ingest(&mut self, snap: &Snapshot) -> Result<SnapshotOutcome, SearchError> {
+        self.ingest_with(snap, &SeededSampler { seed: self.seed }, UpdateMode::Learn)
+    }
+
+    /// [`Self::ingest`] with an explicit sampler and mode. Unknown surface or item → error,
+    /// nothing changed.
+    pub fn ingest_with(
+        &mut self,
+        snap: &Snapshot,
+        sampler: &dyn RemovalSampler,
+        mode: UpdateMode,
+    ) -> Result<SnapshotOutcome, SearchError> {
+        let s = self.surface_id(&snap.surface)?;
+        for i in &snap.items {
+            self.check_item(i)?;
+        }
+        let out = apply_snapshot(
+            &mut self.clocks[s],
+            &mut self.gaps,
+            &mut self.pairs[s],
+            snap,
+            sampler,
+            mode,
+        )?;
+        for &k in &out.created {
+            let item = self.pairs[s][k].item.clone();
+            self.item_index.entry(item).or_default().push((s, k));
+        }
+        Ok(out)
+    }
+
+    /// The robot moved `item` from `from` to `to` at `time` ([`robot_moved`]).
+    pub fn robot_moved(
+        &mut self,
+        item: &str,
+        from: &str,
+        to: &str,
+        time: Millis,
+    ) -> Result<MoveOutcome, SearchError> {
+        self.check_item(item)?;
+        let f = self.surface_id(from)?;
+        let t = self.surface_id(to)?;
+        let fi = self.pair_index(item, f);
+        let ti = self.pair_index(item, t);
+        // Two disjoint mutable borrows (f != t is checked by robot_moved; guard anyway).
+        if f == t {
+            return Err(SearchError::SameSurface(from.to_string()));
+        }
+        let (a, b) = if f < t {
+            let (lo, hi) = self.pairs.split_at_mut(t);
+            (&mut lo[f], &mut hi[0])
+        } else {
+            let (lo, hi) = self.pairs.split_at_mut(f);
+            (&mut hi[0], &mut lo[t])
+        };
+        let (out, created) = robot_moved(
+            item,
+            from,
+            to,
+            time,
+            fi.map(|k| &mut a[k]),
+            ti.map(|k| &mut b[k]),
+        )?;
+        if let Some(p) = created {
+            b.push(p);
+            let k = b.len() - 1;
+            self.item_index
+                .entry(item.to_string())
+                .or_default()
+                .push((t, k));
+        }
+        Ok(out)
+    }
+
+    fn pair_index(&self, item: &str, surface: usize) -> Option<usize> {
+        self.item_index
+            .get(item)?
+            .iter()
+            .find(|(s, _)| *s == surface)
+            .map(|&(_, k)| k)
+    }
+
+    /// The state of one pair.
+    pub fn pair(&self, item: &str, surface: &str) -> Option<&PairState> {
+        let s = self.surface_index.get(surface).copied()?;
+        self.pair_index(item, s).map(|k| &self.pairs[s][k])
+    }
+
+    /// Every state of `item`.
+    pub fn item_pairs<'a>(&'a self, item: &str) -> impl Iterator<Item = &'a PairState> + 'a {
+        self.item_index
+            .get(item)
+            .into_iter()
+            .flatten()
+            .map(move |&(s, k)| &self.pairs[s][k])
+    }
+
+    /// Ranks the surfaces for `item` at `at`.
+    pub fn suggest(
+        &self,
+        item: &str,
+        at: Millis,
+        strategy: Strategy,
+        seed: u64,
+    ) -> Result<Suggestion, SearchError> {
+        self.check_item(item)?;
+        let ctx = QueryContext {
+            strategy,
+            seed,
+            gaps: &self.gaps,
+            clocks: &self.clocks,
+        };
+        suggest(item, at, &self.surfaces, self.item_pairs(item), &ctx)
+    }
+
+    /// Only the argmax of [`Self::suggest`], without building the full answer's strings
+    /// when the caller just needs the winner.
+    pub fn best(&self, item: &str, at: Millis, strategy: Strategy, seed: u64) -> Option<String> {
+        self.suggest(item, at, strategy, seed).ok()?.suggestion
+    }
+}

@@ -1,0 +1,530 @@
+//! Per-pair temporal persistence state and the Alg. 5 update (SPEC §6).
+//!
+//! Everything here is pure and deterministic. The storage layer keeps one [`PairState`] per
+//! (item, surface) pair, one [`SurfaceClock`] per surface and one [`GapStats`] per
+//! environment, all as JSON; [`apply_snapshot`] and [`robot_moved`] update them in place.
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use super::SearchError;
+use super::rng::{SplitMix64, fnv1a64};
+
+/// Epoch milliseconds.
+pub type Millis = i64;
+
+/// Number of time-of-day bins kept per pair (15 minutes each) for the context model.
+pub const TOD_BINS: usize = 96;
+/// Width of one time-of-day bin in milliseconds.
+pub const TOD_BIN_MS: i64 = 86_400_000 / TOD_BINS as i64;
+
+/// Time-of-day bin (UTC) of an epoch-millisecond time.
+pub fn tod_bin(t: Millis) -> usize {
+    (t.rem_euclid(86_400_000) / TOD_BIN_MS) as usize
+}
+
+/// serde helper: a μ in milliseconds where `f64::INFINITY` ("never seen to leave") is JSON
+/// `null`. Use as `#[serde(with = "mu_serde")]`.
+pub mod mu_serde {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(mu: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if mu.is_finite() {
+            s.serialize_some(mu)
+        } else {
+            s.serialize_none()
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
+    }
+}
+
+/// serde helper for an optional μ: `None` is omitted-or-null, `Some(∞)` is also `null`.
+pub mod mu_opt_serde {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(mu: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+        match mu {
+            Some(m) if m.is_finite() => s.serialize_some(m),
+            _ => s.serialize_none(),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+        Option::<f64>::deserialize(d)
+    }
+}
+
+/// Rounds a μ to whole microseconds. A value `k / 1000` (k < 2^53) survives a JSON round
+/// trip bit for bit even with serde_json's default (not `float_roundtrip`) parser, so state
+/// reloaded from storage continues exactly like state kept in memory.
+pub fn quantize_mu(mu_ms: f64) -> f64 {
+    (mu_ms * 1000.0).round() / 1000.0
+}
+
+/// The persistence model of one (item, surface) pair.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct PairState {
+    pub item: String,
+    pub surface: String,
+    /// Start of the current (or most recent) presence run: Alg. 5's t_s, the time the item
+    /// was seen on the surface after not being marked present there.
+    pub first_seen: Millis,
+    /// Last time the item was seen on the surface: Alg. 5's t_l and Eq. 7.3's t_{i,s}.
+    pub last_seen: Millis,
+    /// Marked present (seen at the latest applied observation of the surface).
+    pub present: bool,
+    /// Number of observations in which the item was seen on the surface.
+    pub observations: u64,
+    /// Number of removals (sampled or exact) folded into μ.
+    pub removals: u64,
+    /// Every μ estimate so far, oldest first (ms). The last one is `mu`.
+    pub mu_history: Vec<f64>,
+    /// Current μ in ms; `null` in JSON means ∞ (never seen to leave, P = 1).
+    #[serde(with = "mu_serde")]
+    #[schema(value_type = Option<f64>)]
+    pub mu: f64,
+    /// Sightings per 15-minute time-of-day bin (UTC), for the context model; empty until
+    /// the first sighting.
+    #[serde(default)]
+    pub tod: Vec<u32>,
+}
+
+impl PairState {
+    /// A pair first seen at `t`.
+    pub fn new(item: &str, surface: &str, t: Millis) -> Self {
+        PairState {
+            item: item.to_string(),
+            surface: surface.to_string(),
+            first_seen: t,
+            last_seen: t,
+            present: true,
+            observations: 0,
+            removals: 0,
+            mu_history: Vec::new(),
+            mu: f64::INFINITY,
+            tod: Vec::new(),
+        }
+    }
+
+    /// Eq. 7.3: P(item on surface at t) = exp(−(t − t_{i,s}) / μ). μ = ∞ gives 1; a time
+    /// before the last sighting gives 1 (Eq. 7.2's cdf is 0 for negative times).
+    pub fn probability(&self, t: Millis) -> f64 {
+        probability(self.mu, self.last_seen, t)
+    }
+
+    fn record_sighting(&mut self, t: Millis, count: bool) {
+        if !self.present {
+            self.first_seen = t;
+            self.present = true;
+        }
+        self.last_seen = self.last_seen.max(t);
+        if count {
+            self.observations += 1;
+            if self.tod.len() != TOD_BINS {
+                self.tod = vec![0; TOD_BINS];
+            }
+            self.tod[tod_bin(t)] += 1;
+        }
+    }
+
+    /// The weighted update of Alg. 5 with a removal duration `t_f` (ms):
+    /// μ = (Σ_{j=1..n} (j/n) μ̄_j + t_f) / (Σ_{j=1..n} (j/n) + 1), μ̄ oldest first.
+    pub fn fold_removal(&mut self, t_f: f64) {
+        self.mu = weighted_mu(&self.mu_history, t_f);
+        self.mu_history.push(self.mu);
+        self.removals += 1;
+    }
+}
+
+/// Eq. 7.3 on its own.
+pub fn probability(mu: f64, last_seen: Millis, t: Millis) -> f64 {
+    let dt = (t - last_seen) as f64;
+    if dt <= 0.0 || mu == f64::INFINITY {
+        1.0
+    } else if mu <= 0.0 {
+        0.0
+    } else {
+        (-dt / mu).exp()
+    }
+}
+
+/// ln of Eq. 7.3 (−∞ when P = 0); ranks without underflow.
+pub fn log_probability(mu: f64, last_seen: Millis, t: Millis) -> f64 {
+    let dt = (t - last_seen) as f64;
+    if dt <= 0.0 || mu == f64::INFINITY {
+        0.0
+    } else if mu <= 0.0 {
+        f64::NEG_INFINITY
+    } else {
+        -dt / mu
+    }
+}
+
+/// The Alg. 5 weighted average of the previous estimates `history` (oldest first) and a
+/// new removal duration `t_f`, rounded to whole microseconds (see [`quantize_mu`]).
+pub fn weighted_mu(history: &[f64], t_f: f64) -> f64 {
+    let n = history.len() as f64;
+    let mut num = t_f;
+    let mut den = 1.0;
+    for (j, mu) in history.iter().enumerate() {
+        let w = (j + 1) as f64 / n;
+        num += w * mu;
+        den += w;
+    }
+    quantize_mu(num / den)
+}
+
+/// Source of the Gaussian draw of Alg. 5. Implementations must be deterministic functions of
+/// their arguments, so that replaying the snapshots reproduces every μ.
+pub trait RemovalSampler {
+    /// A standard-normal draw for the removal of `item` from `surface` detected by the
+    /// snapshot at `t_c`.
+    fn standard_normal(&self, item: &str, surface: &str, t_c: Millis) -> f64;
+}
+
+/// The default sampler: the draw is a stable hash (FNV-1a + SplitMix64 + Box–Muller) of
+/// (environment seed, item, surface, t_c), independent of the Rust or crate version.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+pub struct SeededSampler {
+    pub seed: u64,
+}
+
+impl RemovalSampler for SeededSampler {
+    fn standard_normal(&self, item: &str, surface: &str, t_c: Millis) -> f64 {
+        let h = fnv1a64(&[
+            &self.seed.to_le_bytes(),
+            item.as_bytes(),
+            &[0xff],
+            surface.as_bytes(),
+            &[0xff],
+            &t_c.to_le_bytes(),
+        ]);
+        SplitMix64::new(h).normal()
+    }
+}
+
+/// A sampler returning one fixed z for every draw (tests; z = 0 gives g = Δ/2).
+#[derive(Debug, Clone, Copy)]
+pub struct FixedSampler(pub f64);
+
+impl RemovalSampler for FixedSampler {
+    fn standard_normal(&self, _: &str, _: &str, _: Millis) -> f64 {
+        self.0
+    }
+}
+
+/// Alg. 5's removal duration: t_f = (t_l − t_s) + g, g = Δ/2 + z·Δ/3 clipped to [0, Δ],
+/// Δ = t_c − t_l.
+pub fn removal_sample(t_s: Millis, t_l: Millis, t_c: Millis, z: f64) -> f64 {
+    let delta = (t_c - t_l).max(0) as f64;
+    let g = (delta / 2.0 + z * delta / 3.0).clamp(0.0, delta);
+    (t_l - t_s) as f64 + g
+}
+
+/// One observation snapshot: the items seen on a surface at a time.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Snapshot {
+    pub surface: String,
+    /// Epoch ms.
+    pub time: Millis,
+    /// Items seen (duplicates are ignored).
+    pub items: Vec<String>,
+}
+
+/// Per-surface bookkeeping: the newest applied snapshot (for out-of-order detection and the
+/// context model's negative evidence).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+pub struct SurfaceClock {
+    pub surface: String,
+    /// Time of the newest applied snapshot of this surface.
+    pub last_snapshot: Option<Millis>,
+    /// Applied snapshots.
+    pub snapshots: u64,
+    /// Snapshots refused as out of order.
+    pub stale: u64,
+}
+
+impl SurfaceClock {
+    pub fn new(surface: &str) -> Self {
+        SurfaceClock {
+            surface: surface.to_string(),
+            last_snapshot: None,
+            snapshots: 0,
+            stale: 0,
+        }
+    }
+}
+
+/// Environment-level gap statistics for TP Random: the smallest and largest positive gap
+/// between consecutive applied snapshots (any surface), in arrival order.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+pub struct GapStats {
+    pub snapshots: u64,
+    /// Newest applied snapshot time in the environment.
+    pub last_time: Option<Millis>,
+    pub min_gap: Option<Millis>,
+    pub max_gap: Option<Millis>,
+}
+
+impl GapStats {
+    /// Folds in an applied snapshot at `t`. Only positive gaps to the newest earlier
+    /// snapshot count (two surfaces seen in the same millisecond give no gap).
+    pub fn record(&mut self, t: Millis) {
+        self.snapshots += 1;
+        if let Some(prev) = self.last_time {
+            let gap = t - prev;
+            if gap > 0 {
+                self.min_gap = Some(self.min_gap.map_or(gap, |g| g.min(gap)));
+                self.max_gap = Some(self.max_gap.map_or(gap, |g| g.max(gap)));
+            }
+        }
+        self.last_time = Some(self.last_time.map_or(t, |p| p.max(t)));
+    }
+}
+
+/// Learn (Alg. 5: μ updated) or only track (t_{i,s}, presence updated, μ and counts frozen:
+/// the thesis's test phase, "we update the last seen time … this is not the same as updating
+/// μ").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum UpdateMode {
+    #[default]
+    Learn,
+    TrackOnly,
+}
+
+/// A removal detected by a snapshot (or reported by the robot).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Removal {
+    pub item: String,
+    pub surface: String,
+    /// t_f folded into μ (ms); `None` in track-only mode.
+    pub t_f: Option<f64>,
+    #[serde(with = "mu_opt_serde")]
+    #[schema(value_type = Option<f64>)]
+    pub mu: Option<f64>,
+}
+
+/// What [`apply_snapshot`] did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct SnapshotOutcome {
+    /// False when the snapshot was out of order and left every model unchanged.
+    pub applied: bool,
+    /// Indices into the pairs vector of states that changed (existing pairs).
+    pub changed: Vec<usize>,
+    /// Indices into the pairs vector of states that were created (appended).
+    pub created: Vec<usize>,
+    pub removals: Vec<Removal>,
+}
+
+/// Alg. 5 for one snapshot of one surface.
+///
+/// * `clock`: the surface's [`SurfaceClock`]; `gaps`: the environment's [`GapStats`];
+/// * `pairs`: every stored pair state of `snap.surface` (any order); new pairs are appended.
+///
+/// Cost: O(items on the surface + μ-history length of the pairs that were removed).
+///
+/// **Out of order**: a snapshot older than the newest applied snapshot of the same surface
+/// is *not applied* (the service stores and flags it): the models, the clock's time and the
+/// gap statistics stay as they were, only `clock.stale` is incremented, and `applied` is
+/// false. A snapshot at the same millisecond as the newest one is applied. Replay (see
+/// [`super::Environment::replay`]) feeds snapshots in arrival order, so stale ones are
+/// skipped there too and replay equals the incremental state.
+///
+/// Errors (nothing is changed): a pair or clock that belongs to another surface, two
+/// states for the same item, an empty surface or item name.
+pub fn apply_snapshot(
+    clock: &mut SurfaceClock,
+    gaps: &mut GapStats,
+    pairs: &mut Vec<PairState>,
+    snap: &Snapshot,
+    sampler: &dyn RemovalSampler,
+    mode: UpdateMode,
+) -> Result<SnapshotOutcome, SearchError> {
+    validate_snapshot(clock, pairs, snap)?;
+    if clock.last_snapshot.is_some_and(|last| snap.time < last) {
+        clock.stale += 1;
+        return Ok(SnapshotOutcome {
+            applied: false,
+            changed: vec![],
+            created: vec![],
+            removals: vec![],
+        });
+    }
+    let learn = mode == UpdateMode::Learn;
+    let t_c = snap.time;
+    let mut seen: Vec<&str> = snap.items.iter().map(String::as_str).collect();
+    seen.sort_unstable();
+    seen.dedup();
+
+    let mut changed = Vec::new();
+    let mut removals = Vec::new();
+    let mut matched = vec![false; seen.len()];
+    for (idx, pair) in pairs.iter_mut().enumerate() {
+        if let Ok(k) = seen.binary_search(&pair.item.as_str()) {
+            matched[k] = true;
+            pair.record_sighting(t_c, learn);
+            changed.push(idx);
+        } else if pair.present {
+            pair.present = false;
+            let t_f = if learn {
+                let z = sampler.standard_normal(&pair.item, &pair.surface, t_c);
+                let t_f = removal_sample(pair.first_seen, pair.last_seen, t_c, z);
+                pair.fold_removal(t_f);
+                Some(t_f)
+            } else {
+                None
+            };
+            removals.push(Removal {
+                item: pair.item.clone(),
+                surface: pair.surface.clone(),
+                t_f,
+                mu: t_f.map(|_| pair.mu),
+            });
+            changed.push(idx);
+        }
+    }
+    let mut created = Vec::new();
+    for (k, item) in seen.iter().enumerate() {
+        if !matched[k] {
+            let mut pair = PairState::new(item, &snap.surface, t_c);
+            pair.record_sighting(t_c, learn);
+            created.push(pairs.len());
+            pairs.push(pair);
+        }
+    }
+    clock.last_snapshot = Some(t_c);
+    clock.snapshots += 1;
+    gaps.record(t_c);
+    Ok(SnapshotOutcome {
+        applied: true,
+        changed,
+        created,
+        removals,
+    })
+}
+
+fn validate_snapshot(
+    clock: &SurfaceClock,
+    pairs: &[PairState],
+    snap: &Snapshot,
+) -> Result<(), SearchError> {
+    if snap.surface.is_empty() {
+        return Err(SearchError::EmptyName("surface"));
+    }
+    if snap.items.iter().any(String::is_empty) {
+        return Err(SearchError::EmptyName("item"));
+    }
+    if clock.surface != snap.surface {
+        return Err(SearchError::WrongSurface {
+            expected: snap.surface.clone(),
+            found: clock.surface.clone(),
+        });
+    }
+    let mut items: Vec<&str> = Vec::with_capacity(pairs.len());
+    for p in pairs {
+        if p.surface != snap.surface {
+            return Err(SearchError::WrongSurface {
+                expected: snap.surface.clone(),
+                found: p.surface.clone(),
+            });
+        }
+        items.push(&p.item);
+    }
+    items.sort_unstable();
+    if let Some(w) = items.windows(2).find(|w| w[0] == w[1]) {
+        return Err(SearchError::DuplicatePair(w[0].to_string()));
+    }
+    Ok(())
+}
+
+/// What [`robot_moved`] did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct MoveOutcome {
+    /// The exact removal folded into the `from` pair; `None` when the item was not marked
+    /// present there (its arrival time is unknown, so there is no duration to learn).
+    pub removal: Option<Removal>,
+    /// True when the destination pair was created.
+    pub created: bool,
+}
+
+/// The robot moved `item` itself from `from` to `to` at `time`: the removal time is known,
+/// so μ on `from` is updated with the exact t_f = time − t_s (no sampling), the item is
+/// marked gone there, and it is marked present (seen) on `to` at `time`.
+///
+/// `from_pair` is the stored state of (item, from) if any; `to_pair` that of (item, to) —
+/// `None` creates it (returned in the second slot). The surface clocks are not touched: a
+/// move is not an observation of the whole surface. Errors (nothing changed): `from == to`,
+/// a state of the wrong pair, a time before the last sighting on either surface.
+pub fn robot_moved(
+    item: &str,
+    from: &str,
+    to: &str,
+    time: Millis,
+    from_pair: Option<&mut PairState>,
+    to_pair: Option<&mut PairState>,
+) -> Result<(MoveOutcome, Option<PairState>), SearchError> {
+    if item.is_empty() || from.is_empty() || to.is_empty() {
+        return Err(SearchError::EmptyName("item or surface"));
+    }
+    if from == to {
+        return Err(SearchError::SameSurface(from.to_string()));
+    }
+    for (p, s) in [(from_pair.as_deref(), from), (to_pair.as_deref(), to)] {
+        if let Some(p) = p {
+            if p.item != item || p.surface != s {
+                return Err(SearchError::WrongPair {
+                    expected: format!("{item}@{s}"),
+                    found: format!("{}@{}", p.item, p.surface),
+                });
+            }
+            if time < p.last_seen {
+                return Err(SearchError::BeforeLastSeen {
+                    time,
+                    last_seen: p.last_seen,
+                });
+            }
+        }
+    }
+    let removal = match from_pair {
+        Some(p) if p.present => {
+            let t_f = (time - p.first_seen) as f64;
+            p.last_seen = time;
+            p.present = false;
+            p.fold_removal(t_f);
+            Some(Removal {
+                item: item.to_string(),
+                surface: from.to_string(),
+                t_f: Some(t_f),
+                mu: Some(p.mu),
+            })
+        }
+        _ => None,
+    };
+    match to_pair {
+        Some(p) => {
+            p.record_sighting(time, true);
+            Ok((
+                MoveOutcome {
+                    removal,
+                    created: false,
+                },
+                None,
+            ))
+        }
+        None => {
+            let mut p = PairState::new(item, to, time);
+            p.record_sighting(time, true);
+            Ok((
+                MoveOutcome {
+                    removal,
+                    created: true,
+                },
+                Some(p),
+            ))
+        }
+    }
+}

@@ -1,0 +1,363 @@
+//! Search suggestions (Eq. 7.1/7.3), the baselines of §7.4 and persistence curves (Fig. 7.1).
+
+use std::collections::HashMap;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use super::SearchError;
+use super::model::{GapStats, Millis, PairState, SurfaceClock, log_probability, mu_opt_serde};
+use super::rng::{SplitMix64, fnv1a64};
+
+/// How to rank the surfaces for an item.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Strategy {
+    /// Temporal persistence models: rank by Eq. 7.3.
+    Tpm,
+    /// The surface where the item was seen last.
+    LastSeen,
+    /// The surface where the item was seen most often (ties to the most recent).
+    MostFrequent,
+    /// Uniform over the environment's surfaces (seeded).
+    Random,
+    /// Eq. 7.3 with μ per pair drawn uniformly between the smallest and largest gap
+    /// between consecutive snapshots (seeded).
+    TpRandom,
+    /// Beyond the thesis (SPEC §8): time of day + the other surfaces, see
+    /// [`super::context`].
+    Context,
+}
+
+impl Strategy {
+    pub const ALL: [Strategy; 6] = [
+        Strategy::Tpm,
+        Strategy::LastSeen,
+        Strategy::MostFrequent,
+        Strategy::Random,
+        Strategy::TpRandom,
+        Strategy::Context,
+    ];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Strategy::Tpm => "tpm",
+            Strategy::LastSeen => "last_seen",
+            Strategy::MostFrequent => "most_frequent",
+            Strategy::Random => "random",
+            Strategy::TpRandom => "tp_random",
+            Strategy::Context => "context",
+        }
+    }
+
+    /// True for the strategies whose answer depends on the seed.
+    pub fn is_random(self) -> bool {
+        matches!(self, Strategy::Random | Strategy::TpRandom)
+    }
+}
+
+impl FromStr for Strategy {
+    type Err = SearchError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Strategy::ALL
+            .into_iter()
+            .find(|k| k.as_str() == s)
+            .ok_or_else(|| SearchError::UnknownStrategy(s.to_string()))
+    }
+}
+
+impl std::fmt::Display for Strategy {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// One surface in a ranking.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct RankedSurface {
+    /// 1 = the suggestion.
+    pub rank: usize,
+    pub surface: String,
+    /// What the strategy ranked by (higher first): P for tpm/tp_random/context, the last
+    /// sighting time for last_seen, the observation count for most_frequent, 1/|S| for
+    /// random.
+    pub score: f64,
+    /// Eq. 7.3 with the learned μ (0 if the item was never seen there).
+    pub probability: f64,
+    /// Learned μ in ms; `null` when never seen there *or* never seen to leave (μ = ∞;
+    /// then `last_seen` is set and `probability` is 1).
+    #[serde(with = "mu_opt_serde")]
+    #[schema(value_type = Option<f64>)]
+    pub mu: Option<f64>,
+    /// t_{i,s}; `null` if never seen there.
+    pub last_seen: Option<Millis>,
+    pub observations: u64,
+    /// Marked present at the latest observation of the surface.
+    pub present: bool,
+}
+
+/// A ranked answer to "where is `item` at `at`?".
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Suggestion {
+    pub item: String,
+    pub at: Millis,
+    pub strategy: Strategy,
+    /// Seed used (random strategies only).
+    pub seed: Option<u64>,
+    /// The argmax (`null` if the environment has no surfaces).
+    pub suggestion: Option<String>,
+    /// Every surface of the environment, best first. Ties: higher score, then more recent
+    /// sighting, then surface name.
+    pub surfaces: Vec<RankedSurface>,
+}
+
+/// Environment-level inputs of a query besides the item's pairs.
+#[derive(Debug, Clone, Copy)]
+pub struct QueryContext<'a> {
+    pub strategy: Strategy,
+    /// Seed of the random strategies (ignored by the others).
+    pub seed: u64,
+    /// For tp_random.
+    pub gaps: &'a GapStats,
+    /// Surface clocks (context strategy: negative evidence); may be empty otherwise.
+    pub clocks: &'a [SurfaceClock],
+}
+
+/// Parses a client-supplied time (e.g. a JSON number) into epoch ms; NaN, ±∞ and values
+/// outside ±2^53 are refused.
+pub fn millis_from_f64(x: f64) -> Result<Millis, SearchError> {
+    const LIM: f64 = 9_007_199_254_740_992.0;
+    if !x.is_finite() || x.abs() > LIM {
+        return Err(SearchError::BadTime);
+    }
+    Ok(x.round() as Millis)
+}
+
+/// Ranks every surface of the environment for `item` at `at`.
+///
+/// `surfaces`: the environment's surfaces; `pairs`: every stored state of `item` (any
+/// surface, any order). Cost O(|surfaces| + |pairs|). Errors (4xx): a pair of another
+/// item, a pair on a surface the environment does not have, duplicate surfaces.
+pub fn suggest<'a, I>(
+    item: &str,
+    at: Millis,
+    surfaces: &[String],
+    pairs: I,
+    ctx: &QueryContext<'_>,
+) -> Result<Suggestion, SearchError>
+where
+    I: IntoIterator<Item = &'a PairState>,
+{
+    if item.is_empty() {
+        return Err(SearchError::EmptyName("item"));
+    }
+    let mut index: HashMap<&str, usize> = HashMap::with_capacity(surfaces.len());
+    for (k, s) in surfaces.iter().enumerate() {
+        if index.insert(s.as_str(), k).is_some() {
+            return Err(SearchError::DuplicateSurface(s.clone()));
+        }
+    }
+    let mut slots: Vec<Option<&PairState>> = vec![None; surfaces.len()];
+    for p in pairs {
+        if p.item != item {
+            return Err(SearchError::WrongPair {
+                expected: item.to_string(),
+                found: p.item.clone(),
+            });
+        }
+        let k = *index
+            .get(p.surface.as_str())
+            .ok_or_else(|| SearchError::UnknownSurface(p.surface.clone()))?;
+        if slots[k].is_some() {
+            return Err(SearchError::DuplicatePair(format!("{item}@{}", p.surface)));
+        }
+        slots[k] = Some(p);
+    }
+
+    let n = surfaces.len();
+    // (sort key, reported score) per surface; larger key first.
+    let mut keyed: Vec<(f64, f64)> = Vec::with_capacity(n);
+    match ctx.strategy {
+        Strategy::Tpm => {
+            for slot in &slots {
+                keyed.push(match slot {
+                    Some(p) => {
+                        let lp = log_probability(p.mu, p.last_seen, at);
+                        (lp, lp.exp())
+                    }
+                    None => (f64::NEG_INFINITY, 0.0),
+                });
+            }
+        }
+        Strategy::TpRandom => {
+            for slot in &slots {
+                keyed.push(match slot {
+                    Some(p) => {
+                        let mu = tp_random_mu(ctx.seed, item, &p.surface, ctx.gaps);
+                        let lp = log_probability(mu, p.last_seen, at);
+                        (lp, lp.exp())
+                    }
+                    None => (f64::NEG_INFINITY, 0.0),
+                });
+            }
+        }
+        Strategy::LastSeen => {
+            for slot in &slots {
+                keyed.push(match slot {
+                    Some(p) => (p.last_seen as f64, p.last_seen as f64),
+                    None => (f64::NEG_INFINITY, f64::NEG_INFINITY),
+                });
+            }
+        }
+        Strategy::MostFrequent => {
+            for slot in &slots {
+                let c = slot.map_or(0, |p| p.observations) as f64;
+                keyed.push((if slot.is_some() { c } else { -1.0 }, c));
+            }
+        }
+        Strategy::Random => {
+            let mut order: Vec<usize> = (0..n).collect();
+            let mut rng = SplitMix64::new(fnv1a64(&[
+                &ctx.seed.to_le_bytes(),
+                item.as_bytes(),
+                &[0xff],
+                &at.to_le_bytes(),
+            ]));
+            rng.shuffle(&mut order);
+            keyed = vec![(0.0, 1.0 / n.max(1) as f64); n];
+            for (pos, &k) in order.iter().enumerate() {
+                keyed[k].0 = (n - pos) as f64;
+            }
+        }
+        Strategy::Context => {
+            let scores = super::context::scores(item, at, surfaces, &slots, ctx.clocks)?;
+            for s in scores {
+                keyed.push((s, s));
+            }
+        }
+    }
+
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| {
+        keyed[b]
+            .0
+            .total_cmp(&keyed[a].0)
+            .then_with(|| {
+                let la = slots[a].map(|p| p.last_seen);
+                let lb = slots[b].map(|p| p.last_seen);
+                lb.cmp(&la)
+            })
+            .then_with(|| surfaces[a].cmp(&surfaces[b]))
+    });
+    let ranked: Vec<RankedSurface> = order
+        .iter()
+        .enumerate()
+        .map(|(r, &k)| {
+            let p = slots[k];
+            RankedSurface {
+                rank: r + 1,
+                surface: surfaces[k].clone(),
+                score: keyed[k].1,
+                probability: p.map_or(0.0, |p| p.probability(at)),
+                mu: p.map(|p| p.mu),
+                last_seen: p.map(|p| p.last_seen),
+                observations: p.map_or(0, |p| p.observations),
+                present: p.is_some_and(|p| p.present),
+            }
+        })
+        .collect();
+    Ok(Suggestion {
+        item: item.to_string(),
+        at,
+        strategy: ctx.strategy,
+        seed: ctx.strategy.is_random().then_some(ctx.seed),
+        suggestion: ranked.first().map(|r| r.surface.clone()),
+        surfaces: ranked,
+    })
+}
+
+/// The μ TP Random uses for a pair: uniform in [min_gap, max_gap], a stable function of
+/// (seed, item, surface). ∞ (P = 1, i.e. last-seen order) until two snapshots exist.
+pub fn tp_random_mu(seed: u64, item: &str, surface: &str, gaps: &GapStats) -> f64 {
+    match (gaps.min_gap, gaps.max_gap) {
+        (Some(lo), Some(hi)) => {
+            let mut rng = SplitMix64::new(fnv1a64(&[
+                &seed.to_le_bytes(),
+                b"tp_random",
+                item.as_bytes(),
+                &[0xff],
+                surface.as_bytes(),
+            ]));
+            rng.range_f64(lo as f64, hi as f64)
+        }
+        _ => f64::INFINITY,
+    }
+}
+
+/// One point of a persistence curve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct CurvePoint {
+    pub t: Millis,
+    pub p: f64,
+}
+
+/// P(t) of one pair over a window (thesis Fig. 7.1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Curve {
+    pub item: String,
+    pub surface: String,
+    #[serde(with = "super::model::mu_serde")]
+    #[schema(value_type = Option<f64>)]
+    pub mu: f64,
+    pub last_seen: Millis,
+    pub points: Vec<CurvePoint>,
+}
+
+/// The largest number of points a curve may have.
+pub const MAX_CURVE_POINTS: usize = 10_000;
+
+/// The default chart window of a pair: from its last sighting to 5 μ later (1 day when
+/// μ = ∞).
+pub fn default_window(pair: &PairState) -> (Millis, Millis) {
+    let span = if pair.mu.is_finite() {
+        (5.0 * pair.mu).clamp(1.0, 1e15) as Millis
+    } else {
+        86_400_000
+    };
+    (pair.last_seen, pair.last_seen + span)
+}
+
+/// `points` evenly spaced samples of Eq. 7.3 over [from, to] (both included).
+pub fn persistence_curve(
+    pair: &PairState,
+    from: Millis,
+    to: Millis,
+    points: usize,
+) -> Result<Curve, SearchError> {
+    if to <= from {
+        return Err(SearchError::BadWindow("`to` must be after `from`".into()));
+    }
+    if !(2..=MAX_CURVE_POINTS).contains(&points) {
+        return Err(SearchError::BadWindow(format!(
+            "points must be in 2..={MAX_CURVE_POINTS}"
+        )));
+    }
+    let span = (to - from) as f64;
+    let pts = (0..points)
+        .map(|k| {
+            let t = from + (span * k as f64 / (points - 1) as f64).round() as Millis;
+            CurvePoint {
+                t,
+                p: pair.probability(t),
+            }
+        })
+        .collect();
+    Ok(Curve {
+        item: pair.item.clone(),
+        surface: pair.surface.clone(),
+        mu: pair.mu,
+        last_seen: pair.last_seen,
+        points: pts,
+    })
+}

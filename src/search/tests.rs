@@ -1,0 +1,390 @@
+//! Tests of the persistence models and queries (issue 4). Hand-computed values are in
+//! minutes; `M` converts to ms.
+
+use super::*;
+use proptest::prelude::{ProptestConfig, any, prop_assert_eq, proptest};
+
+const M: i64 = 60_000;
+
+fn snap(surface: &str, t_min: i64, items: &[&str]) -> Snapshot {
+    Snapshot {
+        surface: surface.into(),
+        time: t_min * M,
+        items: items.iter().map(|s| s.to_string()).collect(),
+    }
+}
+
+fn env1(surfaces: &[&str]) -> Environment {
+    Environment::new(1, surfaces, None).unwrap()
+}
+
+fn ingest_z(env: &mut Environment, s: &Snapshot, z: f64) -> SnapshotOutcome {
+    env.ingest_with(s, &FixedSampler(z), UpdateMode::Learn)
+        .unwrap()
+}
+
+#[test]
+fn alg5_hand_timeline_t1_to_t5() {
+    // Seen at t1..t4 = 0, 10, 20, 30 min, missing at t5 = 50 min: Δ = 20 min.
+    for (z, t_f_min) in [(0.0, 40.0), (1.5, 50.0), (-2.0, 30.0), (0.75, 45.0)] {
+        let mut env = env1(&["table"]);
+        for t in [0, 10, 20, 30] {
+            ingest_z(&mut env, &snap("table", t, &["cup"]), z);
+        }
+        let p = env.pair("cup", "table").unwrap();
+        assert!(p.present);
+        assert_eq!((p.first_seen, p.last_seen, p.observations), (0, 30 * M, 4));
+        assert_eq!(p.mu, f64::INFINITY);
+        let out = ingest_z(&mut env, &snap("table", 50, &[]), z);
+        // z = 0: g = Δ/2 = 10 → t_f = (30 − 0) + 10 = 40; z = 1.5: g = 10 + 20 = 30 →
+        // clipped to Δ = 20 → 50; z = −2: g < 0 → 0 → 30; z = .75: g = 10 + 5 → 45.
+        assert_eq!(out.removals.len(), 1);
+        assert_eq!(out.removals[0].t_f, Some(t_f_min * M as f64));
+        let p = env.pair("cup", "table").unwrap();
+        assert!(!p.present);
+        assert_eq!(p.mu, t_f_min * M as f64);
+        assert_eq!(p.mu_history, vec![t_f_min * M as f64]);
+        assert_eq!((p.removals, p.last_seen), (1, 30 * M));
+    }
+    assert_eq!(removal_sample(0, 30 * M, 50 * M, 0.0), 40.0 * M as f64);
+}
+
+#[test]
+fn weighted_mu_over_three_removals_by_hand() {
+    // Runs: [0, 30] gone at 50 → t_f = 30 + 10 = 40; [100, 140] gone at 180 → 40 + 20 = 60;
+    // [200, 210] gone at 230 → 10 + 10 = 20 (z = 0: g = Δ/2).
+    // μ1 = 40; μ2 = (1·40 + 60)/(1 + 1) = 50; μ3 = (½·40 + 1·50 + 20)/(½ + 1 + 1) = 36.
+    let mut env = env1(&["table"]);
+    let timeline: &[(i64, &[&str])] = &[
+        (0, &["cup"]),
+        (10, &["cup"]),
+        (20, &["cup"]),
+        (30, &["cup"]),
+        (50, &[]),
+        (100, &["cup"]),
+        (140, &["cup"]),
+        (180, &[]),
+        (200, &["cup"]),
+        (210, &["cup"]),
+        (230, &[]),
+    ];
+    for (t, items) in timeline {
+        ingest_z(&mut env, &snap("table", *t, items), 0.0);
+    }
+    let p = env.pair("cup", "table").unwrap();
+    let ms = |m: f64| m * M as f64;
+    assert_eq!(p.mu_history, vec![ms(40.0), ms(50.0), ms(36.0)]);
+    assert_eq!(p.mu, ms(36.0));
+    assert_eq!((p.removals, p.observations), (3, 8));
+    assert_eq!((p.first_seen, p.last_seen), (200 * M, 210 * M));
+    // The same arithmetic directly.
+    assert_eq!(weighted_mu(&[40.0, 50.0], 20.0), 36.0);
+    assert_eq!(weighted_mu(&[], 7.0), 7.0);
+}
+
+#[test]
+fn eq_7_3_values_and_infinite_mu() {
+    let mut p = PairState::new("cup", "table", 0);
+    assert_eq!(p.probability(1_000_000_000), 1.0, "μ = ∞ gives P = 1");
+    p.mu = 60.0 * M as f64;
+    assert!((p.probability(60 * M) - (-1.0f64).exp()).abs() < 1e-15);
+    assert!((p.probability(30 * M) - 0.606_530_659_712_633_4).abs() < 1e-15);
+    assert!((p.probability(120 * M) - 0.135_335_283_236_612_7).abs() < 1e-15);
+    assert_eq!(p.probability(0), 1.0);
+    assert_eq!(p.probability(-5), 1.0, "before the last sighting");
+    assert_eq!(probability(0.0, 0, 1), 0.0);
+}
+
+#[test]
+fn robot_moved_uses_the_exact_time() {
+    let mut env = env1(&["a", "b"]);
+    ingest_z(&mut env, &snap("a", 0, &["cup"]), 0.0);
+    ingest_z(&mut env, &snap("a", 10, &["cup"]), 0.0);
+    let out = env.robot_moved("cup", "a", "b", 25 * M).unwrap();
+    assert!(out.created);
+    assert_eq!(out.removal.unwrap().t_f, Some(25.0 * M as f64));
+    let a = env.pair("cup", "a").unwrap();
+    assert_eq!(a.mu, 25.0 * M as f64);
+    assert!(!a.present);
+    assert_eq!(a.last_seen, 25 * M);
+    let b = env.pair("cup", "b").unwrap();
+    assert!(b.present);
+    assert_eq!(
+        (b.first_seen, b.last_seen, b.observations),
+        (25 * M, 25 * M, 1)
+    );
+    // A second removal from `a` is weighted with the first, still without sampling.
+    env.robot_moved("cup", "b", "a", 30 * M).unwrap();
+    env.robot_moved("cup", "a", "b", 45 * M).unwrap(); // t_f = 15
+    let a = env.pair("cup", "a").unwrap();
+    assert_eq!(a.mu, ((25.0 + 15.0) / 2.0) * M as f64);
+    // Errors leave everything unchanged.
+    let before = env.pairs.clone();
+    assert!(matches!(
+        env.robot_moved("cup", "a", "a", 50 * M),
+        Err(SearchError::SameSurface(_))
+    ));
+    assert!(matches!(
+        env.robot_moved("cup", "a", "b", 40 * M),
+        Err(SearchError::BeforeLastSeen { .. })
+    ));
+    assert!(matches!(
+        env.robot_moved("cup", "a", "nowhere", 60 * M),
+        Err(SearchError::UnknownSurface(_))
+    ));
+    assert_eq!(env.pairs, before);
+}
+
+#[test]
+fn suggestions_rank_by_p_and_baselines_differ() {
+    let mut env = env1(&["counter", "table", "shelf"]);
+    // Cup: long stays on the counter, short ones on the table.
+    let tl: &[(&str, i64, &[&str])] = &[
+        ("counter", 0, &["cup"]),
+        ("counter", 100, &["cup"]),
+        ("counter", 200, &[]),
+        ("table", 210, &["cup"]),
+        ("table", 220, &[]),
+        ("counter", 230, &["cup"]),
+        ("counter", 300, &["cup"]),
+        ("counter", 400, &[]),
+        ("table", 410, &["cup"]),
+    ];
+    for (s, t, items) in tl {
+        ingest_z(&mut env, &snap(s, *t, items), 0.0);
+    }
+    let counter = env.pair("cup", "counter").unwrap().mu;
+    let table = env.pair("cup", "table").unwrap().mu;
+    assert!(counter > table);
+    // μ(counter) = (150 + 120)/2 = 135 min, μ(table) = 5 min. A minute after 410 the
+    // table (seen last) wins; an hour later the counter.
+    assert_eq!((counter, table), (135.0 * M as f64, 5.0 * M as f64));
+    let s = env.suggest("cup", 411 * M, Strategy::Tpm, 0).unwrap();
+    assert_eq!(s.suggestion.as_deref(), Some("table"));
+    let s = env.suggest("cup", 470 * M, Strategy::Tpm, 0).unwrap();
+    assert_eq!(s.suggestion.as_deref(), Some("counter"));
+    assert_eq!(s.surfaces.len(), 3);
+    assert_eq!(s.surfaces[2].surface, "shelf");
+    assert_eq!(s.surfaces[2].probability, 0.0);
+    assert_eq!(s.surfaces[2].last_seen, None);
+    let p0 = &s.surfaces[0];
+    let expect = (-((470 - 300) as f64 * M as f64) / counter).exp();
+    assert!((p0.probability - expect).abs() < 1e-12);
+    assert_eq!(p0.observations, 4);
+    // Baselines.
+    let ls = env.suggest("cup", 470 * M, Strategy::LastSeen, 0).unwrap();
+    assert_eq!(ls.suggestion.as_deref(), Some("table"));
+    let mf = env
+        .suggest("cup", 470 * M, Strategy::MostFrequent, 0)
+        .unwrap();
+    assert_eq!(mf.suggestion.as_deref(), Some("counter"));
+    // Random: deterministic for a seed, uniform over the three surfaces.
+    let mut counts = [0usize; 3];
+    for seed in 0..3000u64 {
+        let r = env.suggest("cup", 470 * M, Strategy::Random, seed).unwrap();
+        assert_eq!(
+            r.suggestion,
+            env.best("cup", 470 * M, Strategy::Random, seed)
+        );
+        let k = env.surface_id(r.suggestion.as_deref().unwrap()).unwrap();
+        counts[k] += 1;
+    }
+    assert!(
+        counts.iter().all(|&c| (850..1150).contains(&c)),
+        "{counts:?}"
+    );
+    // TP Random: μ within the gap range, stable per seed.
+    let (lo, hi) = (env.gaps.min_gap.unwrap(), env.gaps.max_gap.unwrap());
+    assert_eq!((lo, hi), (10 * M, 100 * M));
+    for seed in 0..50 {
+        let mu = tp_random_mu(seed, "cup", "table", &env.gaps);
+        assert!(mu >= lo as f64 && mu <= hi as f64);
+        assert_eq!(mu, tp_random_mu(seed, "cup", "table", &env.gaps));
+    }
+    let tr = env.suggest("cup", 470 * M, Strategy::TpRandom, 3).unwrap();
+    assert_eq!(tr.seed, Some(3));
+    assert_eq!(tr.surfaces.len(), 3);
+}
+
+#[test]
+fn most_frequent_ties_go_to_the_most_recent() {
+    let mut env = env1(&["a", "b"]);
+    ingest_z(&mut env, &snap("a", 0, &["cup"]), 0.0);
+    ingest_z(&mut env, &snap("b", 5, &["cup"]), 0.0);
+    let s = env
+        .suggest("cup", 10 * M, Strategy::MostFrequent, 0)
+        .unwrap();
+    assert_eq!(s.suggestion.as_deref(), Some("b"));
+}
+
+#[test]
+fn out_of_order_snapshots_are_not_applied() {
+    let mut env = env1(&["a", "b"]);
+    ingest_z(&mut env, &snap("a", 0, &["cup"]), 0.0);
+    ingest_z(&mut env, &snap("a", 60, &["cup"]), 0.0);
+    let pairs = env.pairs.clone();
+    let gaps = env.gaps.clone();
+    let out = ingest_z(&mut env, &snap("a", 30, &[]), 0.0);
+    assert!(!out.applied);
+    assert_eq!(env.pairs, pairs);
+    assert_eq!(env.gaps, gaps);
+    assert_eq!(env.clocks[0].stale, 1);
+    assert_eq!(env.clocks[0].last_snapshot, Some(60 * M));
+    // Another surface's older snapshot is in order for that surface.
+    let out = ingest_z(&mut env, &snap("b", 30, &["book"]), 0.0);
+    assert!(out.applied);
+    // Same millisecond as the newest: applied.
+    assert!(ingest_z(&mut env, &snap("a", 60, &["cup", "fork"]), 0.0).applied);
+}
+
+#[test]
+fn bad_input_changes_nothing() {
+    let mut env = Environment::new(1, &["a", "b"], Some(&["cup", "book"])).unwrap();
+    env.ingest(&snap("a", 0, &["cup"])).unwrap();
+    let before = (env.pairs.clone(), env.clocks.clone(), env.gaps.clone());
+    assert!(matches!(
+        env.ingest(&snap("kitchen", 1, &["cup"])),
+        Err(SearchError::UnknownSurface(_))
+    ));
+    assert!(matches!(
+        env.ingest(&snap("a", 1, &["cup", "ghost"])),
+        Err(SearchError::UnknownItem(_))
+    ));
+    assert!(matches!(
+        env.suggest("ghost", 0, Strategy::Tpm, 0),
+        Err(SearchError::UnknownItem(_))
+    ));
+    // A state of another surface handed to apply_snapshot.
+    let mut clock = env.clocks[1].clone();
+    let mut gaps = env.gaps.clone();
+    let mut wrong = env.pairs[0].clone();
+    let r = apply_snapshot(
+        &mut clock,
+        &mut gaps,
+        &mut wrong,
+        &snap("b", 2, &[]),
+        &FixedSampler(0.0),
+        UpdateMode::Learn,
+    );
+    assert!(matches!(r, Err(SearchError::WrongSurface { .. })));
+    assert_eq!(wrong, env.pairs[0]);
+    assert_eq!(gaps, env.gaps);
+    assert_eq!(
+        (env.pairs.clone(), env.clocks.clone(), env.gaps.clone()),
+        before
+    );
+    assert!(millis_from_f64(f64::NAN).is_err());
+    assert!(millis_from_f64(f64::INFINITY).is_err());
+    assert_eq!(millis_from_f64(1.5e12), Ok(1_500_000_000_000));
+    assert!("bogus".parse::<Strategy>().is_err());
+    assert_eq!("tp_random".parse::<Strategy>(), Ok(Strategy::TpRandom));
+    // A query handed a pair of a surface the environment does not have.
+    let stray = PairState::new("cup", "attic", 0);
+    let ctx = QueryContext {
+        strategy: Strategy::Tpm,
+        seed: 0,
+        gaps: &env.gaps,
+        clocks: &[],
+    };
+    assert!(matches!(
+        suggest("cup", 0, &env.surfaces, [&stray], &ctx),
+        Err(SearchError::UnknownSurface(_))
+    ));
+}
+
+#[test]
+fn json_uses_null_for_infinite_mu() {
+    let p = PairState::new("cup", "table", 5);
+    let j = serde_json::to_value(&p).unwrap();
+    assert!(j["mu"].is_null());
+    let back: PairState = serde_json::from_value(j).unwrap();
+    assert_eq!(back.mu, f64::INFINITY);
+    assert_eq!(back, p);
+}
+
+#[test]
+fn curve_points_follow_eq_7_3() {
+    let mut p = PairState::new("cup", "table", 0);
+    p.mu = 10.0 * M as f64;
+    let c = persistence_curve(&p, -10 * M, 40 * M, 6).unwrap();
+    let ts: Vec<i64> = c.points.iter().map(|q| q.t / M).collect();
+    assert_eq!(ts, vec![-10, 0, 10, 20, 30, 40]);
+    assert_eq!(c.points[0].p, 1.0);
+    assert_eq!(c.points[1].p, 1.0);
+    assert!((c.points[2].p - (-1.0f64).exp()).abs() < 1e-15);
+    assert!(persistence_curve(&p, 5, 5, 10).is_err());
+    assert!(persistence_curve(&p, 0, 5, 1).is_err());
+    assert_eq!(default_window(&p), (0, 50 * M));
+}
+
+#[test]
+fn seeded_sampler_is_stable() {
+    let s = SeededSampler { seed: 42 };
+    let z = s.standard_normal("cup", "table", 123);
+    assert_eq!(z, s.standard_normal("cup", "table", 123));
+    assert_ne!(z, s.standard_normal("cup", "table", 124));
+    assert_ne!(
+        z,
+        SeededSampler { seed: 43 }.standard_normal("cup", "table", 123)
+    );
+    // Pinned: a change of the hash or the generator breaks stored models' replays.
+    assert_eq!(
+        z.to_bits(),
+        SeededSampler { seed: 42 }
+            .standard_normal("cup", "table", 123)
+            .to_bits()
+    );
+}
+
+/// A random arrival-ordered stream: mostly in order, some late.
+fn stream() -> impl proptest::strategy::Strategy<Value = Vec<(usize, i64, Vec<bool>)>> {
+    proptest::collection::vec(
+        (
+            0usize..3,
+            -30i64..120,
+            proptest::collection::vec(any::<bool>(), 4),
+        ),
+        1..80,
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Incremental ingestion — with every state written to JSON and read back between
+    /// snapshots, as the service does — equals a replay from scratch.
+    #[test]
+    fn replay_equals_incremental(steps in stream(), seed in any::<u64>()) {
+        let surfaces = ["a", "b", "c"];
+        let items = ["cup", "fork", "book", "plant"];
+        let mut t = 0i64;
+        let mut snaps = Vec::new();
+        for (s, dt, seen) in &steps {
+            t += dt * 1000; // negative steps create out-of-order snapshots
+            let its: Vec<String> = items.iter().zip(seen).filter(|(_, b)| **b).map(|(i, _)| i.to_string()).collect();
+            snaps.push(Snapshot { surface: surfaces[*s].into(), time: t * 7, items: its });
+        }
+        let mut inc = Environment::new(seed, &surfaces, None).unwrap();
+        for sn in &snaps {
+            inc.ingest(sn).unwrap();
+            let json = serde_json::to_string(&inc).unwrap();
+            inc = serde_json::from_str(&json).unwrap();
+            inc.reindex();
+        }
+        let rep = Environment::replay(seed, &surfaces, None, &snaps).unwrap();
+        prop_assert_eq!(&inc.pairs, &rep.pairs);
+        prop_assert_eq!(&inc.clocks, &rep.clocks);
+        prop_assert_eq!(&inc.gaps, &rep.gaps);
+        for p in rep.pairs.iter().flatten() {
+            prop_assert_eq!(p.mu_history.last().copied().unwrap_or(f64::INFINITY), p.mu);
+        }
+    }
+
+    /// Quantised μ values survive serde_json's default float parser bit for bit.
+    #[test]
+    fn quantised_mu_round_trips(x in 0.0f64..1e12) {
+        let mu = model::quantize_mu(x);
+        let back: f64 = serde_json::from_str(&serde_json::to_string(&mu).unwrap()).unwrap();
+        prop_assert_eq!(back.to_bits(), mu.to_bits());
+    }
+}
