@@ -2,14 +2,18 @@
 //!
 //! # Apartment (§7.4.2, Table 7.2, Fig. 7.7)
 //! Simulated, since the thesis's robot log is not available: 7 surfaces, 6 items on the
-//! RA1/RA2/RA3/PC/S/R schedules of §7.4.2 (see [`crate::search::sim::Apartment`]; each
-//! day's schedule starts at 09:00, items stay put outside the 5 operating hours, PC's
-//! pattern alternates by week: weeks 1 and 3 "kitchen table 1 h then shelf", weeks 2 and 4
-//! "TV stand 3 h then shelf"; the cup moves to a uniform surface after U[1, 20] min,
-//! during operating hours).
+//! RA1/RA2/RA3/PC/S/R schedules of §7.4.2 (see [`crate::search::sim::Apartment`]). The
+//! schedules run over a 16-hour household day from 07:00 ("for the remainder of the day");
+//! at night items stay put. PC's pattern alternates by week: weeks 1 and 3 "kitchen table
+//! 1 h then shelf", weeks 2 and 4 "TV stand 3 h then shelf". The cup moves to a uniform
+//! surface after U[1, 20] min, all day. The robot's 5-hour window starts at a uniform time
+//! between 07:00 and 18:00 each day. (This reading — schedules over the whole day, the
+//! robot's window somewhere in it — is the one under which Table 7.2's own Most Frequent
+//! numbers are consistent: with a 5-hour day the plate would be on the counter only 80 %
+//! of the time and PC's shelf 60 %, not the 96 % and 91 % the thesis reports.)
 //!
 //! **Protocol.** Training: the robot picks a surface uniformly, observes it, waits
-//! U[1, 20] min, 09:00–14:00, 6 days a week, for 2 weeks; each snapshot goes through
+//! U[1, 20] min, 5 hours a day, 6 days a week, for 2 weeks; each snapshot goes through
 //! Alg. 5. Test: 2 further weeks on the same schedules and the same robot procedure (an
 //! independent visit sequence). At each test visit, *before* its snapshot is applied,
 //! every item is queried at that time with every strategy and the answer is compared with

@@ -83,7 +83,7 @@ pub struct RankedSurface {
     /// sighting time for last_seen, the observation count for most_frequent, 1/|S| for
     /// random.
     pub score: f64,
-    /// Eq. 7.3 with the learned μ (0 if the item was never seen there).
+    /// Eq. 7.3 with the learned μ (0 if the item was never seen there in learning mode).
     pub probability: f64,
     /// Learned μ in ms; `null` when never seen there *or* never seen to leave (μ = ∞;
     /// then `last_seen` is set and `probability` is 1).
@@ -182,23 +182,23 @@ where
         Strategy::Tpm => {
             for slot in &slots {
                 keyed.push(match slot {
-                    Some(p) => {
+                    Some(p) if p.observations > 0 => {
                         let lp = log_probability(p.mu, p.last_seen, at);
                         (lp, lp.exp())
                     }
-                    None => (f64::NEG_INFINITY, 0.0),
+                    _ => (f64::NEG_INFINITY, 0.0),
                 });
             }
         }
         Strategy::TpRandom => {
             for slot in &slots {
                 keyed.push(match slot {
-                    Some(p) => {
+                    Some(p) if p.observations > 0 => {
                         let mu = tp_random_mu(ctx.seed, item, &p.surface, ctx.gaps);
                         let lp = log_probability(mu, p.last_seen, at);
                         (lp, lp.exp())
                     }
-                    None => (f64::NEG_INFINITY, 0.0),
+                    _ => (f64::NEG_INFINITY, 0.0),
                 });
             }
         }
@@ -259,7 +259,9 @@ where
                 rank: r + 1,
                 surface: surfaces[k].clone(),
                 score: keyed[k].1,
-                probability: p.map_or(0.0, |p| p.probability(at)),
+                probability: p
+                    .filter(|p| p.observations > 0)
+                    .map_or(0.0, |p| p.probability(at)),
                 mu: p.map(|p| p.mu),
                 last_seen: p.map(|p| p.last_seen),
                 observations: p.map_or(0, |p| p.observations),

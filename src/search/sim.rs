@@ -7,9 +7,12 @@ use super::rng::SplitMix64;
 pub const MINUTE: Millis = 60_000;
 pub const HOUR: Millis = 60 * MINUTE;
 pub const DAY: Millis = 24 * HOUR;
-/// Monday 2024-01-01 09:00 UTC: the first operating day starts here.
-pub const APARTMENT_START: Millis = 1_704_099_600_000;
-/// Operating hours per day.
+/// Monday 2024-01-01 07:00 UTC: the household's first day starts here.
+pub const APARTMENT_START: Millis = 1_704_092_400_000;
+/// The household day the schedules run over (07:00–23:00); at night items stay put.
+pub const HOUSEHOLD_DAY: Millis = 16 * HOUR;
+/// The robot's operating hours per day (one window, placed at random within the
+/// household day).
 pub const OPERATING: Millis = 5 * HOUR;
 
 pub const SURFACES: [&str; 7] = [
@@ -64,20 +67,13 @@ pub struct Apartment {
     cup_start: usize,
 }
 
-/// Day index since [`APARTMENT_START`] and the phase within the operating window, clamped
-/// to the window's last millisecond: outside operating hours items stay where the day left
-/// them, and each day's schedule restarts at 09:00.
+/// Day index since [`APARTMENT_START`] and the phase within the household day, clamped to
+/// its last millisecond: at night items stay where the day left them, and each day's
+/// schedule restarts at 07:00.
 fn day_phase(t: Millis) -> (i64, Millis) {
     let d = (t - APARTMENT_START).div_euclid(DAY);
     let ph = (t - APARTMENT_START).rem_euclid(DAY);
-    (d, ph.min(OPERATING - 1))
-}
-
-/// Is `t` inside an operating window (6 days a week, 09:00–14:00)?
-pub fn operating(t: Millis) -> bool {
-    let d = (t - APARTMENT_START).div_euclid(DAY);
-    let ph = (t - APARTMENT_START).rem_euclid(DAY);
-    d.rem_euclid(7) < 6 && ph < OPERATING
+    (d, ph.min(HOUSEHOLD_DAY - 1))
 }
 
 impl Apartment {
@@ -92,7 +88,7 @@ impl Apartment {
             }
             let start = APARTMENT_START + d * DAY;
             let mut t = start + uniform_minutes(&mut rng);
-            while t < start + OPERATING {
+            while t < start + HOUSEHOLD_DAY {
                 cup_moves.push((t, rng.below(7) as usize));
                 t += uniform_minutes(&mut rng);
             }
@@ -171,7 +167,9 @@ fn uniform_minutes(rng: &mut SplitMix64) -> Millis {
 }
 
 /// The robot's visits (§7.4.2): pick a surface uniformly, observe it, wait U[1, 20] min,
-/// during the operating windows of days `[from_day, to_day)`. Returns (time, surface).
+/// during one 5-hour operating window per day, 6 days a week, for days
+/// `[from_day, to_day)`. The window starts at a uniform time between 07:00 and 18:00.
+/// Returns (time, surface).
 pub fn robot_visits(seed: u64, tag: &[u8], from_day: i64, to_day: i64) -> Vec<(Millis, usize)> {
     let mut rng = SplitMix64::derive(seed, tag);
     let mut out = Vec::new();
@@ -179,7 +177,8 @@ pub fn robot_visits(seed: u64, tag: &[u8], from_day: i64, to_day: i64) -> Vec<(M
         if d % 7 >= 6 {
             continue;
         }
-        let start = APARTMENT_START + d * DAY;
+        let offset = rng.below((HOUSEHOLD_DAY - OPERATING) as u64 / MINUTE as u64 + 1) as i64;
+        let start = APARTMENT_START + d * DAY + offset * MINUTE;
         let mut t = start;
         while t < start + OPERATING {
             out.push((t, rng.below(7) as usize));

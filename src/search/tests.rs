@@ -388,3 +388,31 @@ proptest! {
         prop_assert_eq!(back.to_bits(), mu.to_bits());
     }
 }
+
+#[test]
+fn track_only_updates_last_seen_but_not_mu() {
+    let mut env = env1(&["a", "b"]);
+    ingest_z(&mut env, &snap("a", 0, &["cup"]), 0.0);
+    ingest_z(&mut env, &snap("a", 10, &[]), 0.0);
+    let mu = env.pair("cup", "a").unwrap().mu;
+    let track = |env: &mut Environment, s| {
+        env.ingest_with(&s, &FixedSampler(0.0), UpdateMode::TrackOnly)
+            .unwrap()
+    };
+    track(&mut env, snap("a", 20, &["cup"]));
+    track(&mut env, snap("a", 30, &[]));
+    track(&mut env, snap("b", 40, &["cup"]));
+    let a = env.pair("cup", "a").unwrap();
+    assert_eq!(
+        (a.mu, a.removals, a.observations, a.last_seen),
+        (mu, 1, 1, 20 * M)
+    );
+    // b is known only from tracking: Last Seen uses it, TPM has no model for it.
+    let b = env.pair("cup", "b").unwrap();
+    assert_eq!((b.observations, b.mu), (0, f64::INFINITY));
+    let ls = env.suggest("cup", 41 * M, Strategy::LastSeen, 0).unwrap();
+    assert_eq!(ls.suggestion.as_deref(), Some("b"));
+    let tpm = env.suggest("cup", 41 * M, Strategy::Tpm, 0).unwrap();
+    assert_eq!(tpm.suggestion.as_deref(), Some("a"));
+    assert_eq!(tpm.surfaces[1].probability, 0.0);
+}
