@@ -182,7 +182,7 @@ where
         Strategy::Tpm => {
             for slot in &slots {
                 keyed.push(match slot {
-                    Some(p) if p.observations > 0 => {
+                    Some(p) if has_model(p) => {
                         let lp = log_probability(p.mu, p.last_seen, at);
                         (lp, lp.exp())
                     }
@@ -193,7 +193,7 @@ where
         Strategy::TpRandom => {
             for slot in &slots {
                 keyed.push(match slot {
-                    Some(p) if p.observations > 0 => {
+                    Some(p) if has_model(p) => {
                         let mu = tp_random_mu(ctx.seed, item, &p.surface, ctx.gaps);
                         let lp = log_probability(mu, p.last_seen, at);
                         (lp, lp.exp())
@@ -260,7 +260,7 @@ where
                 surface: surfaces[k].clone(),
                 score: keyed[k].1,
                 probability: p
-                    .filter(|p| p.observations > 0)
+                    .filter(|p| has_model(p))
                     .map_or(0.0, |p| p.probability(at)),
                 mu: p.map(|p| p.mu),
                 last_seen: p.map(|p| p.last_seen),
@@ -277,6 +277,13 @@ where
         suggestion: ranked.first().map(|r| r.surface.clone()),
         surfaces: ranked,
     })
+}
+
+/// Whether Eq. 7.3 applies to a pair: it was seen in learning mode, and it is either
+/// still present or has a finite μ. (A pair seen only while tracking, or whose only
+/// removals happened while tracking, has μ = ∞ without that meaning "never seen to leave".)
+pub fn has_model(p: &PairState) -> bool {
+    p.observations > 0 && (p.present || p.mu.is_finite())
 }
 
 /// The μ TP Random uses for a pair: uniform in [min_gap, max_gap], a stable function of

@@ -415,4 +415,14 @@ fn track_only_updates_last_seen_but_not_mu() {
     let tpm = env.suggest("cup", 41 * M, Strategy::Tpm, 0).unwrap();
     assert_eq!(tpm.suggestion.as_deref(), Some("a"));
     assert_eq!(tpm.surfaces[1].probability, 0.0);
+    // A learned pair that is seen to leave only while tracking keeps μ = ∞ but loses P = 1.
+    let mut env = env1(&["a", "b"]);
+    ingest_z(&mut env, &snap("a", 0, &["cup"]), 0.0);
+    ingest_z(&mut env, &snap("b", 5, &["cup"]), 0.0);
+    ingest_z(&mut env, &snap("b", 6, &[]), 0.0);
+    track(&mut env, snap("a", 10, &[]));
+    let a = env.pair("cup", "a").unwrap();
+    assert_eq!((a.present, a.mu), (false, f64::INFINITY));
+    let tpm = env.suggest("cup", 11 * M, Strategy::Tpm, 0).unwrap();
+    assert_eq!(tpm.suggestion.as_deref(), Some("b"));
 }
