@@ -62,9 +62,13 @@
 
   function listOf(data) {
     const l = Array.isArray(data) ? data : data.suggestions || data.ranking || data.surfaces || data.results || [];
+    // src/search: Suggestion {suggestion, surfaces: [RankedSurface {rank, surface, score,
+    // probability, mu (ms, null = ∞ or never seen), last_seen, observations, present}]}.
     return l.map((s) => ({
       surface: s.surface || s.name,
-      p: Number(pick(s, ['p', 'P', 'probability', 'score']) ?? 0),
+      p: Number(pick(s, ['probability', 'p', 'P', 'score']) ?? 0),
+      score: pick(s, ['score']),
+      observations: pick(s, ['observations']),
       mu: pick(s, ['mu', 'μ', 'mean_ms', 'mu_ms']),
       seen: pick(s, ['last_seen', 't_last', 'last_seen_at', 't']),
     }));
@@ -94,10 +98,10 @@
     const rows = STRATEGIES.map(([s, label]) => {
       const a = answers[s];
       if (!Array.isArray(a)) return `<tr><th scope="row">${h(label)}</th><td colspan="2">${h(a.error)}</td></tr>`;
-      return `<tr><th scope="row">${h(label)}</th><td>${a[0] ? h(a[0].surface) : '—'}</td><td>${a.slice(0, 4).map((x) => `${h(x.surface)} (${x.p.toFixed(2)})`).join(', ')}</td></tr>`;
+      return `<tr><th scope="row">${h(label)}</th><td>${a[0] ? h(a[0].surface) : '—'}</td><td>${a.slice(0, 4).map((x) => `${h(x.surface)}${s === 'tpm' || s === 'tp_random' ? ` (P ${x.p.toFixed(2)})` : ''}`).join(' › ')}</td></tr>`;
     });
     const t = document.createElement('div');
-    t.innerHTML = `<table class="data" id="strategies"><caption>Each strategy's answer for ${h(item)}</caption><thead><tr><th scope="col">Strategy</th><th scope="col">Look first at</th><th scope="col">Ranking (score)</th></tr></thead><tbody>${rows.join('')}</tbody></table>`;
+    t.innerHTML = `<table class="data" id="strategies"><caption>Each strategy's answer for ${h(item)}</caption><thead><tr><th scope="col">Strategy</th><th scope="col">Look first at</th><th scope="col">Ranking, best first</th></tr></thead><tbody>${rows.join('')}</tbody></table>`;
     box.appendChild(t);
     renderCurves(item, at, Array.isArray(tpm) ? tpm : []);
   }

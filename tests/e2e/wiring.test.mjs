@@ -58,13 +58,15 @@ export default async function wiring() {
       await http(server.base, `/api/v1/environments/${envId}/snapshots`, { method: 'POST', token: created.data.robot_token, body: { surface: ['Counter', 'Dining Table', 'Shelf'][i % 3], observed_at: t0 + i * 30 * 60e3, items: i % 2 ? ['Plate'] : [] } });
     }
     const HOUR = 3600e3;
+    // The shape of src/search/query.rs: Suggestion { surfaces: [RankedSurface] }.
     const search = (strategy) => {
       const base = [
-        { surface: 'Counter', p: 0.71, mu: 5 * HOUR, last_seen: t0 + 2.5 * HOUR },
-        { surface: 'Dining Table', p: 0.42, mu: 2 * HOUR, last_seen: t0 + 1.5 * HOUR },
-        { surface: 'Shelf', p: 0.05, mu: 0.5 * HOUR, last_seen: t0 },
+        { rank: 1, surface: 'Counter', score: 0.71, probability: 0.71, mu: 5 * HOUR, last_seen: t0 + 2.5 * HOUR, observations: 2, present: true },
+        { rank: 2, surface: 'Dining Table', score: 0.42, probability: 0.42, mu: 2 * HOUR, last_seen: t0 + 1.5 * HOUR, observations: 1, present: false },
+        { rank: 3, surface: 'Shelf', score: 1, probability: 1, mu: null, last_seen: t0, observations: 1, present: true },
       ];
-      return { item: 'Plate', strategy, suggestions: strategy === 'random' ? base.slice().reverse().map((s) => ({ surface: s.surface, p: 1 / 3 })) : base };
+      const surfaces = strategy === 'random' ? base.slice().reverse().map((x, i) => ({ ...x, rank: i + 1, score: 1 / 3 })) : base;
+      return { item: 'Plate', at: t0 + 3 * HOUR, strategy, seed: strategy.includes('random') ? 7 : null, suggestion: surfaces[0].surface, surfaces };
     };
 
     const context = await browser.newContext({ viewport: { width: 1280, height: 900 }, deviceScaleFactor: 1 });
