@@ -96,7 +96,11 @@ mod tests {
                     .find(|c: char| c == '"' || c == '\'' || c == ')' || c.is_whitespace())
                     .unwrap_or(rest.len());
                 let url = &rest[..end];
-                assert!(served.contains(url), "{} names {url}, which is not embedded", a.path);
+                assert!(
+                    served.contains(url),
+                    "{} names {url}, which is not embedded",
+                    a.path
+                );
             }
             assert!(!text.contains("https://cdn"), "{} loads from a CDN", a.path);
         }

@@ -155,6 +155,10 @@ const Charts = (() => {
       all.push({ x: e.mean[0] - sx, y: e.mean[1] - sy }, { x: e.mean[0] + sx, y: e.mean[1] + sy });
     }
     if (opts.extent) all.push({ x: opts.extent.x0, y: opts.extent.y0 }, { x: opts.extent.x1, y: opts.extent.y1 });
+    for (const sh of opts.shapes || []) {
+      const r = Math.hypot(sh.footprint.width, sh.footprint.depth) / 2;
+      all.push({ x: sh.pose.x - r, y: sh.pose.y - r }, { x: sh.pose.x + r, y: sh.pose.y + r });
+    }
     let xa = Math.min(...all.map((p) => p.x)), xb = Math.max(...all.map((p) => p.x));
     let ya = Math.min(...all.map((p) => p.y)), yb = Math.max(...all.map((p) => p.y));
     if (!all.length) { xa = -1; xb = 1; ya = -1; yb = 1; }
@@ -178,6 +182,16 @@ const Charts = (() => {
         if (p.title) c.appendChild(el('title', {}, p.title));
         g.appendChild(c);
       }
+    }
+    const unit = x(1) - x(0); // pixels per metre (equal on both axes)
+    for (const sh of opts.shapes || []) {
+      const w = sh.footprint.width * unit, d = sh.footprint.depth * unit;
+      const gg = el('g', { class: 'shape mark', transform: `translate(${x(sh.pose.x).toFixed(1)},${y(sh.pose.y).toFixed(1)}) rotate(${(-(sh.pose.theta || 0) * 180 / Math.PI).toFixed(1)})` });
+      gg.appendChild(el('rect', { x: -w / 2, y: -d / 2, width: w, height: d, rx: Math.min(w, d) * 0.2, fill: sh.colour, 'fill-opacity': sh.reference ? 0.35 : 0.8, stroke: '#222', 'stroke-width': 1 }));
+      if (!sh.reference) gg.appendChild(el('line', { x1: 0, y1: 0, x2: w / 2, y2: 0, stroke: '#fff', 'stroke-width': 2 }));
+      if (sh.title) gg.appendChild(el('title', {}, sh.title));
+      g.appendChild(gg);
+      if (sh.label) g.appendChild(el('text', { x: x(sh.pose.x), y: y(sh.pose.y) - Math.max(w, d) / 2 - 4, 'text-anchor': 'middle', class: 'shape-label' }, sh.label));
     }
     for (const e of opts.ellipses || []) {
       g.appendChild(el('path', { class: 'ellipse' + (e.chosen ? ' chosen' : ''), d: ellipsePath(e.mean, e.cov, x, y), stroke: e.colour || '#333', 'stroke-dasharray': e.chosen ? null : '5 3' }, el('title', {}, e.title || '2σ ellipse')));

@@ -62,7 +62,7 @@
     const bits = [];
     if (tpl.version !== undefined) bits.push('v' + h(tpl.version));
     bits.push(`${models.length} models, ${valid} valid`);
-    const status = tpl.status || tpl.state || (tpl.job && tpl.job.status);
+    const status = tpl.status || tpl.state || (tpl.job && (tpl.job.state || tpl.job.status));
     if (status) bits.push(h(status));
     return `<span class="badge good">${bits.join(' · ')}</span>`;
   }

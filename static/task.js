@@ -145,15 +145,19 @@
     const ms = models();
     const meta = [];
     if (template.version !== undefined) meta.push(`version ${h(template.version)}`);
-    const status = template.status || template.state || (template.job && template.job.status);
+    if (template.placements !== undefined) meta.push(`trained on ${h(template.placements)} placements`);
+    const status = template.status || template.state || (template.job && (template.job.state || template.job.status));
     if (status) meta.push(h(status));
     const params = T().params || template.params || template;
     if (params.delta !== undefined) meta.push(`δ = ${num(params.delta, 2)}`);
     if (params.alpha !== undefined) meta.push(`α = ${num(params.alpha, 2)}`);
     if (T().total_placements !== undefined) meta.push(`|D| = ${T().total_placements}`);
     if (template.trained_at || template.created_at) meta.push(`trained ${h(SPAT.fmtTime(template.trained_at || template.created_at))}`);
-    const pinned = template.pinned || template.pinned_hypothesis;
-    if (pinned) meta.push(`pinned hypothesis: ${h(typeof pinned === 'object' ? `${pinned.item} | ${pinned.reference && pinned.reference.name ? pinned.reference.name : pinned.reference}` : pinned)}`);
+    // Pins (store::Pin {item, reference_kind, reference_name}): a local preference per item.
+    let pins = template.pins || template.pinned || template.pinned_hypothesis || [];
+    if (!Array.isArray(pins)) pins = [pins];
+    const pinText = (p) => (typeof p === 'object' ? `${p.item} | ${p.reference_name || (p.reference && p.reference.name) || p.reference} (${p.reference_kind || (p.reference && p.reference.kind) || ''})` : String(p));
+    meta.push(pins.length ? `pinned hypothesis: ${pins.map((p) => h(pinText(p))).join('; ')}` : 'no pinned hypothesis');
     box.innerHTML = `<p>${meta.join(' · ') || ''} ${ms.length} models, ${ms.filter((m) => m.valid).length} valid (marked green), best first.</p>`;
     const rows = ms.map((m) => `<tr class="${m.valid ? 'valid' : ''}"><td>${h(m.item)}</td><td>${h(refLabel(m))}</td>
       <td class="num">${num(M.pi(m))}</td><td class="num">${num(M.psi(m))}</td><td class="num">${num(M.phi(m))}</td><td class="num">${M.k(m) ?? '—'}</td><td class="num">${M.n(m) ?? '—'}</td>
@@ -201,17 +205,22 @@
     for (const [root, items] of groups) {
       const [kind, name] = root.split(':');
       const pts = items.map((i) => ({ item: i, pose: poseOf(i) }));
-      const series = pts.map((p) => ({ label: p.item, colour: itemColour(p.item), points: [{ x: p.pose.x, y: p.pose.y, title: `${p.item}: x ${num(p.pose.x, 2)} m, y ${num(p.pose.y, 2)} m, θ ${num((p.pose.theta * 180) / Math.PI, 0)}°` }] }));
-      const refFp = kind.toLowerCase().startsWith('poi') ? { x0: -0.225, y0: -0.225, x1: 0.225, y1: 0.225 } : null;
-      const svg = Charts.scatter(series, {
-        id: 'template-' + name, label: `Template about ${name}`, xLabel: `x in the ${name} frame (m)`, yLabel: 'y (m)', r: 7, extent: refFp,
+      const isPoi = kind.toLowerCase().startsWith('poi');
+      // The reference: a POI (a chair, 0.45 m square, as in the demo) or the surface origin.
+      const refShape = isPoi ? [{ pose: { x: 0, y: 0, theta: 0 }, footprint: { width: 0.45, depth: 0.45 }, colour: '#9aa7b5', reference: true, label: name, title: `${name} (reference, at its origin)` }] : [];
+      const shapes = refShape.concat(pts.map((p) => ({
+        pose: p.pose, footprint: footprints.get(p.item) || { width: 0.1, depth: 0.1 }, colour: itemColour(p.item), label: p.item,
+        title: `${p.item}: x ${num(p.pose.x, 2)} m, y ${num(p.pose.y, 2)} m, θ ${num((p.pose.theta * 180) / Math.PI, 0)}° in the ${name} frame`,
+      })));
+      const svg = Charts.scatter([], {
+        id: 'template-' + name, label: `Template about ${name}: ${items.join(', ')}`, xLabel: `x in the ${name} frame (m)`, yLabel: 'y (m)', shapes,
         means: [{ x: 0, y: 0, label: `${name} (reference origin)` }],
-        legend: pts.map((p) => ({ label: p.item, colour: itemColour(p.item) })), width: 420, height: 340,
+        legend: pts.map((p) => ({ label: p.item, colour: itemColour(p.item) })), width: 420, height: 360,
       });
       const card = document.createElement('div');
       card.className = 'card';
-      card.innerHTML = `<h3>${kind.toLowerCase().startsWith('poi') ? 'About a ' : 'On '}${h(name)}</h3>`;
-      card.appendChild(Charts.figure(svg, `Items at their best valid model's mean, relative to ${name} (+ marks its origin); chained through item references.`));
+      card.innerHTML = `<h3>${isPoi ? 'About a ' : 'On '}${h(name)}</h3>`;
+      card.appendChild(Charts.figure(svg, `Each item drawn at its best valid model's mean (position and turn), relative to ${name} (+ marks its origin), chained through item references (thesis Fig. 5.9).`));
       cards.appendChild(card);
     }
     box.appendChild(cards);

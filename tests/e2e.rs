@@ -48,7 +48,9 @@ fn browser_end_to_end() {
         if std::env::var_os("CI").is_some() {
             panic!("{msg}\n(CI is set, so this is a failure)");
         }
-        eprintln!("\n==================== SKIPPED ====================\n{msg}\n=================================================\n");
+        eprintln!(
+            "\n==================== SKIPPED ====================\n{msg}\n=================================================\n"
+        );
         return;
     }
     let shots = std::env::var_os("SPAT_E2E_SCREENSHOTS")

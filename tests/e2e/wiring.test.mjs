@@ -43,7 +43,7 @@ export default async function wiring() {
       model('Cup|item:Plate', 'Cup', ref('item', 'Plate'), 0.4, 0.3, pose(0.22, 0.18, 0)),
       model('Cup|surface:Dining Table', 'Cup', ref('surface', 'Dining Table'), 1.8, 0.0, pose(0.3, 0.1, 0)),
     ].sort((a, b) => a.phi - b.phi || a.pi - b.pi);
-    const template = { version: 3, task_id: task.id, status: 'trained', trained_at: Date.UTC(2026, 0, 5), template: { params: { alpha: 0.5, delta: 1.1 }, items: ['Cup', 'Fork', 'Plate', 'Spoon'], total_placements: 200, min_points: 10, models, datasets: models.map((m, i) => fitted(m, 17 + i)), pruned: [], failed: [] } };
+    const template = { version: 3, task_id: task.id, status: 'trained', placements: 200, pins: [{ task_id: task.id, item: 'Cup', reference_kind: 'item', reference_name: 'Plate', created_at: Date.UTC(2026, 0, 6) }], trained_at: Date.UTC(2026, 0, 5), template: { params: { alpha: 0.5, delta: 1.1 }, items: ['Cup', 'Fork', 'Plate', 'Spoon'], total_placements: 200, min_points: 10, models, datasets: models.map((m, i) => fitted(m, 17 + i)), pruned: [], failed: [] } };
     const plan = (kind, alpha, delta) => {
       const order = kind === 'optimal' ? ['Plate', 'Fork', 'Spoon', 'Cup'] : ['Fork', 'Spoon', 'Plate', 'Cup'];
       const steps = order.map((item) => { const m = models.find((x) => x.item === item && x.valid); return { item, reference: m.reference, pi: m.pi, phi: m.phi, valid: true, pinned: false }; });
@@ -101,7 +101,8 @@ export default async function wiring() {
     assertEq(await page.locator('#models-table tbody tr').count(), models.length, 'one row per model');
     assertEq(await page.locator('#models-table tbody tr.valid').count(), 4, 'valid models are marked');
     assertEq(await page.locator('#template svg.chart').count(), 1, 'one template figure: everything chains to the chair');
-    assertEq(await page.locator('#template svg.chart .point.mark').count(), 4, 'the template figure shows the four items');
+    assertEq(await page.locator('#template svg.chart .shape.mark').count(), 5, 'the template figure shows the chair and the four items');
+    assert((await page.textContent('#template')).includes('pinned hypothesis: Cup | Plate (item)'), 'the pinned hypothesis is shown');
     assertEq((await page.locator('#plan-optimal ol.plan li').allTextContents()).map((t) => t.split(' | ')[0]), ['Plate', 'Fork', 'Spoon', 'Cup'], 'optimal plan steps in order');
     assertEq(await page.locator('#plan-greedy ol.plan li').count(), 4, 'greedy plan has four steps');
     assertEq(await page.locator('#datasets .card').count(), models.length, 'one plot per dataset');
