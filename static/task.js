@@ -110,6 +110,24 @@
     }
     fig.appendChild(legend);
     box.appendChild(fig);
+    // Zoom on the surface most placements went to (the dining table for the table tasks).
+    const counts = new Map();
+    for (const p of placements) counts.set(p.surface, (counts.get(p.surface) || 0) + 1);
+    const top = [...counts.entries()].sort((a, b) => b[1] - a[1])[0];
+    const ts = top && flat.surfaces.find((x) => x.name === top[0]);
+    if (ts) {
+      const cs = SPAT.corners(ts.pose, ts.footprint).concat(ts.poi.flatMap((q) => SPAT.corners(q.pose, q.footprint)));
+      const zx0 = Math.min(...cs.map((c) => c.x)) - 0.25, zx1 = Math.max(...cs.map((c) => c.x)) + 0.25;
+      const zy0 = Math.min(...cs.map((c) => c.y)) - 0.25, zy1 = Math.max(...cs.map((c) => c.y)) + 0.25;
+      const zoom = svg.cloneNode(true);
+      zoom.id = 'placements-zoom';
+      zoom.setAttribute('data-chart', 'placements-zoom');
+      zoom.setAttribute('viewBox', `${zx0} ${-zy1} ${zx1 - zx0} ${zy1 - zy0}`);
+      zoom.setAttribute('aria-label', `Zoom on ${ts.name}: the ${top[1]} placements on it, with its POIs`);
+      zoom.classList.add('zoom');
+      const zf = Charts.figure(zoom, `Zoom on ${ts.name} (${top[1]} of ${placements.length} placements), each in its own session's frame of the surface.`);
+      box.appendChild(zf);
+    }
     // Where the crowd put things: counts per surface and item.
     const surfaces = [...new Set(placements.map((p) => p.surface))].sort();
     const rows = surfaces.map((s) => `<tr><th scope="row">${h(s)}</th>${itemNames.map((i) => `<td class="num">${placements.filter((p) => p.surface === s && p.item === i).length}</td>`).join('')}</tr>`);

@@ -3,7 +3,8 @@
 // request interception: the views are wired and counted before the real endpoints exist.
 // When the server itself lists an endpoint in /openapi.json, the real one is used instead
 // and dashboard.test.mjs checks it.
-import { startServer, launch, http, watchConsole, checkA11y, shot, taskByName, assert, assertEq, ADMIN } from './lib.mjs';
+import path from 'node:path';
+import { SHOTS, startServer, launch, http, watchConsole, checkA11y, shot, taskByName, assert, assertEq, ADMIN } from './lib.mjs';
 
 const ref = (kind, name) => ({ kind, name });
 const pose = (x, y, theta = 0) => ({ x, y, theta });
@@ -118,6 +119,7 @@ export default async function wiring() {
     assert(seen.plan.some((q) => q.includes('alpha=0.2') && q.includes('delta=0.9')), 'the plan was requested with the new α and δ');
     await checkA11y(page, '/dashboard/task with a template');
     await shot(page, 'wiring-task', { fullPage: true });
+    await page.locator('#template .card').first().screenshot({ path: path.join(SHOTS, 'wiring-template-figure.png') });
 
     // Environment page: TPM bars, baselines, persistence curves.
     await page.goto(`${server.base}/dashboard/environment?id=${envId}`);
