@@ -296,12 +296,12 @@
     $('all-placed').hidden = left > 0 || !!st.pending;
     $('kbd-place').hidden = !!st.completion;
     $('put-here').disabled = !st.selected && !st.pending;
-    $('put-here').textContent = st.pending ? 'Move it there' : 'Put it there';
     const pend = $('pending');
     pend.hidden = !st.pending;
     if (st.pending) {
       const deg = Math.round((st.pending.pose.theta * 180) / Math.PI);
-      $('pending-text').textContent = `${st.pending.item} on ${st.pending.surface} (x ${st.pending.pose.x.toFixed(2)} m, y ${st.pending.pose.y.toFixed(2)} m), turned ${deg}°.`;
+      const m = (v) => (Math.abs(v) < 0.005 ? 0 : v).toFixed(2);
+      $('pending-text').textContent = `${st.pending.item} on ${st.pending.surface} (x ${m(st.pending.pose.x)} m, y ${m(st.pending.pose.y)} m), turned ${deg === 0 ? 0 : deg}°.`;
     }
     const ol = $('placed-list');
     ol.innerHTML = '';
@@ -392,7 +392,11 @@
   function confirm() {
     if (!st.pending) return;
     const p = st.pending;
-    const placement = { item: p.item, surface: p.surface, pose: { x: round(p.pose.x), y: round(p.pose.y), theta: round(wrap(p.pose.theta)) }, seq: st.nextSeq, status: 'queued' };
+    // Round to µm and keep strictly inside the footprint, so rounding never puts a point on
+    // the far side of an edge the server checks.
+    const fp = surfaceOf(p.surface).footprint;
+    const inside = (v, half) => Math.max(-half + 1e-6, Math.min(half - 1e-6, round(v)));
+    const placement = { item: p.item, surface: p.surface, pose: { x: inside(p.pose.x, fp.width / 2), y: inside(p.pose.y, fp.depth / 2), theta: round(wrap(p.pose.theta)) }, seq: st.nextSeq, status: 'queued' };
     st.nextSeq += 1;
     st.placements.push(placement);
     st.pending = null;

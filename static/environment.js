@@ -42,22 +42,78 @@
   const toLocal = (ms) => { const d = new Date(ms - new Date(ms).getTimezoneOffset() * 60e3); return d.toISOString().slice(0, 16); };
   atInput.value = toLocal(last || Date.now());
   const hasSearch = await has('/api/v1/environments/{id}/search');
-  sel.addEventListener('change', update);
   atInput.addEventListener('change', update);
   renderSnapshots();
   update();
 
+  sel.addEventListener('change', () => detail());
+
   async function update() {
+    const at = atTime();
+    await rankings(at);
+    await detail();
+  }
+
+  function atTime() {
+    return atInput.value ? new Date(atInput.value).getTime() : last || Date.now();
+  }
+
+  /** Every item's surfaces ranked: TPM's P (Eq. 7.3) when the server has search, else how
+   *  often the item was seen on each surface. */
+  async function rankings(at) {
+    const box = $('rankings');
+    box.innerHTML = '';
+    if (!env.items.length) {
+      box.innerHTML = '<p class="notice">The environment has no items.</p>';
+      return;
+    }
+    if (!hasSearch) {
+      const note = document.createElement('p');
+      note.className = 'notice';
+      note.id = 'search-none';
+      note.textContent = "The search endpoint (GET /api/v1/environments/{id}/search) is not available on this server: the bars count how often each item was seen on each surface up to the chosen time, not TPM's P.";
+      box.appendChild(note);
+    }
+    for (const item of env.items) {
+      const card = document.createElement('div');
+      card.className = 'card ranking';
+      card.innerHTML = `<h3>${h(item)}</h3>`;
+      if (hasSearch) {
+        try {
+          const { data } = await api(`/api/v1/environments/${id}/search?item=${encodeURIComponent(item)}&at=${at}&strategy=tpm`);
+          const l = listOf(data);
+          card.appendChild(Charts.figure(Charts.hbars(l.map((s, i) => ({ label: s.surface, value: s.p, colour: i === 0 ? colour(2) : colour(5), title: `${s.surface}: P = ${s.p.toFixed(3)}` })), {
+            id: `tpm-ranking-${item}`, label: `P(${item} on each surface) by TPM`, xLabel: `P(${item} is there)`, xMax: 1, valueFormat: (v) => v.toFixed(2), width: 420,
+          }), l[0] ? `Look first at ${l[0].surface}.` : 'Never seen.'));
+        } catch (e) {
+          card.insertAdjacentHTML('beforeend', `<p class="notice">${h(e.message)}</p>`);
+        }
+      } else {
+        const counts = new Map(env.surfaces.map((s) => [s, 0]));
+        for (const s of snaps) if (s.observed_at <= at && s.items.includes(item)) counts.set(s.surface, (counts.get(s.surface) || 0) + 1);
+        const data = [...counts.entries()].map(([label, value]) => ({ label, value })).sort((a, b) => b.value - a.value);
+        card.appendChild(Charts.figure(Charts.hbars(data.map((d, i) => Object.assign(d, { colour: colour(i === 0 && d.value > 0 ? 2 : 5) })), {
+          id: `seen-counts-${item}`, label: `Times ${item} was seen per surface`, xLabel: `times seen (count)`, integer: true, width: 420,
+        })));
+      }
+      box.appendChild(card);
+    }
+  }
+
+  async function detail() {
     const item = sel.value;
-    const at = atInput.value ? new Date(atInput.value).getTime() : last || Date.now();
+    const at = atTime();
     renderTimeline(item);
     if (!item) {
-      $('search').innerHTML = '<p class="notice">The environment has no items.</p>';
+      $('search').innerHTML = '';
       $('curves').innerHTML = '';
       return;
     }
     if (hasSearch) await renderSearch(item, at);
-    else renderObserved(item, at);
+    else {
+      $('search').innerHTML = '<p class="muted">TPM and the baselines answer here once the server has the search endpoint.</p>';
+      $('curves').innerHTML = '<p class="notice" id="curves-none">No persistence models on this server yet (they come with the search endpoint).</p>';
+    }
   }
 
   function listOf(data) {
@@ -88,13 +144,6 @@
     }
     box.innerHTML = '';
     const tpm = answers.tpm;
-    if (Array.isArray(tpm) && tpm.length) {
-      box.appendChild(Charts.figure(Charts.hbars(tpm.map((s, i) => ({ label: s.surface, value: s.p, colour: i === 0 ? colour(2) : colour(5), title: `${s.surface}: P = ${s.p.toFixed(3)}` })), {
-        id: 'tpm-ranking', label: `P(${item} on surface) at the chosen time, by TPM`, xLabel: `P(${item} is on the surface) at ${fmtTime(at)}`, xMax: 1, valueFormat: (v) => v.toFixed(3),
-      }), 'TPM ranking (Eq. 7.3), highest first: look there first.'));
-    } else {
-      box.insertAdjacentHTML('beforeend', `<p class="notice">TPM has no answer for ${h(item)}${tpm && tpm.error ? ': ' + h(tpm.error) : ' (never seen)'}.</p>`);
-    }
     const rows = STRATEGIES.map(([s, label]) => {
       const a = answers[s];
       if (!Array.isArray(a)) return `<tr><th scope="row">${h(label)}</th><td colspan="2">${h(a.error)}</td></tr>`;
@@ -130,25 +179,6 @@
     box.appendChild(Charts.figure(Charts.lines(series, {
       id: 'persistence-curves', label: `Persistence curves of ${item}`, xLabel: 'hours after the chosen time', yLabel: `P(${item} still there)`, yMin: 0, yMax: 1, xMin: 0, width: 640, height: 320,
     }), 'P(t) = exp(−(t − t_last seen)/μ) per surface (thesis Eq. 7.3, Fig. 7.1).'));
-  }
-
-  /** Without the search endpoint: what the snapshots say (times seen, last seen). */
-  function renderObserved(item, at) {
-    const box = $('search');
-    box.innerHTML = '<p class="notice" id="search-none">The search endpoint (GET /api/v1/environments/{id}/search) is not available on this server: below are the raw observations (how often and when the item was last seen on each surface), not TPM\'s ranking.</p>';
-    const seen = new Map(env.surfaces.map((s) => [s, { n: 0, last: null }]));
-    for (const s of snaps) {
-      if (s.observed_at > at || !s.items.includes(item)) continue;
-      const e = seen.get(s.surface) || { n: 0, last: null };
-      e.n += 1;
-      e.last = s.observed_at;
-      seen.set(s.surface, e);
-    }
-    const data = [...seen.entries()].map(([surface, e]) => ({ label: surface, value: e.n, title: `${surface}: seen ${e.n} times, last ${fmtTime(e.last)}` })).sort((a, b) => b.value - a.value);
-    box.appendChild(Charts.figure(Charts.hbars(data.map((d, i) => Object.assign(d, { colour: colour(i === 0 ? 2 : 5) })), {
-      id: 'seen-counts', label: `Times ${item} was seen per surface`, xLabel: `times ${item} was seen (count)`, integer: true,
-    }), 'Most-frequent view of the observations, up to the chosen time.'));
-    $('curves').innerHTML = '<p class="notice" id="curves-none">No persistence models on this server yet (they come with the search endpoint).</p>';
   }
 
   function renderTimeline(item) {

@@ -48,7 +48,11 @@ fn browser_end_to_end() {
         if std::env::var_os("CI").is_some() {
             panic!("{msg}\n(CI is set, so this is a failure)");
         }
-        eprintln!(
+        // Straight to the process's stderr: libtest captures eprintln! of passing tests,
+        // and a skip must be seen.
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr(),
             "\n==================== SKIPPED ====================\n{msg}\n=================================================\n"
         );
         return;

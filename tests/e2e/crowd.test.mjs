@@ -52,6 +52,11 @@ export default async function crowd() {
     const context = await browser.newContext({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 1, hasTouch: true });
     const page = await context.newPage();
     const con = watchConsole(page);
+    // No bias (thesis §5.3.1): the crowd page never asks for others' placements or a model.
+    const forbidden = [];
+    page.on('request', (r) => {
+      if (/\/api\/v1\/tasks\/\d+\/(placements|template|plan)|\/search\?|\/environments/.test(r.url())) forbidden.push(r.url());
+    });
 
     // The chooser lists the tasks.
     await page.goto(server.base + '/crowd');
@@ -216,6 +221,7 @@ export default async function crowd() {
     await page.waitForSelector('#done:not([hidden])');
     assertEq((await page.textContent('#completion-code')).trim(), code, 'the code survives a reload');
     con.check('the crowd page');
+    assertEq(forbidden, [], 'the crowd page requested no placements of others, no template, no plan');
     await context.close();
   } finally {
     await close();

@@ -94,9 +94,11 @@ export default async function dashboards() {
       if (has('/api/v1/environments/{id}/search')) {
         await page.waitForSelector('#strategies');
         assertEq(await page.locator('#strategies tbody tr').count(), 5, `${env.name}: TPM and the four baselines answer`);
-      } else if (env.items.length) {
-        await page.waitForSelector('svg[data-chart="seen-counts"]');
-        assertEq(await marks(page, 'seen-counts'), env.surfaces.length, `${env.name}: one bar per surface`);
+      } else {
+        for (const item of env.items) {
+          await page.waitForSelector(`svg[data-chart="seen-counts-${item}"]`);
+          assertEq(await marks(page, `seen-counts-${item}`), env.surfaces.length, `${env.name}: one bar per surface for ${item}`);
+        }
       }
       await checkA11y(page, `/dashboard/environment (${env.name})`);
       await shot(page, `dashboard-environment-${env.id}`, { fullPage: true });

@@ -123,8 +123,9 @@ export default async function wiring() {
 
     // Environment page: TPM bars, baselines, persistence curves.
     await page.goto(`${server.base}/dashboard/environment?id=${envId}`);
-    await page.waitForSelector('svg[data-chart="tpm-ranking"]');
-    assertEq(await page.locator('svg[data-chart="tpm-ranking"] .mark').count(), 3, 'one TPM bar per surface');
+    await page.waitForSelector('svg[data-chart="tpm-ranking-Cup"]');
+    for (const item of ['Plate', 'Cup']) assertEq(await page.locator(`svg[data-chart="tpm-ranking-${item}"] .mark`).count(), 3, `one TPM bar per surface for ${item}`);
+    await page.waitForSelector('#strategies');
     assertEq(await page.locator('#strategies tbody tr').count(), 5, 'TPM and four baselines');
     assertEq(await page.locator('svg[data-chart="persistence-curves"] .mark').count(), 3, 'one persistence curve per surface');
     await checkA11y(page, '/dashboard/environment with search');
