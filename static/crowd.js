@@ -216,6 +216,7 @@
     const k = r.width > 0 && r.height > 0 ? Math.max(v.w / r.width, v.h / r.height) : 0.01;
     svg.style.setProperty('--k', String(k));
     svg.classList.toggle('near', k < 0.012);
+    placePendingPanel();
   }
 
   function itemIndex(name) {
@@ -256,6 +257,7 @@
       dyn.appendChild(el('line', { class: 'rot-arm', x1: wp.x, y1: -wp.y, x2: hx, y2: -hy }));
       dyn.appendChild(el('circle', { class: 'rot-handle', id: 'rot-handle', cx: hx, cy: -hy, r: 0.06 }, el('title', {}, 'Drag to turn')));
     }
+    placePendingPanel();
     // Surface highlighting.
     for (const [name, poly] of polys) {
       poly.classList.toggle('allowed', !!(st.hover === name && (st.selected || st.pending)));
@@ -263,6 +265,24 @@
       poly.classList.toggle('target', !!(st.pending && st.pending.surface === name));
     }
     renderPanel();
+  }
+
+  /** The confirm panel overlays the map: at the bottom, or at the top when the item being
+   *  placed sits in the lower part of the map, so the panel never hides it. */
+  function placePendingPanel() {
+    const panel = $('pending');
+    if (!st.pending) return;
+    const s = surfaceOf(st.pending.surface);
+    const wp = compose(s.pose, st.pending.pose);
+    const ctm = svg.getScreenCTM();
+    if (!ctm) return;
+    const pt = svg.createSVGPoint();
+    pt.x = wp.x;
+    pt.y = -wp.y;
+    const q = pt.matrixTransform(ctm);
+    const r = svg.getBoundingClientRect();
+    const lower = q.y - r.top > r.height * 0.55;
+    if (panel.classList.contains('at-top') !== lower) panel.classList.toggle('at-top', lower);
   }
 
   function itemLabel(name, wp) {

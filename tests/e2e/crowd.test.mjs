@@ -82,6 +82,28 @@ export default async function crowd() {
     await checkA11y(page, 'crowd page, start');
     await shot(page, 'crowd-start');
 
+    // Pan with a mouse drag, zoom with a two-finger pinch (CDP touch events), back with Fit.
+    const vb = () => page.evaluate(() => document.getElementById('map').getAttribute('viewBox').split(' ').map(Number));
+    const home = await vb();
+    const box = await page.locator('#map').boundingBox();
+    const mx = box.x + box.width / 2, my = box.y + box.height / 2;
+    await page.mouse.move(mx, my);
+    await page.mouse.down();
+    await page.mouse.move(mx + 60, my + 40, { steps: 5 });
+    await page.mouse.up();
+    const panned = await vb();
+    assert(panned[0] < home[0] && panned[1] < home[1] && panned[2] === home[2], `dragging pans the map (${home} → ${panned})`);
+    assertEq(await page.locator('#pending:not([hidden])').count(), 0, 'a drag does not place anything');
+    const cdp = await context.newCDPSession(page);
+    const touch = (type, pts) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: pts.map(([x, y], id) => ({ x, y, id })) });
+    await touch('touchStart', [[mx - 30, my], [mx + 30, my]]);
+    for (let i = 1; i <= 5; i++) await touch('touchMove', [[mx - 30 - i * 12, my], [mx + 30 + i * 12, my]]);
+    await touch('touchEnd', []);
+    const pinched = await vb();
+    assert(pinched[2] < panned[2] * 0.6, `a pinch zooms in (${panned[2]} → ${pinched[2]})`);
+    await page.click('#zoom-fit');
+    assertEq(await vb(), home, 'Fit restores the whole home');
+
     const plan = [
       { item: 'Plate', local: { x: 0.0, y: -0.2 } },
       { item: 'Fork', local: { x: -0.25, y: -0.2 } },
