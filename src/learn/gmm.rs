@@ -400,15 +400,20 @@ fn pass(
                 m = lp;
             }
         }
+        // Components more than 36 nats below the best have a relative weight under
+        // 2.3e-16 (below f64 resolution of the sum): skip their exp and statistics.
         let mut s = 0.0;
         for l in ls.iter_mut() {
-            *l = (*l - m).exp();
+            let d = *l - m;
+            *l = if d > -36.0 { d.exp() } else { 0.0 };
             s += *l;
         }
         total += m + s.ln();
         let inv = 1.0 / s;
         for ((st, l), d) in stats.iter_mut().zip(ls.iter()).zip(ds.iter()) {
-            st.add(l * inv, d);
+            if *l > 0.0 {
+                st.add(l * inv, d);
+            }
         }
     }
     total

@@ -1,0 +1,197 @@
+#!/usr/bin/env python3
+"""Side-by-side comparison of SPAT's dataset training with scikit-learn (issue 3).
+
+Both sides fit exactly the same points: the SplitMix64 + Box-Muller generator of
+src/bench/learn.rs (`bench_points`) is repeated here bit for bit (data seed 1, test seed 2).
+Both choose K by the thesis's Alg. 1 (SPEC §3): 10 folds, a fresh random partition per K,
+summed held-out log-likelihood from -inf, K grows while it rises, cap 10; then EM on all
+points. scikit-learn: GaussianMixture(covariance_type="full", reg_covar=1e-6, tol=1e-3,
+max_iter=100, init_params="k-means++", n_init=1) -- the same initialisation, stopping rule
+and ridge as ours -- on ONE thread (SPEC §9), via threadpoolctl and the environment.
+
+Our timings come from the release test `bench::learn::tests::json_figures`, run here as a
+subprocess right before scikit-learn, on the same machine. Prints medians, the ratio
+ours/sklearn, and the held-out log-likelihood per point on 10 000 fresh points.
+
+Usage: python3 bench/sklearn_compare.py [--sizes 1000,10000,100000] [--runs 3]
+       [--ours-json FILE]  (figures from a previous run instead of running cargo)
+"""
+import argparse
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import time
+
+# One thread for BLAS/OpenMP before numpy is imported (SPEC §9).
+for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[var] = "1"
+
+import numpy as np  # noqa: E402
+import sklearn  # noqa: E402
+from sklearn.mixture import GaussianMixture  # noqa: E402
+from threadpoolctl import threadpool_limits  # noqa: E402
+
+MASK = (1 << 64) - 1
+MIXTURE = [
+    (0.5, (0.0, 0.0, 0.5), (0.05, 0.08, 0.1)),
+    (0.3, (0.4, -0.2, -1.0), (0.1, 0.05, 0.2)),
+    (0.2, (-0.3, 0.5, 1.8), (0.2, 0.2, 0.25)),
+]
+
+
+class SplitMix:
+    def __init__(self, seed):
+        self.s = seed & MASK
+
+    def next_u64(self):
+        self.s = (self.s + 0x9E3779B97F4A7C15) & MASK
+        z = self.s
+        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & MASK
+        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & MASK
+        return z ^ (z >> 31)
+
+    def uniform(self):
+        return (self.next_u64() >> 11) * (1.0 / (1 << 53))
+
+    def normal(self):
+        u1 = 1.0 - self.uniform()
+        u2 = self.uniform()
+        return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
+
+
+def bench_points(n, seed):
+    g = SplitMix(seed)
+    out = np.empty((n, 3))
+    for i in range(n):
+        u = g.uniform()
+        acc = 0.0
+        comp = MIXTURE[-1]
+        for m in MIXTURE:
+            acc += m[0]
+            if u < acc:
+                comp = m
+                break
+        _, mean, sd = comp
+        x = mean[0] + sd[0] * g.normal()
+        y = mean[1] + sd[1] * g.normal()
+        t = mean[2] + sd[2] * g.normal()
+        out[i] = (x, y, t)
+    return out
+
+
+def gmm(k, seed):
+    return GaussianMixture(
+        n_components=k,
+        covariance_type="full",
+        reg_covar=1e-6,
+        tol=1e-3,
+        max_iter=100,
+        init_params="k-means++",
+        n_init=1,
+        random_state=seed,
+    )
+
+
+def select_k(x, folds=10, k_max=10, seed=7):
+    """Alg. 1 as SPEC §3 reads it."""
+    n = len(x)
+    folds = min(folds, n)
+    cap = max(1, min(k_max, n - (n + folds - 1) // folds))
+    best_l, best_k, fits = -math.inf, 1, 0
+    rng = np.random.default_rng(seed)
+    for k in range(1, cap + 1):
+        perm = rng.permutation(n)
+        total = 0.0
+        for f in range(folds):
+            val = perm[f::folds]
+            train = np.setdiff1d(perm, val, assume_unique=True)
+            m = gmm(k, seed + 1000 * k + f).fit(x[train])
+            fits += 1
+            total += m.score_samples(x[val]).sum()
+        if total > best_l:
+            best_l, best_k = total, k
+        else:
+            break
+    return best_k, fits
+
+
+def sklearn_figures(sizes, runs, test):
+    figs = []
+    for n in sizes:
+        x = bench_points(n, 1)
+        times = []
+        for _ in range(runs):
+            t0 = time.perf_counter()
+            k, fits = select_k(x)
+            final = gmm(k, 7).fit(x)
+            times.append(time.perf_counter() - t0)
+        figs.append(
+            {
+                "n": n,
+                "runs": runs,
+                "median_s": float(np.median(times)),
+                "min_s": float(min(times)),
+                "k": k,
+                "fits": fits + 1,
+                "heldout_mean_ll": float(final.score(test)),
+            }
+        )
+    return figs
+
+
+def ours(sizes, runs, repo):
+    env = dict(os.environ)
+    env["SPAT_BENCH_SIZES"] = ",".join(str(s) for s in sizes)
+    env["SPAT_BENCH_RUNS"] = str(runs)
+    env.setdefault("CARGO_TARGET_DIR", "/work/targets/learn")
+    cmd = [
+        "cargo", "test", "--release", "--no-default-features", "--lib",
+        "bench::learn::tests::json_figures", "--", "--ignored", "--nocapture",
+    ]
+    out = subprocess.run(cmd, cwd=repo, env=env, capture_output=True, text=True, check=True).stdout
+    for line in out.splitlines():
+        if line.startswith("SPAT_JSON "):
+            return json.loads(line[len("SPAT_JSON "):])
+    raise SystemExit("no SPAT_JSON line in cargo output:\n" + out)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--sizes", default="1000,10000,100000")
+    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--ours-json", help="our figures from a previous run (JSON list)")
+    args = ap.parse_args()
+    sizes = [int(s) for s in args.sizes.split(",")]
+    repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+    # Check the generator against the Rust test's constant.
+    assert SplitMix(1).next_u64() == 0x910A2DEC89025CC1
+
+    if args.ours_json:
+        with open(args.ours_json) as f:
+            mine = json.load(f)
+    else:
+        mine = ours(sizes, args.runs, repo)
+    test = bench_points(10_000, 2)
+    with threadpool_limits(limits=1):
+        theirs = sklearn_figures(sizes, args.runs, test)
+
+    print(f"scikit-learn {sklearn.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
+          f"one thread (OMP/OPENBLAS/MKL_NUM_THREADS=1 + threadpoolctl), {os.cpu_count()} CPUs, "
+          f"load average {os.getloadavg()[0]:.2f}")
+    print("Same points both sides; K by Alg. 1 (10 folds, cap 10); full covariances, reg 1e-6, tol 1e-3, "
+          "max_iter 100, k-means++ init. Medians over", args.runs, "runs.")
+    hdr = f"{'points':>8} {'ours':>10} {'sklearn':>10} {'ours/sk':>8} {'speedup':>8} {'K':>5} {'fits':>9} {'LL/pt ours':>11} {'LL/pt sk':>9} {'ΔLL %':>7}"
+    print(hdr)
+    for a, b in zip(mine, theirs):
+        ratio = a["median_s"] / b["median_s"]
+        dll = 100.0 * (a["heldout_mean_ll"] - b["heldout_mean_ll"]) / abs(b["heldout_mean_ll"])
+        print(f"{a['n']:>8} {a['median_s']*1e3:>8.1f}ms {b['median_s']*1e3:>8.1f}ms {ratio:>8.3f} {1/ratio:>7.1f}x "
+              f"{a['k']:>2}/{b['k']:<2} {a['fits']:>4}/{b['fits']:<4} {a['heldout_mean_ll']:>11.4f} {b['heldout_mean_ll']:>9.4f} {dll:>+7.2f}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
