@@ -105,6 +105,35 @@ fn pi_invariant_under_rigid_motion() {
         let expect = motion.compose(&m0.mean);
         assert!(expect.distance(&m1.mean) < 1e-6);
     }
+    // With K chosen by Alg. 1 on a three-cluster dataset as well.
+    let pts = crate::bench::learn::bench_points(300, 3);
+    let flags: Vec<bool> = (0..300).map(|i| i % 3 == 0).collect();
+    let (m0, f0) = train_dataset(
+        &dataset_of(&pts, &flags, Reference::item("x")),
+        &LearnParams::default(),
+    )
+    .unwrap();
+    let motion = Pose::new(-1.5, 0.25, 1.1);
+    let moved: Vec<Point> = pts
+        .iter()
+        .map(|p| {
+            let q = motion.compose(&Pose::new(p[0], p[1], p[2]));
+            [q.x, q.y, q.theta]
+        })
+        .collect();
+    let (m1, f1) = train_dataset(
+        &dataset_of(&moved, &flags, Reference::item("x")),
+        &LearnParams::default(),
+    )
+    .unwrap();
+    assert_eq!(f0.selection.k, f1.selection.k);
+    assert!(
+        (m0.pi - m1.pi).abs() < 1e-6 * m0.pi.max(1.0),
+        "{} vs {}",
+        m0.pi,
+        m1.pi
+    );
+    assert!((m0.psi - m1.psi).abs() < 1e-6);
 }
 
 #[test]
