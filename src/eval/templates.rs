@@ -79,7 +79,9 @@ pub struct Experiment {
 pub struct Part {
     pub title: String,
     pub placements: usize,
-    /// The optimal plan is the thesis's (or ties with it in cost and steps, SPEC §9).
+    /// The thesis's finding is reproduced: its optimal plan (tower; napkin up to ties),
+    /// rows bottom to top (pyramid), both magazine hypotheses valid, dishes into the sink,
+    /// spoon and fork best relative to the plate (table setting).
     pub expected_plan: bool,
     /// Every model, sorted by Φ then π.
     pub models: Vec<Model>,

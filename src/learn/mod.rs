@@ -29,7 +29,7 @@ pub use plan::{
 };
 pub use template::{
     FailedDataset, FittedDataset, Hypothesis, Model, Plans, TrainedTemplate, World, WorldPose,
-    sample_poses,
+    sample_poses, sample_world_poses,
 };
 
 use crate::geometry::Pose;

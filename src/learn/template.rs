@@ -313,3 +313,12 @@ pub fn sample_poses(model: &Model, n: usize, seed: u64) -> Vec<Pose> {
         })
         .collect()
 }
+
+/// [`sample_poses`] expressed in the world frame of one reference instance (`frame`, e.g.
+/// a [`WorldPose::frame`] of a [`Hypothesis`]).
+pub fn sample_world_poses(model: &Model, frame: &Pose, n: usize, seed: u64) -> Vec<Pose> {
+    sample_poses(model, n, seed)
+        .iter()
+        .map(|p| frame.compose(p))
+        .collect()
+}

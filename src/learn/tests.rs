@@ -440,6 +440,11 @@ fn query_world_and_sampling() {
         (mx - h.model.mean.x).abs() < 4.0 * h.model.covariance[0][0].sqrt() / 500f64.sqrt() + 1e-9
     );
     assert_eq!(sample_poses(&h.model, 10, 7), sample_poses(&h.model, 10, 7));
+    let w = &h.world[0];
+    let sw = sample_world_poses(&h.model, &w.frame, 10, 7);
+    for (a, b) in sw.iter().zip(sample_poses(&h.model, 10, 7)) {
+        assert!(a.distance(&w.frame.compose(&b)) < 1e-12);
+    }
 }
 
 #[test]
