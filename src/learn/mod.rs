@@ -5,6 +5,18 @@
 //! cross-validation (Alg. 1, [`kfold`]), EM (§2.4, [`gmm`]), π/ψ/Φ ([`ranking`]), the
 //! sorted template with validity ([`template`]) and both execution orders ([`plan`]).
 //! Inputs are sorted canonically first, so the result does not depend on their order.
+//!
+//! What the serving layer calls:
+//! - [`train`]`(placements, layouts, params) -> TrainedTemplate` (JSON-serialisable: params,
+//!   every model, trained datasets with points/flags/labels/components, pruned and failed
+//!   datasets, both default plans); [`build_datasets`] alone for plotting raw datasets;
+//! - [`TrainedTemplate::reweighted`]`(alpha, delta)`: Φ, validity, order and plans for other
+//!   α/δ without retraining;
+//! - [`TrainedTemplate::query`] / [`TrainedTemplate::query_in_world`] (Eq. 5.1) and
+//!   [`TrainedTemplate::hypotheses`] (every valid model, best first);
+//! - [`TrainedTemplate::greedy_plan`] / [`TrainedTemplate::optimal_plan`] with
+//!   [`PlanOptions`] (pinned model per item, present surfaces/POI types);
+//! - [`sample_poses`] / [`sample_world_poses`] from a model's Gaussian, seeded.
 
 pub mod blocks;
 pub mod dataset;

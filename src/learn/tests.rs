@@ -594,6 +594,24 @@ proptest! {
     }
 
     #[test]
+    fn dp_and_dijkstra_agree_with_a_pin(n in 2usize..7, seed in any::<u64>(), pick in any::<usize>()) {
+        let (models, items) = random_models(n, seed);
+        prop_assume!(!models.is_empty());
+        let m = &models[pick % models.len()];
+        let mut opts = PlanOptions::default();
+        opts.pins.insert(m.item.clone(), m.reference.clone());
+        let p = optimal_plan(&models, &items, &opts).unwrap();
+        let d = optimal_cost_dijkstra(&models, &items, &opts).unwrap();
+        if let Some(c) = d {
+            prop_assert!((c - p.cost).abs() < 1e-9, "dp {} dijkstra {}", p.cost, c);
+            if let Some(s) = p.steps.iter().find(|s| s.item == m.item) {
+                prop_assert_eq!(&s.reference, &m.reference);
+                prop_assert!(s.pinned);
+            }
+        }
+    }
+
+    #[test]
     fn placement_order_does_not_change_results(seed in 0u64..1000, shuffle_seed in any::<u64>()) {
         use rand::rngs::Xoshiro256PlusPlus;
         use rand::seq::SliceRandom;
