@@ -189,6 +189,23 @@ pub fn run(quick: bool) -> anyhow::Result<String> {
         )?;
     }
 
+    // π of one cluster (exact, all pairs).
+    for n in if quick {
+        vec![1_000usize, 10_000]
+    } else {
+        vec![1_000, 10_000, 30_000]
+    } {
+        let pts = bench_points(n, 3);
+        let t0 = Instant::now();
+        let pi = crate::learn::ranking::cluster_pi(&pts, n).unwrap_or(f64::NAN);
+        writeln!(
+            out,
+            "  π of one {n}-point cluster (all {} pairs): {:.1} ms (π = {pi:.4})",
+            n * (n - 1) / 2,
+            t0.elapsed().as_secs_f64() * 1e3
+        )?;
+    }
+
     // The napkin task end to end.
     let world = demo::household();
     let layouts: BTreeMap<i64, Layout> = world

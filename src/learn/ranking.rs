@@ -8,19 +8,45 @@
 //! - `ψ = Σ w_j·before_j / Σ w_j` over the chosen cluster, `w_j = N(p_j; μ_c, Σ_c)`.
 //! - `Φ = α·π/δ + (1 − α)·ψ`.
 
-use super::gmm::{Gmm, Point, dist2};
+use super::gmm::{Gmm, Point};
 
-/// π_c of one cluster (Eq. 5.2); `None` below 2 points.
+/// π_c of one cluster (Eq. 5.2); `None` below 2 points. Exact O(|c|²) over all pairs, on
+/// structure-of-arrays data with four independent accumulators so the inner loop
+/// vectorises; for wrapped angles |θ_a − θ_b| < 2π, so `|wrap(d)| = min(|d|, 2π − |d|)`.
 pub fn cluster_pi(points: &[Point], dataset_size: usize) -> Option<f64> {
     let m = points.len();
     if m < 2 {
         return None;
     }
+    let xs: Vec<f64> = points.iter().map(|p| p[0]).collect();
+    let ys: Vec<f64> = points.iter().map(|p| p[1]).collect();
+    let ts: Vec<f64> = points.iter().map(|p| p[2]).collect();
+    let two_pi = 2.0 * std::f64::consts::PI;
+    #[inline(always)]
+    fn dist(xi: f64, yi: f64, ti: f64, x: f64, y: f64, t: f64, two_pi: f64) -> f64 {
+        let dx = xi - x;
+        let dy = yi - y;
+        let a = (ti - t).abs();
+        let dt = a.min(two_pi - a);
+        (dx * dx + dy * dy + dt * dt).sqrt()
+    }
     let mut sum = 0.0;
-    for (i, a) in points.iter().enumerate() {
-        for b in &points[i + 1..] {
-            sum += dist2(a, b).sqrt();
+    for i in 0..m - 1 {
+        let (xi, yi, ti) = (xs[i], ys[i], ts[i]);
+        let (x, y, t) = (&xs[i + 1..], &ys[i + 1..], &ts[i + 1..]);
+        let mut acc = [0.0f64; 4];
+        let chunks = x.len() / 4;
+        for c in 0..chunks {
+            for (l, a) in acc.iter_mut().enumerate() {
+                let j = 4 * c + l;
+                *a += dist(xi, yi, ti, x[j], y[j], t[j], two_pi);
+            }
         }
+        let mut tail = 0.0;
+        for j in 4 * chunks..x.len() {
+            tail += dist(xi, yi, ti, x[j], y[j], t[j], two_pi);
+        }
+        sum += (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail;
     }
     let mean = 2.0 * sum / (m as f64 * (m as f64 - 1.0));
     Some(mean * dataset_size as f64 / m as f64)
