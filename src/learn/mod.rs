@@ -138,21 +138,15 @@ pub fn train_dataset_k(
 }
 
 /// Trains the template of a task from its placements and the world configurations they
-/// were made in (configuration id → layout). Uses up to 2 threads across datasets; the
-/// result is identical for any thread count and any input order.
+/// were made in (configuration id → layout), on the calling thread (a job worker runs
+/// several jobs at once; [`train_with_threads`] spreads one task's datasets over threads).
+/// The result is identical for any thread count and any input order.
 pub fn train(
     placements: &[Placement],
     layouts: &BTreeMap<i64, Layout>,
     params: &LearnParams,
 ) -> Result<TrainedTemplate, LearnError> {
-    train_with_threads(placements, layouts, params, default_threads())
-}
-
-fn default_threads() -> usize {
-    std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1)
-        .min(2)
+    train_with_threads(placements, layouts, params, 1)
 }
 
 /// [`train`] with an explicit number of worker threads (1 = on the calling thread).
