@@ -57,7 +57,7 @@ pub fn run(name: &str, opts: &EvalOptions) -> anyhow::Result<String> {
             let hits = runs.iter().filter(|r| r.parts[i].expected_plan).count();
             writeln!(
                 out,
-                "{:<48} expected optimal plan in {hits}/{} seeds",
+                "{:<48} thesis finding reproduced in {hits}/{} seeds",
                 part.title,
                 runs.len()
             )?;
@@ -177,13 +177,14 @@ fn table(
     let _ = writeln!(out, "{title}");
     let _ = writeln!(
         out,
-        "  {:<14} {:<18} {:>9} {:>9} {:>8} {:>8} {:>4} {:>5} valid",
+        "  {:<14} {:<18} {:>9} {:>9} {:>8} {:>8} {:>8} {:>4} {:>5} valid",
         "λ^i",
         "λ^Θo",
         format!("{what} thesis"),
         format!("{what} ours"),
-        "π ours",
-        "ψ ours",
+        "π",
+        "ψ",
+        "Φ",
         "K",
         "n"
     );
@@ -238,13 +239,14 @@ fn table(
             for m in extra {
                 let _ = writeln!(
                     out,
-                    "  {:<14} {:<18} {:>9} {:>9.4} {:>8.4} {:>8.4} {:>4} {:>5} yes",
+                    "  {:<14} {:<18} {:>9} {:>9.4} {:>8.4} {:>8.4} {:>8.4} {:>4} {:>5} yes",
                     m.item,
                     fmt_ref(&m.reference),
                     "—",
                     if phi { m.phi } else { m.pi },
                     m.pi,
                     m.psi,
+                    m.phi,
                     m.k,
                     m.n
                 );
@@ -987,6 +989,16 @@ mod tests {
         let v: serde_json::Value = serde_json::from_str(&j).unwrap();
         assert_eq!(v.as_array().unwrap().len(), 2);
         assert!(run("nope", &opts(0)).is_err());
+        let s = run(
+            "tower",
+            &EvalOptions {
+                seed: 0,
+                seeds: 3,
+                json: false,
+            },
+        )
+        .unwrap();
+        assert!(s.contains("thesis finding reproduced in 3/3 seeds"), "{s}");
     }
 }
 
