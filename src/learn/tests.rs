@@ -105,6 +105,35 @@ fn pi_invariant_under_rigid_motion() {
         let expect = motion.compose(&m0.mean);
         assert!(expect.distance(&m1.mean) < 1e-6);
     }
+    // With K chosen by Alg. 1 on a three-cluster dataset as well.
+    let pts = crate::bench::learn::bench_points(300, 3);
+    let flags: Vec<bool> = (0..300).map(|i| i % 3 == 0).collect();
+    let (m0, f0) = train_dataset(
+        &dataset_of(&pts, &flags, Reference::item("x")),
+        &LearnParams::default(),
+    )
+    .unwrap();
+    let motion = Pose::new(-1.5, 0.25, 1.1);
+    let moved: Vec<Point> = pts
+        .iter()
+        .map(|p| {
+            let q = motion.compose(&Pose::new(p[0], p[1], p[2]));
+            [q.x, q.y, q.theta]
+        })
+        .collect();
+    let (m1, f1) = train_dataset(
+        &dataset_of(&moved, &flags, Reference::item("x")),
+        &LearnParams::default(),
+    )
+    .unwrap();
+    assert_eq!(f0.selection.k, f1.selection.k);
+    assert!(
+        (m0.pi - m1.pi).abs() < 1e-6 * m0.pi.max(1.0),
+        "{} vs {}",
+        m0.pi,
+        m1.pi
+    );
+    assert!((m0.psi - m1.psi).abs() < 1e-6);
 }
 
 #[test]
@@ -411,6 +440,11 @@ fn query_world_and_sampling() {
         (mx - h.model.mean.x).abs() < 4.0 * h.model.covariance[0][0].sqrt() / 500f64.sqrt() + 1e-9
     );
     assert_eq!(sample_poses(&h.model, 10, 7), sample_poses(&h.model, 10, 7));
+    let w = &h.world[0];
+    let sw = sample_world_poses(&h.model, &w.frame, 10, 7);
+    for (a, b) in sw.iter().zip(sample_poses(&h.model, 10, 7)) {
+        assert!(a.distance(&w.frame.compose(&b)) < 1e-12);
+    }
 }
 
 #[test]
@@ -555,6 +589,24 @@ proptest! {
         for (k, s) in p.steps.iter().enumerate() {
             if s.reference.kind == RefKind::Item {
                 prop_assert!(p.steps[..k].iter().any(|q| q.item == s.reference.name));
+            }
+        }
+    }
+
+    #[test]
+    fn dp_and_dijkstra_agree_with_a_pin(n in 2usize..7, seed in any::<u64>(), pick in any::<usize>()) {
+        let (models, items) = random_models(n, seed);
+        prop_assume!(!models.is_empty());
+        let m = &models[pick % models.len()];
+        let mut opts = PlanOptions::default();
+        opts.pins.insert(m.item.clone(), m.reference.clone());
+        let p = optimal_plan(&models, &items, &opts).unwrap();
+        let d = optimal_cost_dijkstra(&models, &items, &opts).unwrap();
+        if let Some(c) = d {
+            prop_assert!((c - p.cost).abs() < 1e-9, "dp {} dijkstra {}", p.cost, c);
+            if let Some(s) = p.steps.iter().find(|s| s.item == m.item) {
+                prop_assert_eq!(&s.reference, &m.reference);
+                prop_assert!(s.pinned);
             }
         }
     }
