@@ -523,6 +523,31 @@ mod tests {
         assert!(r.train_snapshots > 250 && r.test_queries > 250);
     }
 
+    /// SPEC §8: the context model beats TPM on RA3 and matches it elsewhere (mean over
+    /// three seeds that were not used to choose its kernel: 101..=103).
+    #[test]
+    fn context_beats_tpm_on_ra3_and_matches_elsewhere() {
+        let runs: Vec<ApartmentRun> = (101..=103).map(apartment_run).collect();
+        let mean = |m: usize, c: usize| runs.iter().map(|r| r.accuracy[m][c]).sum::<f64>() / 3.0;
+        let (tpm, ctx) = (0, 5);
+        assert!(
+            mean(ctx, Condition::Ra3 as usize) > mean(tpm, Condition::Ra3 as usize) + 5.0,
+            "RA3: context {} vs TPM {}",
+            mean(ctx, 2),
+            mean(tpm, 2)
+        );
+        for c in Condition::ALL {
+            let c = c as usize;
+            assert!(
+                mean(ctx, c) >= mean(tpm, c) - 4.0,
+                "{}: context {} vs TPM {}",
+                Condition::ALL[c].label(),
+                mean(ctx, c),
+                mean(tpm, c)
+            );
+        }
+    }
+
     #[test]
     fn apartment_schedules_match_the_thesis() {
         use crate::search::sim::{APARTMENT_START as S0, HOUR, MINUTE};

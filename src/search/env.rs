@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use super::SearchError;
 use super::model::{
     GapStats, Millis, MoveOutcome, PairState, RemovalSampler, SeededSampler, Snapshot,
-    SnapshotOutcome, SurfaceClock, UpdateMode, apply_snapshot, robot_moved,
+    SnapshotOutcome, SurfaceClock, UpdateMode, apply_snapshot_trusted, robot_moved,
 };
 use super::query::{QueryContext, Strategy, Suggestion, suggest};
 
@@ -116,7 +116,7 @@ impl Environment {
         }
     }
 
-    /// Alg. 5 for one snapshot ([`apply_snapshot`] with the environment's sampler).
+    /// Alg. 5 for one snapshot ([`super::apply_snapshot`] with the environment's sampler).
     pub fn ingest(&mut self, snap: &Snapshot) -> Result<SnapshotOutcome, SearchError> {
         self.ingest_with(snap, &SeededSampler { seed: self.seed }, UpdateMode::Learn)
     }
@@ -133,7 +133,7 @@ impl Environment {
         for i in &snap.items {
             self.check_item(i)?;
         }
-        let out = apply_snapshot(
+        let out = apply_snapshot_trusted(
             &mut self.clocks[s],
             &mut self.gaps,
             &mut self.pairs[s],

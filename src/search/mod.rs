@@ -30,9 +30,9 @@
 //! * Out-of-order snapshots (older than the newest applied snapshot of that surface) are
 //!   not applied; see [`apply_snapshot`]. Replay goes in arrival order and skips them too.
 //! * Eq. 7.3 is applied literally to every pair with a sighting (present or gone); surfaces
-//!   where the item was never seen score P = 0, and so do pairs without a learned model
-//!   ([`query::has_model`]): seen only in track-only mode, or gone with μ = ∞ because their
-//!   only removals were tracked, not learned (μ = ∞ would otherwise give P = 1 forever). Ranking uses ln P, so tiny probabilities
+//!   where the item was never seen score P = 0, and so do pairs seen only in track-only
+//!   mode; a pair gone with μ = ∞ (its only removals were tracked, not learned) uses the
+//!   item's mean finite μ ([`query::effective_mu`]) — μ = ∞ would give P = 1 forever. Ranking uses ln P, so tiny probabilities
 //!   never tie by underflow. Ties: more recent sighting, then surface name.
 //! * TP Random draws one μ per (seed, item, surface) uniformly between the smallest and
 //!   the largest positive gap between consecutive applied snapshots of the environment.

@@ -345,14 +345,49 @@ pub fn apply_snapshot(
     mode: UpdateMode,
 ) -> Result<SnapshotOutcome, SearchError> {
     validate_snapshot(clock, pairs, snap)?;
+    Ok(apply_validated(clock, gaps, pairs, snap, sampler, mode))
+}
+
+/// [`apply_snapshot`] for callers that guarantee the pairs all belong to `snap.surface`
+/// with one state per item (the in-memory [`super::Environment`] keeps that invariant by
+/// construction); skips the O(n log n) duplicate check.
+pub(crate) fn apply_snapshot_trusted(
+    clock: &mut SurfaceClock,
+    gaps: &mut GapStats,
+    pairs: &mut Vec<PairState>,
+    snap: &Snapshot,
+    sampler: &dyn RemovalSampler,
+    mode: UpdateMode,
+) -> Result<SnapshotOutcome, SearchError> {
+    if snap.items.iter().any(String::is_empty) {
+        return Err(SearchError::EmptyName("item"));
+    }
+    if clock.surface != snap.surface {
+        return Err(SearchError::WrongSurface {
+            expected: snap.surface.clone(),
+            found: clock.surface.clone(),
+        });
+    }
+    debug_assert!(validate_snapshot(clock, pairs, snap).is_ok());
+    Ok(apply_validated(clock, gaps, pairs, snap, sampler, mode))
+}
+
+fn apply_validated(
+    clock: &mut SurfaceClock,
+    gaps: &mut GapStats,
+    pairs: &mut Vec<PairState>,
+    snap: &Snapshot,
+    sampler: &dyn RemovalSampler,
+    mode: UpdateMode,
+) -> SnapshotOutcome {
     if clock.last_snapshot.is_some_and(|last| snap.time < last) {
         clock.stale += 1;
-        return Ok(SnapshotOutcome {
+        return SnapshotOutcome {
             applied: false,
             changed: vec![],
             created: vec![],
             removals: vec![],
-        });
+        };
     }
     let learn = mode == UpdateMode::Learn;
     let t_c = snap.time;
@@ -399,12 +434,12 @@ pub fn apply_snapshot(
     clock.last_snapshot = Some(t_c);
     clock.snapshots += 1;
     gaps.record(t_c);
-    Ok(SnapshotOutcome {
+    SnapshotOutcome {
         applied: true,
         changed,
         created,
         removals,
-    })
+    }
 }
 
 fn validate_snapshot(

@@ -176,24 +176,27 @@ where
     }
 
     let n = surfaces.len();
+    let item_mu = item_mean_mu(slots.iter().flatten().copied());
     // (sort key, reported score) per surface; larger key first.
     let mut keyed: Vec<(f64, f64)> = Vec::with_capacity(n);
     match ctx.strategy {
         Strategy::Tpm => {
             for slot in &slots {
-                keyed.push(match slot {
-                    Some(p) if has_model(p) => {
-                        let lp = log_probability(p.mu, p.last_seen, at);
-                        (lp, lp.exp())
-                    }
-                    _ => (f64::NEG_INFINITY, 0.0),
-                });
+                keyed.push(
+                    match slot.and_then(|p| effective_mu(p, item_mu).map(|m| (p, m))) {
+                        Some((p, mu)) => {
+                            let lp = log_probability(mu, p.last_seen, at);
+                            (lp, lp.exp())
+                        }
+                        _ => (f64::NEG_INFINITY, 0.0),
+                    },
+                );
             }
         }
         Strategy::TpRandom => {
             for slot in &slots {
                 keyed.push(match slot {
-                    Some(p) if has_model(p) => {
+                    Some(p) if p.observations > 0 => {
                         let mu = tp_random_mu(ctx.seed, item, &p.surface, ctx.gaps);
                         let lp = log_probability(mu, p.last_seen, at);
                         (lp, lp.exp())
@@ -260,8 +263,8 @@ where
                 surface: surfaces[k].clone(),
                 score: keyed[k].1,
                 probability: p
-                    .filter(|p| has_model(p))
-                    .map_or(0.0, |p| p.probability(at)),
+                    .and_then(|p| effective_mu(p, item_mu).map(|m| (p, m)))
+                    .map_or(0.0, |(p, m)| super::model::probability(m, p.last_seen, at)),
                 mu: p.map(|p| p.mu),
                 last_seen: p.map(|p| p.last_seen),
                 observations: p.map_or(0, |p| p.observations),
@@ -279,11 +282,30 @@ where
     })
 }
 
-/// Whether Eq. 7.3 applies to a pair: it was seen in learning mode, and it is either
-/// still present or has a finite μ. (A pair seen only while tracking, or whose only
-/// removals happened while tracking, has μ = ∞ without that meaning "never seen to leave".)
-pub fn has_model(p: &PairState) -> bool {
-    p.observations > 0 && (p.present || p.mu.is_finite())
+/// The μ Eq. 7.3 uses for a pair, `None` when the pair has no model:
+/// * seen only in track-only mode (`observations == 0`) → `None` (no model; Last Seen
+///   still sees its sighting);
+/// * present, or with a learned finite μ → its μ (∞ = never seen to leave, P = 1);
+/// * gone with μ = ∞ (its only removals were tracked, not learned) → `item_mu`, the mean
+///   finite μ of the item's other pairs (`None` if there is none): μ = ∞ would otherwise
+///   claim P = 1 forever for a surface the item is known to have left.
+pub fn effective_mu(p: &PairState, item_mu: Option<f64>) -> Option<f64> {
+    if p.observations == 0 {
+        None
+    } else if p.present || p.mu.is_finite() {
+        Some(p.mu)
+    } else {
+        item_mu
+    }
+}
+
+/// Mean finite μ over an item's pairs (`None` if none).
+pub fn item_mean_mu<'a>(pairs: impl IntoIterator<Item = &'a PairState>) -> Option<f64> {
+    let (sum, n) = pairs
+        .into_iter()
+        .filter(|p| p.mu.is_finite())
+        .fold((0.0, 0usize), |(s, n), p| (s + p.mu, n + 1));
+    (n > 0).then(|| sum / n as f64)
 }
 
 /// The μ TP Random uses for a pair: uniform in [min_gap, max_gap], a stable function of

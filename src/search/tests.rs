@@ -415,7 +415,8 @@ fn track_only_updates_last_seen_but_not_mu() {
     let tpm = env.suggest("cup", 41 * M, Strategy::Tpm, 0).unwrap();
     assert_eq!(tpm.suggestion.as_deref(), Some("a"));
     assert_eq!(tpm.surfaces[1].probability, 0.0);
-    // A learned pair that is seen to leave only while tracking keeps μ = ∞ but loses P = 1.
+    // A learned pair that is seen to leave only while tracking keeps μ = ∞ but loses P = 1:
+    // it is ranked with the item's mean finite μ (here b's, 0.5 min).
     let mut env = env1(&["a", "b"]);
     ingest_z(&mut env, &snap("a", 0, &["cup"]), 0.0);
     ingest_z(&mut env, &snap("b", 5, &["cup"]), 0.0);
@@ -425,4 +426,62 @@ fn track_only_updates_last_seen_but_not_mu() {
     assert_eq!((a.present, a.mu), (false, f64::INFINITY));
     let tpm = env.suggest("cup", 11 * M, Strategy::Tpm, 0).unwrap();
     assert_eq!(tpm.suggestion.as_deref(), Some("b"));
+    let mu_b = env.pair("cup", "b").unwrap().mu;
+    assert_eq!(mu_b, 0.5 * M as f64);
+    let pa = tpm.surfaces.iter().find(|r| r.surface == "a").unwrap();
+    assert!((pa.probability - (-(11.0 * M as f64) / mu_b).exp()).abs() < 1e-12);
+}
+
+#[test]
+fn context_resolves_the_thesis_ra3_failure_case() {
+    // §7.4.2: μ = 1 h on both surfaces; seen on s1 2 h ago and on s2 1 h 59 min ago. TPM
+    // picks s2; the item alternates hourly, and at this hour of day it has always been
+    // on s1 — the context model says s1.
+    let now: Millis = 1_704_099_600_000 + 10 * 3_600_000; // some day, 19:00 UTC
+    let mut s1 = PairState::new("candle", "s1", now - 120 * M);
+    let mut s2 = PairState::new("candle", "s2", now - 119 * M);
+    for p in [&mut s1, &mut s2] {
+        p.observations = 20;
+        p.mu = 60.0 * M as f64;
+        p.mu_history = vec![p.mu];
+        p.tod = vec![0; model::TOD_BINS];
+    }
+    let b = model::tod_bin(now);
+    s1.tod[b] = 6;
+    s2.tod[(b + 4) % model::TOD_BINS] = 6; // an hour later
+    let surfaces = vec!["s1".to_string(), "s2".to_string()];
+    let gaps = GapStats::default();
+    let ctx = |strategy| QueryContext {
+        strategy,
+        seed: 0,
+        gaps: &gaps,
+        clocks: &[],
+    };
+    let tpm = suggest("candle", now, &surfaces, [&s1, &s2], &ctx(Strategy::Tpm)).unwrap();
+    assert_eq!(tpm.suggestion.as_deref(), Some("s2"));
+    let c = suggest(
+        "candle",
+        now,
+        &surfaces,
+        [&s1, &s2],
+        &ctx(Strategy::Context),
+    )
+    .unwrap();
+    assert_eq!(c.suggestion.as_deref(), Some("s1"));
+    let total: f64 = c.surfaces.iter().map(|r| r.score).sum();
+    assert!((total - 1.0).abs() < 1e-12);
+    // Negative evidence (with no time-of-day preference at this hour): s1 observed empty
+    // a minute ago → s2.
+    s1.tod[b] = 0;
+    let mut clocks = vec![SurfaceClock::new("s1"), SurfaceClock::new("s2")];
+    clocks[0].last_snapshot = Some(now - M);
+    s1.present = false;
+    let q = QueryContext {
+        strategy: Strategy::Context,
+        seed: 0,
+        gaps: &gaps,
+        clocks: &clocks,
+    };
+    let c = suggest("candle", now, &surfaces, [&s1, &s2], &q).unwrap();
+    assert_eq!(c.suggestion.as_deref(), Some("s2"));
 }
