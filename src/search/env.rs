@@ -32,6 +32,12 @@ pub struct Environment {
     /// item → (surface index, index in `pairs[surface]`).
     #[serde(skip)]
     item_index: HashMap<String, Vec<(usize, usize)>>,
+    /// Per surface: item → index in `pairs[surface]`.
+    #[serde(skip)]
+    pair_of: Vec<HashMap<String, usize>>,
+    /// Per surface: indices of the pairs marked present.
+    #[serde(skip)]
+    present: Vec<Vec<usize>>,
 }
 
 impl Environment {
@@ -54,6 +60,8 @@ impl Environment {
             pairs: vec![Vec::new(); surfaces.len()],
             surface_index: HashMap::new(),
             item_index: HashMap::new(),
+            pair_of: vec![HashMap::new(); surfaces.len()],
+            present: vec![Vec::new(); surfaces.len()],
         };
         for (k, s) in surfaces.iter().enumerate() {
             if s.is_empty() {
@@ -75,14 +83,25 @@ impl Environment {
             .map(|(k, s)| (s.clone(), k))
             .collect();
         self.item_index.clear();
+        self.pair_of = vec![HashMap::new(); self.surfaces.len()];
         for (s, ps) in self.pairs.iter().enumerate() {
             for (k, p) in ps.iter().enumerate() {
                 self.item_index
                     .entry(p.item.clone())
                     .or_default()
                     .push((s, k));
+                self.pair_of[s].insert(p.item.clone(), k);
             }
         }
+        self.present = (0..self.surfaces.len())
+            .map(|s| self.present_of(s))
+            .collect();
+    }
+
+    fn present_of(&self, s: usize) -> Vec<usize> {
+        (0..self.pairs[s].len())
+            .filter(|&k| self.pairs[s][k].present)
+            .collect()
     }
 
     /// Replays snapshots (in arrival order) into a fresh environment: the reference the
@@ -133,6 +152,14 @@ impl Environment {
         for i in &snap.items {
             self.check_item(i)?;
         }
+        let mut candidates = self.present[s].clone();
+        for i in &snap.items {
+            if let Some(&k) = self.pair_of[s].get(i.as_str()) {
+                candidates.push(k);
+            }
+        }
+        candidates.sort_unstable();
+        candidates.dedup();
         let out = apply_snapshot_trusted(
             &mut self.clocks[s],
             &mut self.gaps,
@@ -140,10 +167,24 @@ impl Environment {
             snap,
             sampler,
             mode,
+            &candidates,
         )?;
         for &k in &out.created {
             let item = self.pairs[s][k].item.clone();
-            self.item_index.entry(item).or_default().push((s, k));
+            self.item_index
+                .entry(item.clone())
+                .or_default()
+                .push((s, k));
+            self.pair_of[s].insert(item, k);
+        }
+        if out.applied {
+            let ps = &self.pairs[s];
+            self.present[s] = candidates
+                .iter()
+                .chain(&out.created)
+                .copied()
+                .filter(|&k| ps[k].present)
+                .collect();
         }
         Ok(out)
     }
@@ -187,16 +228,15 @@ impl Environment {
                 .entry(item.to_string())
                 .or_default()
                 .push((t, k));
+            self.pair_of[t].insert(item.to_string(), k);
         }
+        self.present[f] = self.present_of(f);
+        self.present[t] = self.present_of(t);
         Ok(out)
     }
 
     fn pair_index(&self, item: &str, surface: usize) -> Option<usize> {
-        self.item_index
-            .get(item)?
-            .iter()
-            .find(|(s, _)| *s == surface)
-            .map(|&(_, k)| k)
+        self.pair_of[surface].get(item).copied()
     }
 
     /// The state of one pair.

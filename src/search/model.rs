@@ -323,9 +323,12 @@ pub struct SnapshotOutcome {
 /// Alg. 5 for one snapshot of one surface.
 ///
 /// * `clock`: the surface's [`SurfaceClock`]; `gaps`: the environment's [`GapStats`];
-/// * `pairs`: every stored pair state of `snap.surface` (any order); new pairs are appended.
+/// * `pairs`: the stored pair states of `snap.surface` (any order); new pairs are appended.
+///   It must contain every pair marked `present` and every existing pair of an item in
+///   `snap.items`; other pairs of the surface may be left out (they would not change), so
+///   a store can load just `present OR item IN (…)` rows.
 ///
-/// Cost: O(items on the surface + μ-history length of the pairs that were removed).
+/// Cost: O(pairs passed + μ-history length of the pairs that were removed).
 ///
 /// **Out of order**: a snapshot older than the newest applied snapshot of the same surface
 /// is *not applied* (the service stores and flags it): the models, the clock's time and the
@@ -345,12 +348,16 @@ pub fn apply_snapshot(
     mode: UpdateMode,
 ) -> Result<SnapshotOutcome, SearchError> {
     validate_snapshot(clock, pairs, snap)?;
-    Ok(apply_validated(clock, gaps, pairs, snap, sampler, mode))
+    Ok(apply_validated(
+        clock, gaps, pairs, snap, sampler, mode, None,
+    ))
 }
 
 /// [`apply_snapshot`] for callers that guarantee the pairs all belong to `snap.surface`
 /// with one state per item (the in-memory [`super::Environment`] keeps that invariant by
-/// construction); skips the O(n log n) duplicate check.
+/// construction); skips the O(n log n) duplicate check and visits only `candidates`
+/// (indices of every present pair and of every existing pair of a seen item), so the
+/// cost is O(items on the surface), not O(pairs ever seen there).
 pub(crate) fn apply_snapshot_trusted(
     clock: &mut SurfaceClock,
     gaps: &mut GapStats,
@@ -358,6 +365,7 @@ pub(crate) fn apply_snapshot_trusted(
     snap: &Snapshot,
     sampler: &dyn RemovalSampler,
     mode: UpdateMode,
+    candidates: &[usize],
 ) -> Result<SnapshotOutcome, SearchError> {
     if snap.items.iter().any(String::is_empty) {
         return Err(SearchError::EmptyName("item"));
@@ -368,8 +376,15 @@ pub(crate) fn apply_snapshot_trusted(
             found: clock.surface.clone(),
         });
     }
-    debug_assert!(validate_snapshot(clock, pairs, snap).is_ok());
-    Ok(apply_validated(clock, gaps, pairs, snap, sampler, mode))
+    Ok(apply_validated(
+        clock,
+        gaps,
+        pairs,
+        snap,
+        sampler,
+        mode,
+        Some(candidates),
+    ))
 }
 
 fn apply_validated(
@@ -379,6 +394,7 @@ fn apply_validated(
     snap: &Snapshot,
     sampler: &dyn RemovalSampler,
     mode: UpdateMode,
+    candidates: Option<&[usize]>,
 ) -> SnapshotOutcome {
     if clock.last_snapshot.is_some_and(|last| snap.time < last) {
         clock.stale += 1;
@@ -398,7 +414,7 @@ fn apply_validated(
     let mut changed = Vec::new();
     let mut removals = Vec::new();
     let mut matched = vec![false; seen.len()];
-    for (idx, pair) in pairs.iter_mut().enumerate() {
+    let mut visit = |idx: usize, pair: &mut PairState| {
         if let Ok(k) = seen.binary_search(&pair.item.as_str()) {
             matched[k] = true;
             pair.record_sighting(t_c, learn);
@@ -420,6 +436,18 @@ fn apply_validated(
                 mu: t_f.map(|_| pair.mu),
             });
             changed.push(idx);
+        }
+    };
+    match candidates {
+        None => {
+            for (idx, pair) in pairs.iter_mut().enumerate() {
+                visit(idx, pair);
+            }
+        }
+        Some(c) => {
+            for &idx in c {
+                visit(idx, &mut pairs[idx]);
+            }
         }
     }
     let mut created = Vec::new();

@@ -351,8 +351,9 @@ fn stream() -> impl proptest::strategy::Strategy<Value = Vec<(usize, i64, Vec<bo
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
-    /// Incremental ingestion — with every state written to JSON and read back between
-    /// snapshots, as the service does — equals a replay from scratch.
+    /// Incremental ingestion — in memory with the state written to JSON and read back
+    /// between snapshots, and as a service would do it, row by row through the public
+    /// `apply_snapshot` — equals a replay from scratch.
     #[test]
     fn replay_equals_incremental(steps in stream(), seed in any::<u64>()) {
         let surfaces = ["a", "b", "c"];
@@ -365,16 +366,44 @@ proptest! {
             snaps.push(Snapshot { surface: surfaces[*s].into(), time: t * 7, items: its });
         }
         let mut inc = Environment::new(seed, &surfaces, None).unwrap();
+        // What the service does: per surface, rows of JSON, read, updated by the public
+        // apply_snapshot with full validation, written back.
+        let mut rows: Vec<Vec<String>> = vec![Vec::new(); 3];
+        let mut clock_rows: Vec<String> = surfaces
+            .iter()
+            .map(|s| serde_json::to_string(&SurfaceClock::new(s)).unwrap())
+            .collect();
+        let mut gap_row = serde_json::to_string(&GapStats::default()).unwrap();
+        let sampler = SeededSampler { seed };
         for sn in &snaps {
             inc.ingest(sn).unwrap();
             let json = serde_json::to_string(&inc).unwrap();
             inc = serde_json::from_str(&json).unwrap();
             inc.reindex();
+            let k = surfaces.iter().position(|s| *s == sn.surface).unwrap();
+            let mut pairs: Vec<PairState> =
+                rows[k].iter().map(|r| serde_json::from_str(r).unwrap()).collect();
+            let mut clock: SurfaceClock = serde_json::from_str(&clock_rows[k]).unwrap();
+            let mut gaps: GapStats = serde_json::from_str(&gap_row).unwrap();
+            apply_snapshot(&mut clock, &mut gaps, &mut pairs, sn, &sampler, UpdateMode::Learn)
+                .unwrap();
+            rows[k] = pairs.iter().map(|p| serde_json::to_string(p).unwrap()).collect();
+            clock_rows[k] = serde_json::to_string(&clock).unwrap();
+            gap_row = serde_json::to_string(&gaps).unwrap();
         }
         let rep = Environment::replay(seed, &surfaces, None, &snaps).unwrap();
         prop_assert_eq!(&inc.pairs, &rep.pairs);
         prop_assert_eq!(&inc.clocks, &rep.clocks);
         prop_assert_eq!(&inc.gaps, &rep.gaps);
+        for (k, ps) in rep.pairs.iter().enumerate() {
+            let stored: Vec<PairState> =
+                rows[k].iter().map(|r| serde_json::from_str(r).unwrap()).collect();
+            prop_assert_eq!(&stored, ps);
+            let clock: SurfaceClock = serde_json::from_str(&clock_rows[k]).unwrap();
+            prop_assert_eq!(&clock, &rep.clocks[k]);
+        }
+        let gaps: GapStats = serde_json::from_str(&gap_row).unwrap();
+        prop_assert_eq!(&gaps, &rep.gaps);
         for p in rep.pairs.iter().flatten() {
             prop_assert_eq!(p.mu_history.last().copied().unwrap_or(f64::INFINITY), p.mu);
         }
