@@ -31,7 +31,8 @@
 //! ([`crate::search::sim::mobility_users`]): home, work, errand places, weekday/weekend
 //! routines with jittered departure times, travel at 8 m/s, a GPS fix every 2–5 min with
 //! 15 m noise, over 1–8 weeks. Each trajectory (fixed by `--seed`) is discretised on a
-//! 10 × 10 grid over its bounding box; each cell is a surface and the person the item.
+//! 10 × 10 grid over its bounding box; each visited cell is a surface (so Random picks
+//! among the known locations, as in the thesis) and the person is the item.
 //! Per trial (seeds `seed, seed+1, …`) 10 % of the fixes are drawn without replacement for
 //! training and 10 % of the rest for testing. A fix is an observation of the whole grid:
 //! the person is seen in its cell and not seen in the cell where it was marked present.
@@ -361,8 +362,13 @@ pub fn mobility_trial(cells: &[(Millis, usize)], trial_seed: u64) -> ([f64; 6], 
         .chain(idx[n_train..n_train + n_test].iter().map(|&i| (i, false)))
         .collect();
     events.sort_unstable();
+    // The environment's surfaces are the cells the person ever visits (the thesis's
+    // Random picks "from among the known locations"); the others can never be the answer.
     let names: Vec<String> = (0..100).map(|c| format!("cell {c:02}")).collect();
-    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    let mut visited: Vec<usize> = cells.iter().map(|c| c.1).collect();
+    visited.sort_unstable();
+    visited.dedup();
+    let refs: Vec<&str> = visited.iter().map(|&c| names[c].as_str()).collect();
     let mut env = Environment::new(trial_seed, &refs, Some(&["person"])).expect("grid");
     let mut hits = [0u64; 6];
     let sampler = crate::search::SeededSampler { seed: trial_seed };
@@ -592,10 +598,14 @@ mod tests {
             .unwrap_or(3);
         let which = std::env::var("SPAT_EVAL").unwrap_or_else(|_| "apartment,mobility".into());
         for name in which.split(',') {
+            let seed = std::env::var("SPAT_SEED")
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(1);
             let o = EvalOptions {
-                seed: 1,
+                seed,
                 seeds,
-                json: false,
+                json: std::env::var("SPAT_JSON").is_ok(),
             };
             println!("{}", run(name, &o).unwrap());
         }

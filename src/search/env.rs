@@ -152,14 +152,25 @@ impl Environment {
         for i in &snap.items {
             self.check_item(i)?;
         }
-        let mut candidates = self.present[s].clone();
+        let mut candidates = std::mem::take(&mut self.present[s]);
+        let n_present = candidates.len();
         for i in &snap.items {
-            if let Some(&k) = self.pair_of[s].get(i.as_str()) {
+            if let Some(&k) = self.pair_of[s].get(i.as_str())
+                && !candidates[..n_present].contains(&k)
+            {
                 candidates.push(k);
             }
         }
-        candidates.sort_unstable();
-        candidates.dedup();
+        candidates[n_present..].sort_unstable();
+        let extra_start = n_present;
+        let mut w = extra_start;
+        for r in extra_start..candidates.len() {
+            if r == extra_start || candidates[r] != candidates[w - 1] {
+                candidates[w] = candidates[r];
+                w += 1;
+            }
+        }
+        candidates.truncate(w);
         let out = apply_snapshot_trusted(
             &mut self.clocks[s],
             &mut self.gaps,
@@ -168,7 +179,14 @@ impl Environment {
             sampler,
             mode,
             &candidates,
-        )?;
+        );
+        let out = match out {
+            Ok(out) => out,
+            Err(e) => {
+                self.present[s] = candidates;
+                return Err(e);
+            }
+        };
         for &k in &out.created {
             let item = self.pairs[s][k].item.clone();
             self.item_index
@@ -179,13 +197,12 @@ impl Environment {
         }
         if out.applied {
             let ps = &self.pairs[s];
-            self.present[s] = candidates
-                .iter()
-                .chain(&out.created)
-                .copied()
-                .filter(|&k| ps[k].present)
-                .collect();
+            candidates.extend_from_slice(&out.created);
+            candidates.retain(|&k| ps[k].present);
+        } else {
+            candidates.truncate(n_present);
         }
+        self.present[s] = candidates;
         Ok(out)
     }
 
