@@ -80,7 +80,7 @@ const TP_RANDOM_DRAWS: u64 = 10;
 /// One apartment run.
 #[derive(Debug, Clone)]
 pub struct ApartmentRun {
-    /// accuracy[method][condition] in percent.
+    /// `accuracy[method][condition]` in percent.
     pub accuracy: [[f64; 6]; 6],
     /// Training observations per condition's item.
     pub n: [u64; 6],

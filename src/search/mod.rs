@@ -10,12 +10,20 @@
 //!
 //! Updates (in place, nothing changed on `Err`):
 //! * [`apply_snapshot`]`(clock, gaps, pairs_of_that_surface, snapshot, sampler, mode)` →
-//!   [`SnapshotOutcome`] (indices of changed and appended pairs, removals, `applied`);
-//! * [`robot_moved`]`(item, from, to, time, from_pair, to_pair)` → exact removal.
+//!   [`SnapshotOutcome`] (indices of changed and appended pairs, removals, `applied`).
+//!   `pairs` may be just the rows `present OR item IN snapshot.items` of that surface;
+//!   `sampler` is `&SeededSampler { seed: env_seed }`; `mode` is [`UpdateMode::Learn`]
+//!   (or `TrackOnly`: last-seen times only, μ frozen — the thesis's test phase);
+//! * [`robot_moved`]`(item, from, to, time, from_pair, to_pair)` → exact removal, and the
+//!   new destination state if there was none.
 //!
 //! Queries (read only):
 //! * [`suggest`]`(item, at, env_surfaces, pairs_of_that_item, &QueryContext)` →
-//!   [`Suggestion`], every surface ranked, for any [`Strategy`];
+//!   [`Suggestion`], every surface ranked, for any [`Strategy`] (`tpm`, `last_seen`,
+//!   `most_frequent`, `random`, `tp_random`, and `context` — beyond the thesis, see
+//!   [`context`]); `QueryContext { strategy, seed, gaps, clocks }` (clocks are needed by
+//!   `context` only; `seed` by the random ones); [`millis_from_f64`] validates a
+//!   client-supplied time;
 //! * [`persistence_curve`]`(pair, from, to, points)` → [`Curve`] (Fig. 7.1).
 //!
 //! [`Environment`] holds all of it in memory (experiments, benchmark, replay reference).

@@ -327,13 +327,9 @@ fn seeded_sampler_is_stable() {
         z,
         SeededSampler { seed: 43 }.standard_normal("cup", "table", 123)
     );
-    // Pinned: a change of the hash or the generator breaks stored models' replays.
-    assert_eq!(
-        z.to_bits(),
-        SeededSampler { seed: 42 }
-            .standard_normal("cup", "table", 123)
-            .to_bits()
-    );
+    // Pinned: a change of the hash or the generator would break the replay of stored
+    // models (z ≈ −0.0403).
+    assert_eq!(z.to_bits(), 0xbfa4_a770_ea32_fd39);
 }
 
 /// A random arrival-ordered stream: mostly in order, some late.
