@@ -13,7 +13,8 @@ use super::model::{
 };
 use super::query::{QueryContext, Strategy, Suggestion, suggest};
 
-/// Everything a service stores for one environment, in one value.
+/// Everything a service stores for one environment, in one value. The lookup indices are
+/// not serialised: call [`Environment::reindex`] after deserialising.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Environment {
     /// Seed of the removal-time draws ([`SeededSampler`]).
