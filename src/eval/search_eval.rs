@@ -31,7 +31,8 @@
 //! ([`crate::search::sim::mobility_users`]): home, work, errand places, weekday/weekend
 //! routines with jittered departure times, travel at 8 m/s, a GPS fix every 2–5 min with
 //! 15 m noise, over 1–8 weeks. Each trajectory (fixed by `--seed`) is discretised on a
-//! 10 × 10 grid over its bounding box; each cell is a surface and the person the item.
+//! 10 × 10 grid over its bounding box; each visited cell is a surface (so Random picks
+//! among the known locations, as in the thesis) and the person is the item.
 //! Per trial (seeds `seed, seed+1, …`) 10 % of the fixes are drawn without replacement for
 //! training and 10 % of the rest for testing. A fix is an observation of the whole grid:
 //! the person is seen in its cell and not seen in the cell where it was marked present.
@@ -79,7 +80,7 @@ const TP_RANDOM_DRAWS: u64 = 10;
 /// One apartment run.
 #[derive(Debug, Clone)]
 pub struct ApartmentRun {
-    /// accuracy[method][condition] in percent.
+    /// `accuracy[method][condition]` in percent.
     pub accuracy: [[f64; 6]; 6],
     /// Training observations per condition's item.
     pub n: [u64; 6],
@@ -361,8 +362,13 @@ pub fn mobility_trial(cells: &[(Millis, usize)], trial_seed: u64) -> ([f64; 6], 
         .chain(idx[n_train..n_train + n_test].iter().map(|&i| (i, false)))
         .collect();
     events.sort_unstable();
+    // The environment's surfaces are the cells the person ever visits (the thesis's
+    // Random picks "from among the known locations"); the others can never be the answer.
     let names: Vec<String> = (0..100).map(|c| format!("cell {c:02}")).collect();
-    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    let mut visited: Vec<usize> = cells.iter().map(|c| c.1).collect();
+    visited.sort_unstable();
+    visited.dedup();
+    let refs: Vec<&str> = visited.iter().map(|&c| names[c].as_str()).collect();
     let mut env = Environment::new(trial_seed, &refs, Some(&["person"])).expect("grid");
     let mut hits = [0u64; 6];
     let sampler = crate::search::SeededSampler { seed: trial_seed };
@@ -523,6 +529,31 @@ mod tests {
         assert!(r.train_snapshots > 250 && r.test_queries > 250);
     }
 
+    /// SPEC §8: the context model beats TPM on RA3 and matches it elsewhere (mean over
+    /// three seeds that were not used to choose its kernel: 101..=103).
+    #[test]
+    fn context_beats_tpm_on_ra3_and_matches_elsewhere() {
+        let runs: Vec<ApartmentRun> = (101..=103).map(apartment_run).collect();
+        let mean = |m: usize, c: usize| runs.iter().map(|r| r.accuracy[m][c]).sum::<f64>() / 3.0;
+        let (tpm, ctx) = (0, 5);
+        assert!(
+            mean(ctx, Condition::Ra3 as usize) > mean(tpm, Condition::Ra3 as usize) + 5.0,
+            "RA3: context {} vs TPM {}",
+            mean(ctx, 2),
+            mean(tpm, 2)
+        );
+        for c in Condition::ALL {
+            let c = c as usize;
+            assert!(
+                mean(ctx, c) >= mean(tpm, c) - 4.0,
+                "{}: context {} vs TPM {}",
+                Condition::ALL[c].label(),
+                mean(ctx, c),
+                mean(tpm, c)
+            );
+        }
+    }
+
     #[test]
     fn apartment_schedules_match_the_thesis() {
         use crate::search::sim::{APARTMENT_START as S0, HOUR, MINUTE};
@@ -567,10 +598,14 @@ mod tests {
             .unwrap_or(3);
         let which = std::env::var("SPAT_EVAL").unwrap_or_else(|_| "apartment,mobility".into());
         for name in which.split(',') {
+            let seed = std::env::var("SPAT_SEED")
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(1);
             let o = EvalOptions {
-                seed: 1,
+                seed,
                 seeds,
-                json: false,
+                json: std::env::var("SPAT_JSON").is_ok(),
             };
             println!("{}", run(name, &o).unwrap());
         }

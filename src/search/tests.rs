@@ -327,13 +327,9 @@ fn seeded_sampler_is_stable() {
         z,
         SeededSampler { seed: 43 }.standard_normal("cup", "table", 123)
     );
-    // Pinned: a change of the hash or the generator breaks stored models' replays.
-    assert_eq!(
-        z.to_bits(),
-        SeededSampler { seed: 42 }
-            .standard_normal("cup", "table", 123)
-            .to_bits()
-    );
+    // Pinned: a change of the hash or the generator would break the replay of stored
+    // models (z ≈ −0.0403).
+    assert_eq!(z.to_bits(), 0xbfa4_a770_ea32_fd39);
 }
 
 /// A random arrival-ordered stream: mostly in order, some late.
@@ -351,8 +347,9 @@ fn stream() -> impl proptest::strategy::Strategy<Value = Vec<(usize, i64, Vec<bo
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
-    /// Incremental ingestion — with every state written to JSON and read back between
-    /// snapshots, as the service does — equals a replay from scratch.
+    /// Incremental ingestion — in memory with the state written to JSON and read back
+    /// between snapshots, and as a service would do it, row by row through the public
+    /// `apply_snapshot` — equals a replay from scratch.
     #[test]
     fn replay_equals_incremental(steps in stream(), seed in any::<u64>()) {
         let surfaces = ["a", "b", "c"];
@@ -365,16 +362,44 @@ proptest! {
             snaps.push(Snapshot { surface: surfaces[*s].into(), time: t * 7, items: its });
         }
         let mut inc = Environment::new(seed, &surfaces, None).unwrap();
+        // What the service does: per surface, rows of JSON, read, updated by the public
+        // apply_snapshot with full validation, written back.
+        let mut rows: Vec<Vec<String>> = vec![Vec::new(); 3];
+        let mut clock_rows: Vec<String> = surfaces
+            .iter()
+            .map(|s| serde_json::to_string(&SurfaceClock::new(s)).unwrap())
+            .collect();
+        let mut gap_row = serde_json::to_string(&GapStats::default()).unwrap();
+        let sampler = SeededSampler { seed };
         for sn in &snaps {
             inc.ingest(sn).unwrap();
             let json = serde_json::to_string(&inc).unwrap();
             inc = serde_json::from_str(&json).unwrap();
             inc.reindex();
+            let k = surfaces.iter().position(|s| *s == sn.surface).unwrap();
+            let mut pairs: Vec<PairState> =
+                rows[k].iter().map(|r| serde_json::from_str(r).unwrap()).collect();
+            let mut clock: SurfaceClock = serde_json::from_str(&clock_rows[k]).unwrap();
+            let mut gaps: GapStats = serde_json::from_str(&gap_row).unwrap();
+            apply_snapshot(&mut clock, &mut gaps, &mut pairs, sn, &sampler, UpdateMode::Learn)
+                .unwrap();
+            rows[k] = pairs.iter().map(|p| serde_json::to_string(p).unwrap()).collect();
+            clock_rows[k] = serde_json::to_string(&clock).unwrap();
+            gap_row = serde_json::to_string(&gaps).unwrap();
         }
         let rep = Environment::replay(seed, &surfaces, None, &snaps).unwrap();
         prop_assert_eq!(&inc.pairs, &rep.pairs);
         prop_assert_eq!(&inc.clocks, &rep.clocks);
         prop_assert_eq!(&inc.gaps, &rep.gaps);
+        for (k, ps) in rep.pairs.iter().enumerate() {
+            let stored: Vec<PairState> =
+                rows[k].iter().map(|r| serde_json::from_str(r).unwrap()).collect();
+            prop_assert_eq!(&stored, ps);
+            let clock: SurfaceClock = serde_json::from_str(&clock_rows[k]).unwrap();
+            prop_assert_eq!(&clock, &rep.clocks[k]);
+        }
+        let gaps: GapStats = serde_json::from_str(&gap_row).unwrap();
+        prop_assert_eq!(&gaps, &rep.gaps);
         for p in rep.pairs.iter().flatten() {
             prop_assert_eq!(p.mu_history.last().copied().unwrap_or(f64::INFINITY), p.mu);
         }
@@ -415,7 +440,8 @@ fn track_only_updates_last_seen_but_not_mu() {
     let tpm = env.suggest("cup", 41 * M, Strategy::Tpm, 0).unwrap();
     assert_eq!(tpm.suggestion.as_deref(), Some("a"));
     assert_eq!(tpm.surfaces[1].probability, 0.0);
-    // A learned pair that is seen to leave only while tracking keeps μ = ∞ but loses P = 1.
+    // A learned pair that is seen to leave only while tracking keeps μ = ∞ but loses P = 1:
+    // it is ranked with the item's mean finite μ (here b's, 0.5 min).
     let mut env = env1(&["a", "b"]);
     ingest_z(&mut env, &snap("a", 0, &["cup"]), 0.0);
     ingest_z(&mut env, &snap("b", 5, &["cup"]), 0.0);
@@ -425,4 +451,62 @@ fn track_only_updates_last_seen_but_not_mu() {
     assert_eq!((a.present, a.mu), (false, f64::INFINITY));
     let tpm = env.suggest("cup", 11 * M, Strategy::Tpm, 0).unwrap();
     assert_eq!(tpm.suggestion.as_deref(), Some("b"));
+    let mu_b = env.pair("cup", "b").unwrap().mu;
+    assert_eq!(mu_b, 0.5 * M as f64);
+    let pa = tpm.surfaces.iter().find(|r| r.surface == "a").unwrap();
+    assert!((pa.probability - (-(11.0 * M as f64) / mu_b).exp()).abs() < 1e-12);
+}
+
+#[test]
+fn context_resolves_the_thesis_ra3_failure_case() {
+    // §7.4.2: μ = 1 h on both surfaces; seen on s1 2 h ago and on s2 1 h 59 min ago. TPM
+    // picks s2; the item alternates hourly, and at this hour of day it has always been
+    // on s1 — the context model says s1.
+    let now: Millis = 1_704_099_600_000 + 10 * 3_600_000; // some day, 19:00 UTC
+    let mut s1 = PairState::new("candle", "s1", now - 120 * M);
+    let mut s2 = PairState::new("candle", "s2", now - 119 * M);
+    for p in [&mut s1, &mut s2] {
+        p.observations = 20;
+        p.mu = 60.0 * M as f64;
+        p.mu_history = vec![p.mu];
+        p.tod = vec![0; model::TOD_BINS];
+    }
+    let b = model::tod_bin(now);
+    s1.tod[b] = 6;
+    s2.tod[(b + 4) % model::TOD_BINS] = 6; // an hour later
+    let surfaces = vec!["s1".to_string(), "s2".to_string()];
+    let gaps = GapStats::default();
+    let ctx = |strategy| QueryContext {
+        strategy,
+        seed: 0,
+        gaps: &gaps,
+        clocks: &[],
+    };
+    let tpm = suggest("candle", now, &surfaces, [&s1, &s2], &ctx(Strategy::Tpm)).unwrap();
+    assert_eq!(tpm.suggestion.as_deref(), Some("s2"));
+    let c = suggest(
+        "candle",
+        now,
+        &surfaces,
+        [&s1, &s2],
+        &ctx(Strategy::Context),
+    )
+    .unwrap();
+    assert_eq!(c.suggestion.as_deref(), Some("s1"));
+    let total: f64 = c.surfaces.iter().map(|r| r.score).sum();
+    assert!((total - 1.0).abs() < 1e-12);
+    // Negative evidence (with no time-of-day preference at this hour): s1 observed empty
+    // a minute ago → s2.
+    s1.tod[b] = 0;
+    let mut clocks = vec![SurfaceClock::new("s1"), SurfaceClock::new("s2")];
+    clocks[0].last_snapshot = Some(now - M);
+    s1.present = false;
+    let q = QueryContext {
+        strategy: Strategy::Context,
+        seed: 0,
+        gaps: &gaps,
+        clocks: &clocks,
+    };
+    let c = suggest("candle", now, &surfaces, [&s1, &s2], &q).unwrap();
+    assert_eq!(c.suggestion.as_deref(), Some("s2"));
 }
