@@ -4,6 +4,7 @@
 pub mod environments;
 pub mod error;
 pub mod persistence;
+pub mod search;
 pub mod support;
 pub mod tasks;
 pub mod worlds;
@@ -204,7 +205,9 @@ struct ApiDoc;
 
 /// The OpenAPI document the code describes (`openapi/openapi.json` is this, committed).
 pub fn openapi() -> utoipa::openapi::OpenApi {
-    ApiDoc::openapi()
+    let mut doc = ApiDoc::openapi();
+    doc.merge(search::SearchApi::openapi());
+    doc
 }
 
 /// Records every request in the metrics.
@@ -324,6 +327,7 @@ pub fn app(state: AppState) -> Router {
             "/api/v1/environments/{id}/snapshots",
             post(environments::post_snapshot).get(environments::list_snapshots),
         )
+        .merge(search::routes())
         .layer(DefaultBodyLimit::max(state.config.body_limit));
     let import = Router::new()
         .route("/api/v1/tasks/{id}/import", post(tasks::import))

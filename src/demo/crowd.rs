@@ -65,6 +65,11 @@ pub struct CrowdSession {
 const SIGMA_XY: f64 = 0.015;
 /// Heading noise of one placement relative to its reference, radians (≈ 3°).
 const SIGMA_THETA: f64 = 0.05;
+/// Where a user puts the plate in front of "their" chair varies far more than how the
+/// cutlery sits around the plate (the thesis's π(plate | chair) ≈ 0.56 is loose too):
+/// about 5 cm and 15°.
+const CHAIR_SIGMA_XY: f64 = 0.05;
+const CHAIR_SIGMA_THETA: f64 = 0.25;
 /// Share of honest table-setting users who place the plate first.
 const PLATE_FIRST: f64 = 0.85;
 
@@ -89,6 +94,15 @@ impl Gen {
     fn jitter(&mut self, base: &Pose, sxy: f64, st: f64) -> Pose {
         let d = Pose::new(self.normal(sxy), self.normal(sxy), self.normal(st));
         base.compose(&d)
+    }
+
+    /// The plate in front of a chair, with the looser chair noise.
+    fn before_chair(&mut self, chair: &Pose) -> Pose {
+        self.jitter(
+            &chair.compose(&Pose::new(0.0, 0.22, 0.0)),
+            CHAIR_SIGMA_XY,
+            CHAIR_SIGMA_THETA,
+        )
     }
 
     /// `reference · offset`, perturbed by the standard placement noise.
@@ -179,7 +193,7 @@ fn honest(g: &mut Gen, task: &str, layout: &Layout) -> Option<Vec<Step>> {
         }
         "table" => {
             let chair = pick_chair(g, layout);
-            let plate = g.near(&chair, Pose::new(0.0, 0.22, 0.0));
+            let plate = g.before_chair(&chair);
             let fork = g.near(&plate, Pose::new(-0.18, 0.0, 0.0));
             let spoon = g.near(&plate, Pose::new(0.18, 0.0, 0.0));
             let cup = g.near(&plate, Pose::new(0.16, 0.19, 0.0));
@@ -202,10 +216,12 @@ fn honest(g: &mut Gen, task: &str, layout: &Layout) -> Option<Vec<Step>> {
         }
         "napkin" => {
             let chair = pick_chair(g, layout);
-            let plate = g.near(&chair, Pose::new(0.0, 0.22, 0.0));
-            let napkin = g.near(&plate, Pose::new(-0.24, 0.0, 0.0));
-            let fork = g.near(&napkin, Pose::new(-0.035, 0.0, 0.0));
-            let spoon = g.near(&napkin, Pose::new(0.035, 0.0, 0.0));
+            let plate = g.before_chair(&chair);
+            // The napkin lies loosely beside the plate; fork and spoon are laid neatly on it,
+            // so they follow the napkin more closely than the plate.
+            let napkin = g.jitter(&plate.compose(&Pose::new(-0.24, 0.0, 0.0)), 0.025, 0.08);
+            let fork = g.jitter(&napkin.compose(&Pose::new(-0.035, 0.0, 0.0)), 0.01, 0.03);
+            let spoon = g.jitter(&napkin.compose(&Pose::new(0.035, 0.0, 0.0)), 0.01, 0.03);
             let cup = g.near(&plate, Pose::new(0.17, 0.19, 0.0));
             let t = "Dining Table";
             let mut s = vec![step("Plate", t, plate), step("Napkin", t, napkin)];
@@ -560,11 +576,12 @@ mod tests {
                 .map(|c| c.position.relative(&plate))
                 .min_by(|a, b| a.x.hypot(a.y).total_cmp(&b.x.hypot(b.y)))
                 .unwrap();
+            // Within 4 σ of the chair noise (5 cm, 0.25 rad).
             assert!(
-                nearest.x.abs() < 0.08 && (nearest.y - 0.22).abs() < 0.08,
+                nearest.x.abs() < 0.2 && (nearest.y - 0.22).abs() < 0.2,
                 "{nearest:?}"
             );
-            assert!(wrap_angle(nearest.theta).abs() < 0.25);
+            assert!(wrap_angle(nearest.theta).abs() < 1.0);
             let spoon = plate.relative(&pose_of(s, "Spoon"));
             assert!((spoon.x - 0.18).abs() < 0.08 && spoon.y.abs() < 0.08);
         }

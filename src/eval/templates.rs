@@ -949,15 +949,11 @@ mod tests {
         }
     }
 
-    /// SPEC §7's napkin plan. The demo crowd draws the plate from the chair with the same
-    /// 1.5 cm / 3° noise as every item-to-item relation, so chair-relative models of fork,
-    /// spoon and cup are nearly as tight as item-relative ones, and with ψ ≡ 0 for POIs Alg. 4
-    /// prefers them (the thesis's crowd had π(plate|chair) ≈ 0.56). The learning side is
-    /// checked on a crowd with a looser chair relation in `learn::tests::synthetic_napkin_plan`.
+    /// SPEC §7's napkin plan across generator seeds: plate|chair first, the napkin before
+    /// fork and spoon (the thesis's order or one of equal standing).
     #[test]
-    #[ignore = "needs a looser chair-to-plate relation in demo::crowd (see doc comment)"]
     fn household_napkin_plan_across_seeds() {
-        let ok = (0..5)
+        let ok = (0..8)
             .filter(|&seed| {
                 napkin_ok(
                     household(seed).unwrap().parts[3]
@@ -968,7 +964,7 @@ mod tests {
                 )
             })
             .count();
-        assert!(ok >= 5, "napkin plan in {ok}/5 seeds");
+        assert!(ok >= 8, "napkin plan in {ok}/8 seeds");
     }
 
     #[test]

@@ -286,9 +286,16 @@ pub struct TemplateVersionRecord {
 #[derive(Debug, Clone)]
 pub enum JobOutcome {
     /// Done; `version` is written in the same transaction.
-    Succeeded { result: serde_json::Value, version: Option<NewTemplateVersion>, started_at: i64 },
+    Succeeded {
+        result: serde_json::Value,
+        version: Option<NewTemplateVersion>,
+        started_at: i64,
+    },
     /// Failed; retried at `retry_at`, or given up when None.
-    Failed { error: String, retry_at: Option<i64> },
+    Failed {
+        error: String,
+        retry_at: Option<i64>,
+    },
 }
 
 /// A caller's preferred hypothesis for an item of a task.
@@ -427,22 +434,43 @@ pub trait Store: Send + Sync + 'static {
     ) -> BoxFut<'a, JobRecord>;
     /// Claims the oldest due job (pending, or running with an expired lease) whose task has
     /// no other live running job, leasing it to `owner` until `now + lease_ms`.
-    fn claim_job<'a>(&'a self, owner: &'a str, now: i64, lease_ms: i64) -> BoxFut<'a, Option<JobRecord>>;
+    fn claim_job<'a>(
+        &'a self,
+        owner: &'a str,
+        now: i64,
+        lease_ms: i64,
+    ) -> BoxFut<'a, Option<JobRecord>>;
     /// Extends the lease; false when `owner` no longer holds the job.
-    fn renew_lease<'a>(&'a self, job_id: i64, owner: &'a str, until: i64, progress: &'a str) -> BoxFut<'a, bool>;
+    fn renew_lease<'a>(
+        &'a self,
+        job_id: i64,
+        owner: &'a str,
+        until: i64,
+        progress: &'a str,
+    ) -> BoxFut<'a, bool>;
     /// Ends a job `owner` holds, writing the template version (if any) in the same
     /// transaction. False when the lease was lost: nothing is written.
-    fn finish_job<'a>(&'a self, job_id: i64, owner: &'a str, outcome: JobOutcome) -> BoxFut<'a, bool>;
+    fn finish_job<'a>(
+        &'a self,
+        job_id: i64,
+        owner: &'a str,
+        outcome: JobOutcome,
+    ) -> BoxFut<'a, bool>;
     fn get_job(&self, id: i64) -> BoxFut<'_, JobRecord>;
     fn list_jobs(&self, task_id: i64, page: Page) -> BoxFut<'_, (Vec<JobRecord>, i64)>;
     /// Number of accepted trainings of a task (rows of `job_runs`).
     fn count_job_runs(&self, task_id: i64) -> BoxFut<'_, i64>;
 
     /// The newest template version of a task, or a given one.
-    fn get_template(&self, task_id: i64, version: Option<i64>) -> BoxFut<'_, Option<TemplateVersionRecord>>;
+    fn get_template(
+        &self,
+        task_id: i64,
+        version: Option<i64>,
+    ) -> BoxFut<'_, Option<TemplateVersionRecord>>;
     /// `(version, etag, watermark, placements, trained_at)` of every version, newest first.
     #[allow(clippy::type_complexity)]
-    fn list_template_versions(&self, task_id: i64) -> BoxFut<'_, Vec<(i64, String, i64, i64, i64)>>;
+    fn list_template_versions(&self, task_id: i64)
+    -> BoxFut<'_, Vec<(i64, String, i64, i64, i64)>>;
     /// The datasets JSON of a version.
     fn template_datasets(&self, task_id: i64, version: i64) -> BoxFut<'_, Option<String>>;
 

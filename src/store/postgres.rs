@@ -23,7 +23,8 @@ impl PgStore {
     }
 
     /// Due job to claim.
-    const CLAIM_CANDIDATE_SQL: &'static str = crate::claim_candidate_sql!(" FOR UPDATE OF j SKIP LOCKED");
+    const CLAIM_CANDIDATE_SQL: &'static str =
+        crate::claim_candidate_sql!(" FOR UPDATE OF j SKIP LOCKED");
     /// Serialises claimers of one task.
     const LOCK_TASK_SQL: &'static str = "SELECT id FROM tasks WHERE id = $1 FOR UPDATE";
 

@@ -1398,7 +1398,19 @@ pub(super) fn job_from_row(r: JobRow) -> Result<super::JobRecord, StoreError> {
     })
 }
 
-pub(super) type TemplateRow = (i64, i64, i64, i64, i64, String, String, String, Option<i64>, i64, i64);
+pub(super) type TemplateRow = (
+    i64,
+    i64,
+    i64,
+    i64,
+    i64,
+    String,
+    String,
+    String,
+    Option<i64>,
+    i64,
+    i64,
+);
 
 pub(super) fn template_from_row(r: TemplateRow) -> super::TemplateVersionRecord {
     super::TemplateVersionRecord {
