@@ -57,7 +57,7 @@ pub fn run(name: &str, opts: &EvalOptions) -> anyhow::Result<String> {
             let hits = runs.iter().filter(|r| r.parts[i].expected_plan).count();
             writeln!(
                 out,
-                "{:<48} expected optimal plan in {hits}/{} seeds",
+                "{:<48} thesis finding reproduced in {hits}/{} seeds",
                 part.title,
                 runs.len()
             )?;
@@ -79,7 +79,9 @@ pub struct Experiment {
 pub struct Part {
     pub title: String,
     pub placements: usize,
-    /// The optimal plan is the thesis's (or ties with it in cost and steps, SPEC §9).
+    /// The thesis's finding is reproduced: its optimal plan (tower; napkin up to ties),
+    /// rows bottom to top (pyramid), both magazine hypotheses valid, dishes into the sink,
+    /// spoon and fork best relative to the plate (table setting).
     pub expected_plan: bool,
     /// Every model, sorted by Φ then π.
     pub models: Vec<Model>,
@@ -175,13 +177,14 @@ fn table(
     let _ = writeln!(out, "{title}");
     let _ = writeln!(
         out,
-        "  {:<14} {:<18} {:>9} {:>9} {:>8} {:>8} {:>4} {:>5} valid",
+        "  {:<14} {:<18} {:>9} {:>9} {:>8} {:>8} {:>8} {:>4} {:>5} valid",
         "λ^i",
         "λ^Θo",
         format!("{what} thesis"),
         format!("{what} ours"),
-        "π ours",
-        "ψ ours",
+        "π",
+        "ψ",
+        "Φ",
         "K",
         "n"
     );
@@ -236,13 +239,14 @@ fn table(
             for m in extra {
                 let _ = writeln!(
                     out,
-                    "  {:<14} {:<18} {:>9} {:>9.4} {:>8.4} {:>8.4} {:>4} {:>5} yes",
+                    "  {:<14} {:<18} {:>9} {:>9.4} {:>8.4} {:>8.4} {:>8.4} {:>4} {:>5} yes",
                     m.item,
                     fmt_ref(&m.reference),
                     "—",
                     if phi { m.phi } else { m.pi },
                     m.pi,
                     m.psi,
+                    m.phi,
                     m.k,
                     m.n
                 );
@@ -945,15 +949,11 @@ mod tests {
         }
     }
 
-    /// SPEC §7's napkin plan. The demo crowd draws the plate from the chair with the same
-    /// 1.5 cm / 3° noise as every item-to-item relation, so chair-relative models of fork,
-    /// spoon and cup are nearly as tight as item-relative ones, and with ψ ≡ 0 for POIs Alg. 4
-    /// prefers them (the thesis's crowd had π(plate|chair) ≈ 0.56). The learning side is
-    /// checked on a crowd with a looser chair relation in `learn::tests::synthetic_napkin_plan`.
+    /// SPEC §7's napkin plan across generator seeds: plate|chair first, the napkin before
+    /// fork and spoon (the thesis's order or one of equal standing).
     #[test]
-    #[ignore = "needs a looser chair-to-plate relation in demo::crowd (see doc comment)"]
     fn household_napkin_plan_across_seeds() {
-        let ok = (0..5)
+        let ok = (0..8)
             .filter(|&seed| {
                 napkin_ok(
                     household(seed).unwrap().parts[3]
@@ -964,7 +964,7 @@ mod tests {
                 )
             })
             .count();
-        assert!(ok >= 5, "napkin plan in {ok}/5 seeds");
+        assert!(ok >= 8, "napkin plan in {ok}/8 seeds");
     }
 
     #[test]
@@ -985,6 +985,16 @@ mod tests {
         let v: serde_json::Value = serde_json::from_str(&j).unwrap();
         assert_eq!(v.as_array().unwrap().len(), 2);
         assert!(run("nope", &opts(0)).is_err());
+        let s = run(
+            "tower",
+            &EvalOptions {
+                seed: 0,
+                seeds: 3,
+                json: false,
+            },
+        )
+        .unwrap();
+        assert!(s.contains("thesis finding reproduced in 3/3 seeds"), "{s}");
     }
 }
 

@@ -5,6 +5,18 @@
 //! cross-validation (Alg. 1, [`kfold`]), EM (§2.4, [`gmm`]), π/ψ/Φ ([`ranking`]), the
 //! sorted template with validity ([`template`]) and both execution orders ([`plan`]).
 //! Inputs are sorted canonically first, so the result does not depend on their order.
+//!
+//! What the serving layer calls:
+//! - [`train`]`(placements, layouts, params) -> TrainedTemplate` (JSON-serialisable: params,
+//!   every model, trained datasets with points/flags/labels/components, pruned and failed
+//!   datasets, both default plans); [`build_datasets`] alone for plotting raw datasets;
+//! - [`TrainedTemplate::reweighted`]`(alpha, delta)`: Φ, validity, order and plans for other
+//!   α/δ without retraining;
+//! - [`TrainedTemplate::query`] / [`TrainedTemplate::query_in_world`] (Eq. 5.1) and
+//!   [`TrainedTemplate::hypotheses`] (every valid model, best first);
+//! - [`TrainedTemplate::greedy_plan`] / [`TrainedTemplate::optimal_plan`] with
+//!   [`PlanOptions`] (pinned model per item, present surfaces/POI types);
+//! - [`sample_poses`] / [`sample_world_poses`] from a model's Gaussian, seeded.
 
 pub mod blocks;
 pub mod dataset;
@@ -29,7 +41,7 @@ pub use plan::{
 };
 pub use template::{
     FailedDataset, FittedDataset, Hypothesis, Model, Plans, TrainedTemplate, World, WorldPose,
-    sample_poses,
+    sample_poses, sample_world_poses,
 };
 
 use crate::geometry::Pose;
@@ -126,21 +138,15 @@ pub fn train_dataset_k(
 }
 
 /// Trains the template of a task from its placements and the world configurations they
-/// were made in (configuration id → layout). Uses up to 2 threads across datasets; the
-/// result is identical for any thread count and any input order.
+/// were made in (configuration id → layout), on the calling thread (a job worker runs
+/// several jobs at once; [`train_with_threads`] spreads one task's datasets over threads).
+/// The result is identical for any thread count and any input order.
 pub fn train(
     placements: &[Placement],
     layouts: &BTreeMap<i64, Layout>,
     params: &LearnParams,
 ) -> Result<TrainedTemplate, LearnError> {
-    train_with_threads(placements, layouts, params, default_threads())
-}
-
-fn default_threads() -> usize {
-    std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1)
-        .min(2)
+    train_with_threads(placements, layouts, params, 1)
 }
 
 /// [`train`] with an explicit number of worker threads (1 = on the calling thread).

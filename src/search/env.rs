@@ -9,11 +9,12 @@ use serde::{Deserialize, Serialize};
 use super::SearchError;
 use super::model::{
     GapStats, Millis, MoveOutcome, PairState, RemovalSampler, SeededSampler, Snapshot,
-    SnapshotOutcome, SurfaceClock, UpdateMode, apply_snapshot, robot_moved,
+    SnapshotOutcome, SurfaceClock, UpdateMode, apply_snapshot_trusted, robot_moved,
 };
 use super::query::{QueryContext, Strategy, Suggestion, suggest};
 
-/// Everything a service stores for one environment, in one value.
+/// Everything a service stores for one environment, in one value. The lookup indices are
+/// not serialised: call [`Environment::reindex`] after deserialising.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Environment {
     /// Seed of the removal-time draws ([`SeededSampler`]).
@@ -32,6 +33,12 @@ pub struct Environment {
     /// item → (surface index, index in `pairs[surface]`).
     #[serde(skip)]
     item_index: HashMap<String, Vec<(usize, usize)>>,
+    /// Per surface: item → index in `pairs[surface]`.
+    #[serde(skip)]
+    pair_of: Vec<HashMap<String, usize>>,
+    /// Per surface: indices of the pairs marked present.
+    #[serde(skip)]
+    present: Vec<Vec<usize>>,
 }
 
 impl Environment {
@@ -54,6 +61,8 @@ impl Environment {
             pairs: vec![Vec::new(); surfaces.len()],
             surface_index: HashMap::new(),
             item_index: HashMap::new(),
+            pair_of: vec![HashMap::new(); surfaces.len()],
+            present: vec![Vec::new(); surfaces.len()],
         };
         for (k, s) in surfaces.iter().enumerate() {
             if s.is_empty() {
@@ -75,14 +84,25 @@ impl Environment {
             .map(|(k, s)| (s.clone(), k))
             .collect();
         self.item_index.clear();
+        self.pair_of = vec![HashMap::new(); self.surfaces.len()];
         for (s, ps) in self.pairs.iter().enumerate() {
             for (k, p) in ps.iter().enumerate() {
                 self.item_index
                     .entry(p.item.clone())
                     .or_default()
                     .push((s, k));
+                self.pair_of[s].insert(p.item.clone(), k);
             }
         }
+        self.present = (0..self.surfaces.len())
+            .map(|s| self.present_of(s))
+            .collect();
+    }
+
+    fn present_of(&self, s: usize) -> Vec<usize> {
+        (0..self.pairs[s].len())
+            .filter(|&k| self.pairs[s][k].present)
+            .collect()
     }
 
     /// Replays snapshots (in arrival order) into a fresh environment: the reference the
@@ -116,7 +136,7 @@ impl Environment {
         }
     }
 
-    /// Alg. 5 for one snapshot ([`apply_snapshot`] with the environment's sampler).
+    /// Alg. 5 for one snapshot ([`super::apply_snapshot`] with the environment's sampler).
     pub fn ingest(&mut self, snap: &Snapshot) -> Result<SnapshotOutcome, SearchError> {
         self.ingest_with(snap, &SeededSampler { seed: self.seed }, UpdateMode::Learn)
     }
@@ -133,18 +153,57 @@ impl Environment {
         for i in &snap.items {
             self.check_item(i)?;
         }
-        let out = apply_snapshot(
+        let mut candidates = std::mem::take(&mut self.present[s]);
+        let n_present = candidates.len();
+        for i in &snap.items {
+            if let Some(&k) = self.pair_of[s].get(i.as_str())
+                && !candidates[..n_present].contains(&k)
+            {
+                candidates.push(k);
+            }
+        }
+        candidates[n_present..].sort_unstable();
+        let extra_start = n_present;
+        let mut w = extra_start;
+        for r in extra_start..candidates.len() {
+            if r == extra_start || candidates[r] != candidates[w - 1] {
+                candidates[w] = candidates[r];
+                w += 1;
+            }
+        }
+        candidates.truncate(w);
+        let out = apply_snapshot_trusted(
             &mut self.clocks[s],
             &mut self.gaps,
             &mut self.pairs[s],
             snap,
             sampler,
             mode,
-        )?;
+            &candidates,
+        );
+        let out = match out {
+            Ok(out) => out,
+            Err(e) => {
+                self.present[s] = candidates;
+                return Err(e);
+            }
+        };
         for &k in &out.created {
             let item = self.pairs[s][k].item.clone();
-            self.item_index.entry(item).or_default().push((s, k));
+            self.item_index
+                .entry(item.clone())
+                .or_default()
+                .push((s, k));
+            self.pair_of[s].insert(item, k);
         }
+        if out.applied {
+            let ps = &self.pairs[s];
+            candidates.extend_from_slice(&out.created);
+            candidates.retain(|&k| ps[k].present);
+        } else {
+            candidates.truncate(n_present);
+        }
+        self.present[s] = candidates;
         Ok(out)
     }
 
@@ -187,16 +246,15 @@ impl Environment {
                 .entry(item.to_string())
                 .or_default()
                 .push((t, k));
+            self.pair_of[t].insert(item.to_string(), k);
         }
+        self.present[f] = self.present_of(f);
+        self.present[t] = self.present_of(t);
         Ok(out)
     }
 
     fn pair_index(&self, item: &str, surface: usize) -> Option<usize> {
-        self.item_index
-            .get(item)?
-            .iter()
-            .find(|(s, _)| *s == surface)
-            .map(|&(_, k)| k)
+        self.pair_of[surface].get(item).copied()
     }
 
     /// The state of one pair.

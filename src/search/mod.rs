@@ -10,12 +10,20 @@
 //!
 //! Updates (in place, nothing changed on `Err`):
 //! * [`apply_snapshot`]`(clock, gaps, pairs_of_that_surface, snapshot, sampler, mode)` →
-//!   [`SnapshotOutcome`] (indices of changed and appended pairs, removals, `applied`);
-//! * [`robot_moved`]`(item, from, to, time, from_pair, to_pair)` → exact removal.
+//!   [`SnapshotOutcome`] (indices of changed and appended pairs, removals, `applied`).
+//!   `pairs` may be just the rows `present OR item IN snapshot.items` of that surface;
+//!   `sampler` is `&SeededSampler { seed: env_seed }`; `mode` is [`UpdateMode::Learn`]
+//!   (or `TrackOnly`: last-seen times only, μ frozen — the thesis's test phase);
+//! * [`robot_moved`]`(item, from, to, time, from_pair, to_pair)` → exact removal, and the
+//!   new destination state if there was none.
 //!
 //! Queries (read only):
 //! * [`suggest`]`(item, at, env_surfaces, pairs_of_that_item, &QueryContext)` →
-//!   [`Suggestion`], every surface ranked, for any [`Strategy`];
+//!   [`Suggestion`], every surface ranked, for any [`Strategy`] (`tpm`, `last_seen`,
+//!   `most_frequent`, `random`, `tp_random`, and `context` — beyond the thesis, see
+//!   [`context`]); `QueryContext { strategy, seed, gaps, clocks }` (clocks are needed by
+//!   `context` only; `seed` by the random ones); [`millis_from_f64`] validates a
+//!   client-supplied time;
 //! * [`persistence_curve`]`(pair, from, to, points)` → [`Curve`] (Fig. 7.1).
 //!
 //! [`Environment`] holds all of it in memory (experiments, benchmark, replay reference).
@@ -30,9 +38,9 @@
 //! * Out-of-order snapshots (older than the newest applied snapshot of that surface) are
 //!   not applied; see [`apply_snapshot`]. Replay goes in arrival order and skips them too.
 //! * Eq. 7.3 is applied literally to every pair with a sighting (present or gone); surfaces
-//!   where the item was never seen score P = 0, and so do pairs without a learned model
-//!   ([`query::has_model`]): seen only in track-only mode, or gone with μ = ∞ because their
-//!   only removals were tracked, not learned (μ = ∞ would otherwise give P = 1 forever). Ranking uses ln P, so tiny probabilities
+//!   where the item was never seen score P = 0, and so do pairs seen only in track-only
+//!   mode; a pair gone with μ = ∞ (its only removals were tracked, not learned) uses the
+//!   item's mean finite μ ([`query::effective_mu`]) — μ = ∞ would give P = 1 forever. Ranking uses ln P, so tiny probabilities
 //!   never tie by underflow. Ties: more recent sighting, then surface name.
 //! * TP Random draws one μ per (seed, item, surface) uniformly between the smallest and
 //!   the largest positive gap between consecutive applied snapshots of the environment.
