@@ -636,6 +636,22 @@
     document.addEventListener('keydown', (e) => {
       if (!st.pending) {
         if (e.key === 'Escape' && st.selected) { st.selected = null; render(); }
+        if (e.target === svg) {
+          // The focused map pans with the arrow keys and zooms with + and −.
+          const v = st.view, dx = v.w * 0.1, dy = v.h * 0.1;
+          const pan = { ArrowLeft: [-dx, 0], ArrowRight: [dx, 0], ArrowUp: [0, -dy], ArrowDown: [0, dy] }[e.key];
+          if (pan) {
+            st.view = Object.assign({}, v, { x: v.x + pan[0], y: v.y + pan[1] });
+            applyView();
+            e.preventDefault();
+          } else if (e.key === '+' || e.key === '=') {
+            zoomView(st.view, 0.8, centre());
+            e.preventDefault();
+          } else if (e.key === '-') {
+            zoomView(st.view, 1.25, centre());
+            e.preventDefault();
+          }
+        }
         return;
       }
       const tag = e.target && e.target.tagName;

@@ -101,6 +101,12 @@ export default async function crowd() {
     await touch('touchEnd', []);
     const pinched = await vb();
     assert(pinched[2] < panned[2] * 0.6, `a pinch zooms in (${panned[2]} → ${pinched[2]})`);
+    await page.focus('#map');
+    await page.keyboard.press('ArrowRight');
+    const keyed = await vb();
+    assert(keyed[0] > pinched[0], 'the arrow keys pan the focused map');
+    await page.keyboard.press('+');
+    assert((await vb())[2] < keyed[2], '+ zooms the focused map in');
     await page.click('#zoom-fit');
     assertEq(await vb(), home, 'Fit restores the whole home');
 
