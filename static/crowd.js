@@ -267,6 +267,17 @@
     renderPanel();
   }
 
+  /** A faint preview of the chosen item under the mouse, where a click would put it. */
+  function ghost(g) {
+    const old = document.getElementById('ghost');
+    if (old) old.remove();
+    if (!g) return;
+    const it = drawItem(g.item, g.pose, st.footprints.get(g.item), 'ghost');
+    it.id = 'ghost';
+    it.style.setProperty('--c', colour(itemIndex(g.item)));
+    dyn.appendChild(it);
+  }
+
   /** The confirm panel overlays the map: at the bottom, or at the top when the item being
    *  placed sits in the lower part of the map, so the panel never hides it. */
   function placePendingPanel() {
@@ -580,6 +591,7 @@
         st.hover = name;
         for (const [n, poly] of polys) poly.classList.toggle('allowed', !!(n === name && (st.selected || st.pending)));
       }
+      ghost(h && st.selected && !st.pending && e.pointerType === 'mouse' ? { item: st.selected, pose: { x: w.x, y: w.y, theta: h.surface.pose.theta } } : null);
     });
 
     const end = (e) => {
@@ -601,6 +613,7 @@
     svg.addEventListener('pointerup', end);
     svg.addEventListener('pointercancel', end);
     svg.addEventListener('pointerleave', () => {
+      ghost(null);
       if (st.hover !== null && !mode) {
         st.hover = null;
         for (const poly of polys.values()) poly.classList.remove('allowed');

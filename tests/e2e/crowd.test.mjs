@@ -131,6 +131,7 @@ export default async function crowd() {
     let at = await screenOf(page, layout, SURFACE, plan[0].local);
     await page.mouse.move(at.x, at.y);
     assert(await page.locator(`polygon.surface.allowed[data-surface="${SURFACE}"]`).count() === 1, 'hovering the table with an item turns it green');
+    assert(await page.locator('#ghost').count() === 1, 'a preview of the item follows the mouse');
     await page.mouse.click(at.x, at.y);
     await page.waitForSelector('#pending:not([hidden])');
     await page.keyboard.press('e');
