@@ -215,7 +215,7 @@
     const r = svg.getBoundingClientRect();
     const k = r.width > 0 && r.height > 0 ? Math.max(v.w / r.width, v.h / r.height) : 0.01;
     svg.style.setProperty('--k', String(k));
-    svg.classList.toggle('near', k < 0.012);
+    svg.classList.toggle('near', k < 0.016);
     placePendingPanel();
   }
 
