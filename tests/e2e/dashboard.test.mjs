@@ -103,6 +103,15 @@ export default async function dashboards() {
       await checkA11y(page, `/dashboard/environment (${env.name})`);
       await shot(page, `dashboard-environment-${env.id}`, { fullPage: true });
     }
+    // On a phone: nothing overflows sideways.
+    await page.setViewportSize({ width: 390, height: 844 });
+    for (const url of ['/dashboard', `/dashboard/task?id=${(await taskByName(server.base, 'table')).id}`, `/dashboard/environment?id=${envId}`]) {
+      await page.goto(server.base + url);
+      await page.waitForSelector('svg.chart, svg.map-static');
+      const over = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+      assert(over <= 1, `${url} fits a 390 px wide screen (overflows by ${over} px)`);
+    }
+    await shot(page, 'dashboard-phone');
     con.check('the dashboards');
     await context.close();
   } finally {
