@@ -13,6 +13,8 @@ pub mod demo;
 pub mod demo_load;
 pub mod eval;
 pub mod geometry;
+#[cfg(feature = "server")]
+pub mod jobs;
 pub mod learn;
 pub mod model;
 #[cfg(feature = "server")]

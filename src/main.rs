@@ -24,6 +24,19 @@ struct DbArgs {
     database_url: String,
 }
 
+#[derive(clap::Args, Clone)]
+struct WorkerArgs {
+    /// Background retrain workers in this process (0: an API-only node).
+    #[arg(long, env = "SPAT_WORKERS", default_value_t = 1)]
+    workers: usize,
+    /// Milliseconds from the first new placement of a task to its retrain.
+    #[arg(long, env = "SPAT_DEBOUNCE_MS", default_value_t = 3000)]
+    debounce_ms: u64,
+    /// Milliseconds a worker's claim on a job lasts without renewal.
+    #[arg(long, env = "SPAT_LEASE_MS", default_value_t = 30000)]
+    lease_ms: u64,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Run the HTTP service.
@@ -42,6 +55,8 @@ enum Command {
         /// Placements per second allowed per crowd session and per client address.
         #[arg(long, env = "SPAT_PLACEMENT_RATE", default_value_t = 20.0)]
         placement_rate: f64,
+        #[command(flatten)]
+        workers: WorkerArgs,
     },
     /// Load the demo world, tasks and crowd data into the database.
     Demo {
@@ -101,7 +116,13 @@ async fn admin_token_hash(store: &dyn spat::store::Store) -> anyhow::Result<Stri
     Ok(stored)
 }
 
-async fn serve(db: DbArgs, bind: SocketAddr, demo: bool, config: ApiConfig) -> anyhow::Result<()> {
+async fn serve(
+    db: DbArgs,
+    bind: SocketAddr,
+    demo: bool,
+    config: ApiConfig,
+    workers: WorkerArgs,
+) -> anyhow::Result<()> {
     let store = spat::store::connect(&db.database_url).await?;
     tracing::info!(backend = store.backend(), "database ready");
     if demo {
@@ -113,7 +134,31 @@ async fn serve(db: DbArgs, bind: SocketAddr, demo: bool, config: ApiConfig) -> a
         );
     }
     let hash = admin_token_hash(store.as_ref()).await?;
-    let state = AppState::new(store, hash, config);
+    let wcfg = spat::jobs::WorkerConfig {
+        debounce: std::time::Duration::from_millis(workers.debounce_ms),
+        lease: std::time::Duration::from_millis(workers.lease_ms),
+        ..Default::default()
+    };
+    let mut state = AppState::new(store.clone(), hash, config);
+    state.on_placements = Some(spat::jobs::retrain_hook(store.clone(), wcfg.clone()));
+    let _stop_workers = spat::jobs::spawn_workers(store.clone(), &wcfg, workers.workers);
+    if demo {
+        // Train the demo tasks right away so the dashboards have templates.
+        let (tasks, _) = store
+            .list_tasks(spat::store::Page {
+                offset: 0,
+                limit: 500,
+            })
+            .await?;
+        for t in tasks {
+            if store.template_head(t.id).await?.is_none() {
+                store
+                    .enqueue_job(spat::jobs::RETRAIN, t.id, spat::store::now_ms(), 5, true)
+                    .await?;
+            }
+        }
+    }
+    tracing::info!(workers = workers.workers, "retrain workers started");
     let app = api::app(state);
     let listener = tokio::net::TcpListener::bind(bind).await?;
     tracing::info!("listening on http://{}", listener.local_addr()?);
@@ -137,6 +182,7 @@ fn main() -> anyhow::Result<()> {
             demo,
             body_limit,
             placement_rate,
+            workers,
         } => {
             init_tracing();
             let config = ApiConfig {
@@ -144,7 +190,7 @@ fn main() -> anyhow::Result<()> {
                 placement_rate,
                 ..ApiConfig::default()
             };
-            tokio::runtime::Runtime::new()?.block_on(serve(db, bind, demo, config))
+            tokio::runtime::Runtime::new()?.block_on(serve(db, bind, demo, config, workers))
         }
         Command::Demo { db, seed } => {
             init_tracing();

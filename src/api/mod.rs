@@ -7,6 +7,7 @@ pub mod persistence;
 pub mod search;
 pub mod support;
 pub mod tasks;
+pub mod templates;
 pub mod worlds;
 
 use crate::store::Store;
@@ -64,6 +65,8 @@ pub struct AppState {
     pub session_limiter: Arc<RateLimiter>,
     pub config: ApiConfig,
     pub on_placements: Option<PlacementHook>,
+    /// Parsed template versions.
+    pub templates: Arc<templates::TemplateCache>,
 }
 
 impl AppState {
@@ -82,6 +85,7 @@ impl AppState {
             )),
             config,
             on_placements: None,
+            templates: Arc::default(),
         }
     }
 
@@ -207,6 +211,7 @@ struct ApiDoc;
 pub fn openapi() -> utoipa::openapi::OpenApi {
     let mut doc = ApiDoc::openapi();
     doc.merge(search::SearchApi::openapi());
+    doc.merge(templates::TemplatesApi::openapi());
     doc
 }
 
@@ -328,6 +333,7 @@ pub fn app(state: AppState) -> Router {
             post(environments::post_snapshot).get(environments::list_snapshots),
         )
         .merge(search::routes())
+        .merge(templates::routes())
         .layer(DefaultBodyLimit::max(state.config.body_limit));
     let import = Router::new()
         .route("/api/v1/tasks/{id}/import", post(tasks::import))

@@ -461,6 +461,10 @@ pub trait Store: Send + Sync + 'static {
     /// Number of accepted trainings of a task (rows of `job_runs`).
     fn count_job_runs(&self, task_id: i64) -> BoxFut<'_, i64>;
 
+    /// The newest version number of a task's template (a cheap read).
+    fn template_head(&self, task_id: i64) -> BoxFut<'_, Option<i64>>;
+    /// Makes a pending job due at `run_at` (no later than it was).
+    fn bring_forward(&self, job_id: i64, run_at: i64) -> BoxFut<'_, JobRecord>;
     /// The newest template version of a task, or a given one.
     fn get_template(
         &self,

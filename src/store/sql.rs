@@ -1152,6 +1152,28 @@ macro_rules! impl_store {
                 })
             }
 
+            fn template_head(&self, task_id: i64) -> BoxFut<'_, Option<i64>> {
+                Box::pin(async move {
+                    Ok(sqlx::query_scalar("SELECT MAX(version) FROM template_versions WHERE task_id = $1")
+                        .bind(task_id)
+                        .fetch_one(&self.pool)
+                        .await?)
+                })
+            }
+
+            fn bring_forward(&self, job_id: i64, run_at: i64) -> BoxFut<'_, JobRecord> {
+                Box::pin(async move {
+                    let mut tx = self.write_tx().await?;
+                    sqlx::query("UPDATE jobs SET run_at = $2 WHERE id = $1 AND state = 'pending' AND run_at > $2")
+                        .bind(job_id)
+                        .bind(run_at)
+                        .execute(&mut *tx)
+                        .await?;
+                    tx.commit().await?;
+                    self.get_job(job_id).await
+                })
+            }
+
             fn get_template(&self, task_id: i64, version: Option<i64>) -> BoxFut<'_, Option<TemplateVersionRecord>> {
                 Box::pin(async move {
                     let row: Option<TemplateRow> = match version {
