@@ -30,6 +30,17 @@ export default async function dashboards() {
     }
 
     const tasks = (await http(server.base, '/api/v1/tasks?limit=500')).data.items;
+    // The demo's crowd triggers a retrain per task: wait for the templates, so the pages
+    // and the API agree (no race with the workers).
+    if (has('/api/v1/tasks/{id}/template')) {
+      const deadline = Date.now() + 90_000;
+      for (const t of tasks) {
+        while ((await http(server.base, `/api/v1/tasks/${t.id}/template`)).status !== 200) {
+          assert(Date.now() < deadline, `task ${t.name} trained within 90 s`);
+          await new Promise((r) => setTimeout(r, 250));
+        }
+      }
+    }
     const envs = (await http(server.base, '/api/v1/environments?limit=500')).data.items;
 
     // /dashboard
