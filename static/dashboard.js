@@ -8,6 +8,10 @@
     const [tasks, envs] = await Promise.all([apiAll('/api/v1/tasks'), apiAll('/api/v1/environments')]);
     const withTemplate = await has('/api/v1/tasks/{id}/template');
     const templates = await Promise.all(tasks.map((t) => (withTemplate ? apiOptional(`/api/v1/tasks/${t.id}/template`).catch(() => null) : null)));
+    // Training state: the newest retrain job of each task.
+    const withJobs = await has('/api/v1/tasks/{id}/jobs');
+    const jobs = await Promise.all(tasks.map((t) => (withJobs ? SPAT.api(`/api/v1/tasks/${t.id}/jobs?limit=1`).then((r) => (r.data.items || [])[0] || null).catch(() => null) : null)));
+    templates.forEach((tpl, i) => { if (tpl && jobs[i]) tpl.job = jobs[i]; else if (!tpl && jobs[i]) templates[i] = { untrained: true, job: jobs[i] }; });
 
     // Tasks table.
     if (!tasks.length) {
@@ -56,14 +60,16 @@
   function templateState(tpl, available) {
     if (!available) return '<span class="badge none">not available on this server</span>';
     if (!tpl) return '<span class="badge none">not trained yet</span>';
+    if (tpl.untrained) return `<span class="badge none">not trained yet · job ${h(tpl.job.state)}</span>`;
     const inner = tpl.template && typeof tpl.template === 'object' && !Array.isArray(tpl.template) ? tpl.template : tpl;
     const models = inner.models || [];
     const valid = models.filter((m) => m.valid).length;
     const bits = [];
     if (tpl.version !== undefined) bits.push('v' + h(tpl.version));
     bits.push(`${models.length} models, ${valid} valid`);
+    if (tpl.placements !== undefined) bits.push(`${h(tpl.placements)} placements`);
     const status = tpl.status || tpl.state || (tpl.job && (tpl.job.state || tpl.job.status));
-    if (status) bits.push(h(status));
+    if (status) bits.push(`${tpl.job ? 'job ' : ''}${h(status)}`);
     return `<span class="badge good">${bits.join(' · ')}</span>`;
   }
 })();

@@ -66,7 +66,7 @@
     o.textContent = `${c.name} (${placements.filter((p) => p.configuration_id === c.id).length} placed in it)`;
     sel.appendChild(o);
   });
-  sel.addEventListener('change', drawPlacements);
+  sel.addEventListener('change', () => { drawPlacements(); if (typeof renderPlans === 'function' && template) renderPlans(); });
   drawPlacements();
 
   function surfacePose(flat, name) {
@@ -138,7 +138,7 @@
 
   // ---- template -----------------------------------------------------------------------
   const hasTemplate = await has('/api/v1/tasks/{id}/template');
-  const template = hasTemplate ? await apiOptional(`/api/v1/tasks/${id}/template`).catch(() => null) : null;
+  let template = hasTemplate ? await apiOptional(`/api/v1/tasks/${id}/template`).catch(() => null) : null;
   const T = () => (template && template.template && typeof template.template === 'object' && !Array.isArray(template.template) ? template.template : template) || {};
   renderTemplate();
 
@@ -246,7 +246,22 @@
 
   // ---- plans --------------------------------------------------------------------------
   const hasPlan = await has('/api/v1/tasks/{id}/plan');
-  $('plan-form').addEventListener('submit', (e) => { e.preventDefault(); renderPlans(); });
+  $('plan-form').addEventListener('submit', async (e) => {
+    e.preventDefault();
+    // α and δ re-weigh the stored models on the server (Φ and validity), then re-plan.
+    if (template) {
+      const q = `alpha=${encodeURIComponent($('alpha').value)}&delta=${encodeURIComponent($('delta').value)}`;
+      try {
+        template = (await api(`/api/v1/tasks/${id}/template?${q}`)).data;
+        renderTemplate();
+        renderDatasets();
+      } catch (err) {
+        $('plans').innerHTML = `<p class="notice">${h(err.message)}</p>`;
+        return;
+      }
+    }
+    renderPlans();
+  });
   renderPlans();
 
   async function renderPlans() {
@@ -269,7 +284,9 @@
       card.className = 'card';
       card.id = 'plan-' + strategy;
       try {
-        const res = await api(`/api/v1/tasks/${id}/plan?strategy=${strategy}&alpha=${encodeURIComponent(alpha)}&delta=${encodeURIComponent(delta)}`);
+        const cfg = configs[Number(sel.value) || 0];
+        const res = await api(`/api/v1/tasks/${id}/plan?strategy=${strategy}&alpha=${encodeURIComponent(alpha)}&delta=${encodeURIComponent(delta)}${cfg ? `&configuration_id=${cfg.id}` : ''}`);
+        if (strategy === 'optimal' && Array.isArray(res.data.grounded) && cfg) grounded = { steps: res.data.grounded, cfg };
         const data = (res.data && res.data[strategy] && typeof res.data[strategy] === 'object' ? res.data[strategy] : res.data.plan && !Array.isArray(res.data.plan) ? res.data.plan : res.data) || {};
         const steps = data.steps || data.plan || data.order || [];
         const cost = data.cost ?? data.total_cost;
@@ -283,6 +300,39 @@
     }
     box.innerHTML = '';
     box.appendChild(cards);
+    if (grounded) box.appendChild(groundedFigure(grounded));
+  }
+  let grounded = null;
+
+  /** The optimal plan in the chosen configuration: where the robot puts each item, numbered
+   *  in execution order, around the surface the plan uses most. */
+  function groundedFigure({ steps, cfg }) {
+    const flat = flatten(cfg.layout);
+    const placed = steps.filter((s) => s.pose);
+    const fig = document.createElement('div');
+    if (!placed.length) {
+      fig.innerHTML = `<p class="notice">The plan's references are not in ${h(cfg.name)}.</p>`;
+      return fig;
+    }
+    const xs = placed.map((s) => s.pose.x), ys = placed.map((s) => s.pose.y);
+    const m = 0.9;
+    const x0 = Math.min(...xs) - m, x1 = Math.max(...xs) + m, y0 = Math.min(...ys) - m, y1 = Math.max(...ys) + m;
+    const svg = el('svg', { class: 'map-static zoom', id: 'plan-map', 'data-chart': 'plan-map', role: 'img', viewBox: `${x0} ${-y1} ${x1 - x0} ${y1 - y0}`,
+      'aria-label': `The optimal plan in ${cfg.name}: ${placed.map((s, i) => `${i + 1}. ${s.item}`).join(', ')}` });
+    drawLayout(svg, flat, { poiLabels: true, fontSize: 0.08 });
+    const g = el('g', { class: 'marks' });
+    steps.forEach((s, i) => {
+      if (!s.pose) return;
+      const it = drawItem(s.item, s.pose, footprints.get(s.item), 'mark', `${i + 1}. ${s.item} | ${M.refName(s)}${s.reference_instance ? ' (' + s.reference_instance + ')' : ''}`);
+      it.style.setProperty('--c', itemColour(s.item));
+      g.appendChild(it);
+      g.appendChild(el('circle', { class: 'step-badge', cx: s.pose.x, cy: -s.pose.y, r: 0.045 }));
+      g.appendChild(el('text', { class: 'step-num', x: s.pose.x, y: -s.pose.y, 'font-size': 0.06, 'text-anchor': 'middle', 'dominant-baseline': 'central' }, String(i + 1)));
+    });
+    svg.appendChild(g);
+    const f = Charts.figure(svg, `Optimal plan grounded in ${cfg.name} (change it above): numbers give the order; each item at its model's mean, composed with its reference's pose in this configuration.`);
+    f.id = 'plan-grounded';
+    return f;
   }
 
   // ---- datasets -----------------------------------------------------------------------

@@ -85,9 +85,14 @@ export default async function dashboards() {
       } else {
         assert((await page.textContent('#template')).includes('No template yet'), `${name}: missing template endpoint is explained`);
       }
-      if (has('/api/v1/tasks/{id}/plan') && (await page.locator('#plan-optimal').count())) {
+      if (has('/api/v1/tasks/{id}/plan')) {
         await page.waitForSelector('#plan-optimal ol.plan li');
-        assert(await page.locator('#plan-optimal ol.plan li').count() >= task.items.length, `${name}: the optimal plan places every item`);
+        await page.waitForSelector('#plan-greedy ol.plan li');
+        const api = (await http(server.base, `/api/v1/tasks/${task.id}/plan?strategy=optimal&configuration_id=1`)).data;
+        assertEq(await page.locator('#plan-optimal ol.plan li').count(), api.plan.steps.length, `${name}: one list entry per optimal step`);
+        await page.waitForSelector('svg[data-chart="plan-map"]');
+        assertEq(await marks(page, 'plan-map'), api.grounded.filter((s) => s.pose).length, `${name}: the grounded plan draws every placed item`);
+        assertEq(await page.locator('svg[data-chart="plan-map"] .step-num').count(), api.grounded.filter((s) => s.pose).length, `${name}: steps are numbered`);
       }
       await checkA11y(page, `/dashboard/task (${name})`);
       await shot(page, `dashboard-task-${name}`, { fullPage: true, docs: name === 'table' ? 'dashboard-task.png' : undefined });

@@ -81,7 +81,7 @@ export default async function wiring() {
       delete doc.paths['/api/v1/tasks/{id}/template/datasets']; // the template carries its datasets
       await route.fulfill({ json: doc });
     });
-    await page.route(/\/api\/v1\/tasks\/\d+\/template$/, (route) => route.fulfill({ json: template }));
+    await page.route(/\/api\/v1\/tasks\/\d+\/template(\?|$)/, (route) => route.fulfill({ json: template }));
     await page.route(/\/api\/v1\/tasks\/\d+\/plan\?/, (route) => {
       const u = new URL(route.request().url());
       seen.plan.push(u.search);
