@@ -1,7 +1,7 @@
 // The dashboards end to end (issue 6): open each page against the demo and assert that the
 // charts exist and hold the expected number of marks, that the pages pass axe-core without
 // serious violations and log no console errors. Screenshots go to the screenshot folder.
-import { ADMIN, startServer, launch, http, watchConsole, checkA11y, shot, taskByName, assert, assertEq } from './lib.mjs';
+import { ADMIN, startServer, launch, http, watchConsole, checkA11y, shot, shotOf, taskByName, assert, assertEq } from './lib.mjs';
 
 const marks = (page, chart) => page.locator(`svg[data-chart="${chart}"] .mark`).count();
 
@@ -93,6 +93,8 @@ export default async function dashboards() {
         await page.waitForSelector('svg[data-chart="plan-map"]');
         assertEq(await marks(page, 'plan-map'), api.grounded.filter((s) => s.pose).length, `${name}: the grounded plan draws every placed item`);
         assertEq(await page.locator('svg[data-chart="plan-map"] .step-num').count(), api.grounded.filter((s) => s.pose).length, `${name}: steps are numbered`);
+        if (name === 'napkin') await shotOf(page, 'section[aria-labelledby="plan-h"]', 'dashboard-plan-napkin', 'dashboard-plan.png');
+        if (name === 'table') await shotOf(page, '#template .card', 'dashboard-template-table', 'dashboard-template.png');
       }
       await checkA11y(page, `/dashboard/task (${name})`);
       await shot(page, `dashboard-task-${name}`, { fullPage: true, docs: name === 'table' ? 'dashboard-task.png' : undefined });

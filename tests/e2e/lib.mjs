@@ -156,6 +156,14 @@ export async function shot(page, name, opts = {}) {
   return file;
 }
 
+/** Screenshot of one element, to the screenshot folder (and to the README folder). */
+export async function shotOf(page, selector, name, docs) {
+  fs.mkdirSync(SHOTS, { recursive: true });
+  const loc = page.locator(selector).first();
+  await loc.screenshot({ path: path.join(SHOTS, name + '.png') });
+  if (process.env.SPAT_E2E_DOCS && docs) await loc.screenshot({ path: path.join(process.env.SPAT_E2E_DOCS, docs) });
+}
+
 export async function taskByName(base, name) {
   const { data } = await http(base, '/api/v1/tasks?limit=500');
   const t = data.items.find((x) => x.name === name);
