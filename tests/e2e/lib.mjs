@@ -88,7 +88,21 @@ export async function http(base, p, { method = 'GET', token, body } = {}) {
   const headers = { Accept: 'application/json' };
   if (token) headers.Authorization = 'Bearer ' + token;
   if (body !== undefined) headers['Content-Type'] = 'application/json';
-  const r = await fetch(base + p, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
+  let r;
+  for (let attempt = 1; ; attempt++) {
+    try {
+      r = await fetch(base + p, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
+      break;
+    } catch (e) {
+      // A kept-alive connection the server closed at the same moment (undici's "fetch
+      // failed" / "other side closed"): retry reads; writes only when nothing was sent.
+      const cause = e && e.cause ? `${e.cause.code || ''} ${e.cause.message || e.cause}` : '';
+      if (attempt >= 3 || (method !== 'GET' && !/ECONNREFUSED|ECONNRESET|other side closed/.test(cause))) {
+        throw new Error(`${method} ${p}: ${e.message} ${cause}`);
+      }
+      await new Promise((res) => setTimeout(res, 100 * attempt));
+    }
+  }
   const text = await r.text();
   let data = null;
   try { data = text ? JSON.parse(text) : null; } catch (_) { data = text; }
