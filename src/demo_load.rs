@@ -22,6 +22,15 @@ pub const DEMO_WORLD: &str = "Household";
 
 /// Writes the demo unless a world named [`DEMO_WORLD`] exists. `seed` fixes the crowd.
 pub async fn load(store: &dyn Store, seed: u64) -> anyhow::Result<DemoSummary> {
+    load_with(store, seed, true).await
+}
+
+/// [`load`], optionally without the generated crowd placements (world, items, tasks only).
+pub async fn load_with(
+    store: &dyn Store,
+    seed: u64,
+    with_crowd: bool,
+) -> anyhow::Result<DemoSummary> {
     let (worlds, _) = store
         .list_worlds(crate::store::Page {
             offset: 0,
@@ -73,6 +82,10 @@ pub async fn load(store: &dyn Store, seed: u64) -> anyhow::Result<DemoSummary> {
         let task = store
             .create_task(&def.name, &def.description, w.id, &def.items)
             .await?;
+        tasks.insert(task.name.clone(), task.id);
+        if !with_crowd {
+            continue;
+        }
         let mut sessions: BTreeMap<i64, ImportSession> = BTreeMap::new();
         for p in demos {
             let s = sessions.entry(p.session).or_insert_with(|| ImportSession {
@@ -90,7 +103,6 @@ pub async fn load(store: &dyn Store, seed: u64) -> anyhow::Result<DemoSummary> {
         let sessions: Vec<ImportSession> = sessions.into_values().collect();
         let outcome = store.import(task.id, &sessions, None).await?;
         placements += outcome.placements;
-        tasks.insert(task.name, task.id);
     }
     Ok(DemoSummary {
         world_id: w.id,

@@ -153,7 +153,7 @@ async fn serve(
         for t in tasks {
             if store.template_head(t.id).await?.is_none() {
                 store
-                    .enqueue_job(spat::jobs::RETRAIN, t.id, spat::store::now_ms(), 5, true)
+                    .enqueue_job(spat::jobs::RETRAIN, t.id, spat::store::now_ms(), 5, true, 0)
                     .await?;
             }
         }

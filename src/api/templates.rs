@@ -318,7 +318,7 @@ pub async fn train(
     st.store.get_task(id).await?;
     let job = st
         .store
-        .enqueue_job(crate::jobs::RETRAIN, id, now_ms(), 5, true)
+        .enqueue_job(crate::jobs::RETRAIN, id, now_ms(), 5, true, 0)
         .await?;
     let job = if job.run_at > now_ms() {
         st.store.bring_forward(job.id, now_ms()).await?
@@ -490,7 +490,7 @@ pub async fn place(
     let pinned_model = pins
         .iter()
         .find(|p| p.item == r.item)
-        .and_then(|p| pin_reference(p))
+        .and_then(pin_reference)
         .filter(|rf| present.contains(rf))
         .and_then(|rf| t.model(&r.item, &rf));
     let model = match pinned_model {

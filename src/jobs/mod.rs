@@ -54,15 +54,24 @@ fn hostname() -> String {
         .unwrap_or_else(|| "spat".into())
 }
 
-/// Queues a debounced retrain of `task_id` (absorbed by a pending one if it exists).
+/// Queues a debounced retrain of `task_id`: a pending one absorbs it and waits
+/// `debounce` after the newest placement.
 pub async fn schedule_retrain(
     store: &dyn Store,
     task_id: i64,
     cfg: &WorkerConfig,
 ) -> Result<JobRecord, StoreError> {
-    let run_at = now_ms() + cfg.debounce.as_millis() as i64;
+    let debounce = cfg.debounce.as_millis() as i64;
+    // A steady stream still trains at least every ten debounce periods.
     store
-        .enqueue_job(RETRAIN, task_id, run_at, cfg.max_attempts, true)
+        .enqueue_job(
+            RETRAIN,
+            task_id,
+            now_ms() + debounce,
+            cfg.max_attempts,
+            true,
+            10 * debounce,
+        )
         .await
 }
 
@@ -212,18 +221,19 @@ async fn retrain(
     let (placements, layouts, watermark) = load_inputs(store, job.task_id)
         .await
         .map_err(|e| e.to_string())?;
-    if let Some(latest) = store
-        .get_template(job.task_id, None)
+    let versions = store
+        .list_template_versions(job.task_id)
         .await
-        .map_err(|e| e.to_string())?
+        .map_err(|e| e.to_string())?;
+    if let Some(&(version, _, seen, count, _)) = versions.first()
+        && seen == watermark
+        && count == placements.len() as i64
     {
-        if latest.watermark == watermark && latest.placements == placements.len() as i64 {
-            return Ok(JobOutcome::Succeeded {
-                result: serde_json::json!({"up_to_date": true, "version": latest.version}),
-                version: None,
-                started_at,
-            });
-        }
+        return Ok(JobOutcome::Succeeded {
+            result: serde_json::json!({"up_to_date": true, "version": version}),
+            version: None,
+            started_at,
+        });
     }
     if placements.is_empty() {
         return Ok(JobOutcome::Succeeded {

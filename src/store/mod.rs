@@ -423,7 +423,8 @@ pub trait Store: Send + Sync + 'static {
     fn task_watermark(&self, task_id: i64) -> BoxFut<'_, (i64, i64)>;
 
     /// Queues a job due at `run_at`. With `dedupe`, a pending job of the same kind and task
-    /// absorbs this one (and is returned).
+    /// absorbs this one (and is returned): its due time moves to `run_at` (a trailing
+    /// debounce), but never beyond `max_delay_ms` after the pending job was created.
     fn enqueue_job<'a>(
         &'a self,
         kind: &'a str,
@@ -431,6 +432,7 @@ pub trait Store: Send + Sync + 'static {
         run_at: i64,
         max_attempts: i64,
         dedupe: bool,
+        max_delay_ms: i64,
     ) -> BoxFut<'a, JobRecord>;
     /// Claims the oldest due job (pending, or running with an expired lease) whose task has
     /// no other live running job, leasing it to `owner` until `now + lease_ms`.

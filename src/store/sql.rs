@@ -913,6 +913,7 @@ macro_rules! impl_store {
                 run_at: i64,
                 max_attempts: i64,
                 dedupe: bool,
+                max_delay_ms: i64,
             ) -> BoxFut<'a, JobRecord> {
                 Box::pin(async move {
                     let now = now_ms();
@@ -921,7 +922,11 @@ macro_rules! impl_store {
                     let row: Option<JobRow> = sqlx::query_as(
                         "INSERT INTO jobs (kind, task_id, state, attempts, max_attempts, run_at, dedupe_key, \
                          created_at, updated_at) VALUES ($1, $2, 'pending', 0, $3, $4, $5, $6, $6) \
-                         ON CONFLICT (dedupe_key) DO NOTHING RETURNING id, kind, task_id, state, attempts, \
+                         ON CONFLICT (dedupe_key) DO UPDATE SET run_at = CASE \
+                         WHEN jobs.run_at >= excluded.run_at THEN jobs.run_at \
+                         WHEN excluded.run_at > jobs.created_at + $7 THEN \
+                           CASE WHEN jobs.run_at > jobs.created_at + $7 THEN jobs.run_at ELSE jobs.created_at + $7 END \
+                         ELSE excluded.run_at END, updated_at = excluded.updated_at RETURNING id, kind, task_id, state, attempts, \
                          max_attempts, run_at, locked_until, owner, last_error, progress, result, created_at, \
                          updated_at, finished_at",
                     )
@@ -931,6 +936,7 @@ macro_rules! impl_store {
                     .bind(run_at)
                     .bind(&key)
                     .bind(now)
+                    .bind(max_delay_ms)
                     .fetch_optional(&mut *tx)
                     .await
                     .map_err(|e| conflict_on_unique(e, || format!("task {task_id} does not exist")))?;
