@@ -13,6 +13,8 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU32, Ordering};
 use tower::ServiceExt;
 
+pub mod process;
+
 pub const ADMIN: &str = "admin-token-for-tests-0123456789";
 
 pub struct TestApp {
