@@ -1,0 +1,38 @@
+# Reference deployment: PostgreSQL, two SPAT replicas sharing it (both run retrain
+# workers; claims use FOR UPDATE SKIP LOCKED), and nginx balancing between them.
+# tests/processes.rs runs the same topology without Docker: two `spat serve` processes
+# on different ports against one PostgreSQL.
+services:
+  db:
+    image: postgres:15
+    environment:
+      POSTGRES_USER: spat
+      POSTGRES_PASSWORD: spat
+      POSTGRES_DB: spat
+    volumes: [pgdata:/var/lib/postgresql/data]
+    healthcheck:
+      test: ["CMD-SHELL", "pg_isready -U spat"]
+      interval: 2s
+      retries: 30
+
+  spat-a: &spat
+    build: .
+    environment:
+      DATABASE_URL: postgres://spat:spat@db:5432/spat
+      SPAT_BIND: 0.0.0.0:8080
+      SPAT_ADMIN_TOKEN: ${SPAT_ADMIN_TOKEN:?set SPAT_ADMIN_TOKEN (16+ characters)}
+      SPAT_WORKERS: "1"
+    depends_on:
+      db: { condition: service_healthy }
+    restart: unless-stopped
+
+  spat-b: *spat
+
+  proxy:
+    image: nginx:1.27-alpine
+    volumes: ["./deploy/nginx.conf:/etc/nginx/nginx.conf:ro"]
+    ports: ["8080:8080"]
+    depends_on: [spat-a, spat-b]
+
+volumes:
+  pgdata:
