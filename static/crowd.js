@@ -451,6 +451,7 @@
   async function flush() {
     if (flushing) return;
     flushing = true;
+    let refused = false;
     try {
       for (;;) {
         const p = st.placements.find((x) => x.status === 'queued');
@@ -470,11 +471,20 @@
           save();
           render();
         } catch (e) {
+          if (e instanceof ApiError && [401, 403, 404].includes(e.status)) {
+            // The session itself is gone (or its token): nothing more can be stored in it.
+            localStorage.removeItem(key());
+            setStatus('This session can no longer be saved to (it expired or was removed). Please start a new one.', 'error');
+            $('done').hidden = true;
+            fatal('Session lost: reload the page to start a new demonstration.');
+            return;
+          }
           if (e instanceof ApiError && e.status >= 400 && e.status < 500 && ![408, 429].includes(e.status)) {
             st.placements.splice(st.placements.indexOf(p), 1);
             save();
             render();
             setStatus(`The server refused ${p.item} on ${p.surface}: ${e.message}. Please place it again.`, 'error');
+            refused = true;
             continue;
           }
           const waiting = st.placements.filter((x) => x.status === 'queued').length;
@@ -489,7 +499,7 @@
       flushing = false;
     }
     const rem = remaining().reduce((a, r) => a + r.count, 0);
-    setStatus(rem ? `All placements saved. ${rem} item${rem === 1 ? '' : 's'} left.` : 'All placements saved.', 'ok');
+    if (!refused) setStatus(rem ? `All placements saved. ${rem} item${rem === 1 ? '' : 's'} left.` : 'All placements saved.', 'ok');
     maybeComplete();
   }
 
