@@ -235,6 +235,19 @@
         means: [{ x: 0, y: 0, label: `${name} (reference origin)` }],
         legend: pts.map((p) => ({ label: p.item, colour: itemColour(p.item) })), width: 420, height: 360,
       });
+      if (isPoi) {
+        // Fig. 5.9a: the template alone, the items relative to each other (origin: the
+        // reference's frame, which is not drawn).
+        const alone = Charts.scatter([], {
+          id: 'template-standalone-' + name, label: `Template standalone: ${items.join(', ')}`, xLabel: 'x (m)', yLabel: 'y (m)', shapes: shapes.filter((x) => !x.reference),
+          legend: pts.map((p) => ({ label: p.item, colour: itemColour(p.item) })), width: 420, height: 360,
+        });
+        const c0 = document.createElement('div');
+        c0.className = 'card';
+        c0.innerHTML = '<h3>Standalone</h3>';
+        c0.appendChild(Charts.figure(alone, 'The template on its own: each item at its best valid model\'s mean, chained through item references.'));
+        cards.appendChild(c0);
+      }
       const card = document.createElement('div');
       card.className = 'card';
       card.innerHTML = `<h3>${isPoi ? 'About a ' : 'On '}${h(name)}</h3>`;

@@ -94,7 +94,7 @@ export default async function dashboards() {
         assertEq(await marks(page, 'plan-map'), api.grounded.filter((s) => s.pose).length, `${name}: the grounded plan draws every placed item`);
         assertEq(await page.locator('svg[data-chart="plan-map"] .step-num').count(), api.grounded.filter((s) => s.pose).length, `${name}: steps are numbered`);
         if (name === 'napkin') await shotOf(page, 'section[aria-labelledby="plan-h"]', 'dashboard-plan-napkin', 'dashboard-plan.png');
-        if (name === 'table') await shotOf(page, '#template .card', 'dashboard-template-table', 'dashboard-template.png');
+        if (name === 'table') await shotOf(page, '#template .cards', 'dashboard-template-table', 'dashboard-template.png');
       }
       await checkA11y(page, `/dashboard/task (${name})`);
       await shot(page, `dashboard-task-${name}`, { fullPage: true, docs: name === 'table' ? 'dashboard-task.png' : undefined });

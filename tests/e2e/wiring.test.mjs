@@ -101,8 +101,9 @@ export default async function wiring() {
     await page.waitForSelector('#datasets-fitted');
     assertEq(await page.locator('#models-table tbody tr').count(), models.length, 'one row per model');
     assertEq(await page.locator('#models-table tbody tr.valid').count(), 4, 'valid models are marked');
-    assertEq(await page.locator('#template svg.chart').count(), 1, 'one template figure: everything chains to the chair');
-    assertEq(await page.locator('#template svg.chart .shape.mark').count(), 5, 'the template figure shows the chair and the four items');
+    assertEq(await page.locator('#template svg.chart').count(), 2, 'two template figures (standalone, about a chair): everything chains to the chair');
+    assertEq(await page.locator('#template svg[data-chart="template-Chair"] .shape.mark').count(), 5, 'the template about a chair shows the chair and the four items');
+    assertEq(await page.locator('#template svg[data-chart="template-standalone-Chair"] .shape.mark').count(), 4, 'the standalone template shows the four items');
     assert((await page.textContent('#template')).includes('pinned hypothesis: Cup | Plate (item)'), 'the pinned hypothesis is shown');
     assertEq((await page.locator('#plan-optimal ol.plan li').allTextContents()).map((t) => t.split(' | ')[0]), ['Plate', 'Fork', 'Spoon', 'Cup'], 'optimal plan steps in order');
     assertEq(await page.locator('#plan-greedy ol.plan li').count(), 4, 'greedy plan has four steps');
@@ -119,7 +120,7 @@ export default async function wiring() {
     assert(seen.plan.some((q) => q.includes('alpha=0.2') && q.includes('delta=0.9')), 'the plan was requested with the new α and δ');
     await checkA11y(page, '/dashboard/task with a template');
     await shot(page, 'wiring-task', { fullPage: true });
-    await page.locator('#template .card').first().screenshot({ path: path.join(SHOTS, 'wiring-template-figure.png') });
+    await page.locator('#template .card').nth(1).screenshot({ path: path.join(SHOTS, 'wiring-template-figure.png') });
 
     // Environment page: TPM bars, baselines, persistence curves.
     await page.goto(`${server.base}/dashboard/environment?id=${envId}`);
