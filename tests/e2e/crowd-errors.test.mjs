@@ -19,10 +19,12 @@ export default async function crowdErrors() {
       { status: 503, body: { type: 'about:blank', title: 'Service Unavailable', status: 503, detail: 'busy (test)' } },
     ];
     const posted = [];
+    let block = false;
     await page.route(/\/api\/v1\/sessions\/\d+\/placements$/, async (route) => {
       const req = route.request();
       if (req.method() !== 'POST') return route.continue();
       posted.push(JSON.parse(req.postData()).seq);
+      if (block) return route.abort('internetdisconnected');
       const next = script.shift();
       if (next) return route.fulfill({ status: next.status, contentType: 'application/problem+json', body: JSON.stringify(next.body) });
       return route.continue();
@@ -51,7 +53,21 @@ export default async function crowdErrors() {
     await page.waitForSelector('#placed-list li.saved', { timeout: 20000 });
     assertEq(posted.slice(1), [posted[1], posted[1], posted[1]], 'retries reuse the sequence number');
 
-    for (const item of items.slice(1)) {
+    // The queue survives a reload: the 2nd item cannot be sent, the page reloads, resumes
+    // it as waiting, and sends it with its seq once the server is reachable again.
+    con.allow(/ERR_INTERNET_DISCONNECTED/);
+    block = true;
+    await place(items[1]);
+    await page.waitForSelector('#placed-list li.queued');
+    const queuedSeq = posted[posted.length - 1];
+    await page.reload();
+    await page.waitForSelector('#placed-list li.queued');
+    assert((await page.textContent('#placed-list li.queued')).includes(items[1]), 'the unsent placement is back after the reload, waiting');
+    block = false;
+    await page.waitForFunction(() => document.querySelectorAll('#placed-list li.saved').length === 2, null, { timeout: 20000 });
+    assertEq(posted[posted.length - 1], queuedSeq, 'sent after the reload with the seq it was given before');
+
+    for (const item of items.slice(2)) {
       await place(item);
       await page.waitForFunction((n) => document.querySelectorAll('#placed-list li.saved').length === n, items.indexOf(item) + 1);
     }
