@@ -609,9 +609,11 @@
       pointers.delete(e.pointerId);
       if (pointers.size === 0) {
         if (wasClick && e.type === 'pointerup') {
-          const h = hit(toWorld(e));
+          const w = toWorld(e);
+          const h = hit(w);
           if (h && (st.selected || st.pending)) placeAt(h.surface.name, h.local);
           else if (st.selected && !h) setStatus('That is not a surface. Items go on surfaces (the light boxes).', 'warn');
+          else if (!st.selected && !st.pending && e.pointerType === 'touch') zoomView(st.view, 0.6, w); // a tap zooms in on a phone
         }
         mode = null;
         start = null;
@@ -628,6 +630,10 @@
         st.hover = null;
         for (const poly of polys.values()) poly.classList.remove('allowed');
       }
+    });
+
+    svg.addEventListener('dblclick', (e) => {
+      if (!st.selected && !st.pending) zoomView(st.view, 0.5, toWorld(e));
     });
 
     svg.addEventListener('wheel', (e) => {

@@ -101,10 +101,14 @@ export default async function crowd() {
     await touch('touchEnd', []);
     const pinched = await vb();
     assert(pinched[2] < panned[2] * 0.6, `a pinch zooms in (${panned[2]} → ${pinched[2]})`);
+    const beforeTap = await vb();
+    await page.touchscreen.tap(mx, my);
+    assert((await vb())[2] < beforeTap[2], 'a tap with no item chosen zooms in');
     await page.focus('#map');
+    const beforeKey = await vb();
     await page.keyboard.press('ArrowRight');
     const keyed = await vb();
-    assert(keyed[0] > pinched[0], 'the arrow keys pan the focused map');
+    assert(keyed[0] > beforeKey[0] && keyed[2] === beforeKey[2], 'the arrow keys pan the focused map');
     await page.keyboard.press('+');
     assert((await vb())[2] < keyed[2], '+ zooms the focused map in');
     await page.click('#zoom-fit');
