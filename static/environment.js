@@ -84,7 +84,7 @@
           const l = listOf(data);
           card.appendChild(Charts.figure(Charts.hbars(l.map((s, i) => ({ label: s.surface, value: s.p, colour: i === 0 ? colour(2) : colour(5), title: `${s.surface}: P = ${s.p.toFixed(3)}` })), {
             id: `tpm-ranking-${item}`, label: `P(${item} on each surface) by TPM`, xLabel: `P(${item} is there)`, xMax: 1, valueFormat: (v) => v.toFixed(2), width: 420,
-          }), l[0] ? `Look first at ${l[0].surface}.` : 'Never seen.'));
+          }), l[0] && l[0].p > 0 ? `Look first at ${l[0].surface}.` : `${item} was never seen: no suggestion from TPM.`));
         } catch (e) {
           card.insertAdjacentHTML('beforeend', `<p class="notice">${h(e.message)}</p>`);
         }
