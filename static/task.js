@@ -420,7 +420,7 @@
       const card = document.createElement('div');
       card.className = 'card dataset';
       card.innerHTML = `<h3>D(${h(item)} | ${h(surface)})</h3><p>n ${ps.length} (${Math.round((100 * ps.length) / Math.max(1, placements.length))} % of the task's placements)</p>`;
-      card.appendChild(Charts.figure(svg, 'Surface footprint shaded; axes in metres in the surface frame.'));
+      card.appendChild(Charts.figure(svg, `Shaded: the footprint of ${surface} in ${configs[0] ? configs[0].name : 'the first configuration'} (it can differ between configurations); axes in metres in the surface frame.`));
       cards.appendChild(card);
     }
     box.appendChild(cards);
