@@ -16,6 +16,7 @@ const HTML: &str = "text/html; charset=utf-8";
 const JS: &str = "text/javascript; charset=utf-8";
 const CSS: &str = "text/css; charset=utf-8";
 const SVG: &str = "image/svg+xml";
+const CSP: &str = "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' data:; connect-src 'self'; object-src 'none'; base-uri 'none'; form-action 'self'; frame-ancestors 'none'";
 
 macro_rules! asset {
     ($path:expr, $ct:expr, $file:expr) => {
@@ -55,6 +56,12 @@ fn serve(asset: &'static Asset) -> Response {
     res.headers_mut().insert(
         header::X_CONTENT_TYPE_OPTIONS,
         HeaderValue::from_static("nosniff"),
+    );
+    // Scripts only from this server (no inline script, no CDN); the charts set inline
+    // styles (colours, sizes), hence 'unsafe-inline' for styles only.
+    res.headers_mut().insert(
+        header::CONTENT_SECURITY_POLICY,
+        HeaderValue::from_static(CSP),
     );
     res
 }

@@ -142,11 +142,13 @@ export function watchConsole(page) {
   };
 }
 
-const AXE = require.resolve('axe-core/axe.min.js');
+const AXE_SOURCE = fs.readFileSync(require.resolve('axe-core/axe.min.js'), 'utf8');
 
 /** Runs axe-core on the page; throws on serious or critical violations. */
 export async function checkA11y(page, what) {
-  await page.addScriptTag({ path: AXE });
+  // Evaluated over CDP, which the pages' Content-Security-Policy (script-src 'self') does
+  // not apply to, so the policy stays on while axe runs.
+  if (!(await page.evaluate(() => typeof window.axe !== 'undefined'))) await page.evaluate(AXE_SOURCE);
   const result = await page.evaluate(async () => {
     // eslint-disable-next-line no-undef
     const r = await axe.run(document, { resultTypes: ['violations'] });
