@@ -27,8 +27,10 @@ pub struct TemplateCache {
     map: Mutex<HashMap<(i64, i64), Arc<Loaded>>>,
 }
 
-/// A stored version, parsed.
+/// A stored version, parsed, with its default rendering cached.
 pub struct Loaded {
+    /// The `GET …/template` body without overrides and its ETag, for the pins it showed.
+    rendered: Mutex<Option<(Vec<Pin>, Arc<(String, String)>)>>,
     pub version: i64,
     pub etag: String,
     pub watermark: i64,
@@ -41,13 +43,14 @@ pub struct Loaded {
 
 /// The version a request names (or the newest), parsed once and cached.
 async fn load(st: &AppState, task_id: i64, version: Option<i64>) -> ApiResult<Arc<Loaded>> {
-    st.store.get_task(task_id).await?;
+    // A task that does not exist has no versions either: the first query answers both.
     let v = match version {
         Some(v) if v < 1 => return Err(ApiError::invalid("version", "must be 1 or more")),
         Some(v) => v,
         None => match st.store.template_head(task_id).await? {
             Some(v) => v,
             None => {
+                st.store.get_task(task_id).await?;
                 return Err(ApiError::not_found(format!(
                     "task {task_id} has no trained template yet (it trains when placements arrive, or POST …/train)"
                 )));
@@ -73,6 +76,7 @@ async fn load(st: &AppState, task_id: i64, version: Option<i64>) -> ApiResult<Ar
     let template: TrainedTemplate = serde_json::from_str(&rec.template)
         .map_err(|e| ApiError::internal(format!("template version {v} could not be read: {e}")))?;
     let loaded = Arc::new(Loaded {
+        rendered: Mutex::new(None),
         version: rec.version,
         etag: rec.etag,
         watermark: rec.watermark,
@@ -160,24 +164,6 @@ pub struct TemplateQuery {
     pub delta: Option<f64>,
 }
 
-fn with_etag(body: &impl Serialize, headers: &HeaderMap) -> ApiResult<Response> {
-    let json = serde_json::to_string(body).map_err(|e| ApiError::internal(e.to_string()))?;
-    let etag = crate::jobs::etag_of(&json);
-    let matches = headers
-        .get(header::IF_NONE_MATCH)
-        .and_then(|v| v.to_str().ok())
-        .is_some_and(|v| v.split(',').any(|t| t.trim() == etag || t.trim() == "*"));
-    let mut res = if matches {
-        StatusCode::NOT_MODIFIED.into_response()
-    } else {
-        ([(header::CONTENT_TYPE, "application/json")], json).into_response()
-    };
-    if let Ok(v) = HeaderValue::from_str(&etag) {
-        res.headers_mut().insert(header::ETAG, v);
-    }
-    Ok(res)
-}
-
 /// The newest template of a task (or `?version=N`), with `ETag`; honours `If-None-Match`.
 #[utoipa::path(get, path = "/api/v1/tasks/{id}/template", tag = "templates",
     params(("id" = i64, Path), TemplateQuery),
@@ -190,6 +176,25 @@ pub async fn get_template(
     headers: HeaderMap,
 ) -> ApiResult<Response> {
     let l = load(&st, id, q.version).await?;
+    let pins = st.store.list_pins(id).await?;
+    if q.alpha.is_none() && q.delta.is_none() && q.valid != Some(true) {
+        let cached = l.rendered.lock().unwrap_or_else(|p| p.into_inner()).clone();
+        let rendered = match cached {
+            Some((p, r)) if p == pins => r,
+            _ => {
+                let r = Arc::new(render(&template_view(
+                    id,
+                    &l,
+                    &l.template,
+                    false,
+                    pins.clone(),
+                ))?);
+                *l.rendered.lock().unwrap_or_else(|p| p.into_inner()) = Some((pins, r.clone()));
+                r
+            }
+        };
+        return Ok(json_with_etag(&rendered.0, &rendered.1, &headers));
+    }
     let reweighed = weigh(
         &l.template,
         &Weights {
@@ -198,12 +203,23 @@ pub async fn get_template(
         },
     )?;
     let t = reweighed.as_ref().unwrap_or(&l.template);
+    let (json, etag) = render(&template_view(id, &l, t, q.valid == Some(true), pins))?;
+    Ok(json_with_etag(&json, &etag, &headers))
+}
+
+fn template_view(
+    id: i64,
+    l: &Loaded,
+    t: &TrainedTemplate,
+    valid_only: bool,
+    pins: Vec<Pin>,
+) -> TemplateView {
     let mut models = t.models.clone();
-    if q.valid == Some(true) {
+    if valid_only {
         models.retain(|m| m.valid);
         models.sort_by(|a, b| a.pi.total_cmp(&b.pi).then_with(|| a.key.cmp(&b.key)));
     }
-    let view = TemplateView {
+    TemplateView {
         task_id: id,
         version: l.version,
         watermark: l.watermark,
@@ -227,9 +243,35 @@ pub async fn get_template(
             })
             .collect(),
         failed: t.failed.clone(),
-        pins: st.store.list_pins(id).await?,
+        pins,
+    }
+}
+
+/// The JSON body and its ETag (a hash of the body: equal content, equal tag).
+fn render(body: &impl Serialize) -> ApiResult<(String, String)> {
+    let json = serde_json::to_string(body).map_err(|e| ApiError::internal(e.to_string()))?;
+    let etag = crate::jobs::etag_of(&json);
+    Ok((json, etag))
+}
+
+fn json_with_etag(json: &str, etag: &str, headers: &HeaderMap) -> Response {
+    let matches = headers
+        .get(header::IF_NONE_MATCH)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| v.split(',').any(|t| t.trim() == etag || t.trim() == "*"));
+    let mut res = if matches {
+        StatusCode::NOT_MODIFIED.into_response()
+    } else {
+        (
+            [(header::CONTENT_TYPE, "application/json")],
+            json.to_string(),
+        )
+            .into_response()
     };
-    with_etag(&view, &headers)
+    if let Ok(v) = HeaderValue::from_str(etag) {
+        res.headers_mut().insert(header::ETAG, v);
+    }
+    res
 }
 
 /// One stored version.
