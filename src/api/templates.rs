@@ -27,10 +27,13 @@ pub struct TemplateCache {
     map: Mutex<HashMap<(i64, i64), Arc<Loaded>>>,
 }
 
+/// A rendered body with its ETag, and the pins it showed.
+type Rendered = (Vec<Pin>, Arc<(String, String)>);
+
 /// A stored version, parsed, with its default rendering cached.
 pub struct Loaded {
     /// The `GET …/template` body without overrides and its ETag, for the pins it showed.
-    rendered: Mutex<Option<(Vec<Pin>, Arc<(String, String)>)>>,
+    rendered: Mutex<Option<Rendered>>,
     pub version: i64,
     pub etag: String,
     pub watermark: i64,
