@@ -99,3 +99,78 @@ pub async fn load(store: &dyn Store, seed: u64) -> anyhow::Result<DemoSummary> {
         created: true,
     })
 }
+
+/// What [`load_environment`] created.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct DemoEnvironment {
+    pub environment_id: i64,
+    /// The robot token (only when the environment was created now; tokens are not stored).
+    pub robot_token: Option<String>,
+    /// Snapshots ingested.
+    pub snapshots: usize,
+    /// False when an environment named [`DEMO_ENVIRONMENT`] existed and nothing was written.
+    pub created: bool,
+}
+
+/// The demo robot environment's name in the store.
+pub const DEMO_ENVIRONMENT: &str = "Apartment";
+
+/// Creates the thesis's apartment (§7.4.2: 7 surfaces, 6 items on their schedules) unless an
+/// environment named [`DEMO_ENVIRONMENT`] exists, and ingests two days of simulated robot
+/// snapshots through the same model update as `POST …/snapshots`. `seed` fixes the
+/// simulation and the environment's removal-time seed.
+pub async fn load_environment(store: &dyn Store, seed: u64) -> anyhow::Result<DemoEnvironment> {
+    use crate::search::sim::{Apartment, Condition, SURFACES, robot_visits};
+    let (envs, _) = store
+        .list_environments(crate::store::Page {
+            offset: 0,
+            limit: 500,
+        })
+        .await?;
+    if let Some(e) = envs.iter().find(|e| e.name == DEMO_ENVIRONMENT) {
+        return Ok(DemoEnvironment {
+            environment_id: e.id,
+            robot_token: None,
+            snapshots: 0,
+            created: false,
+        });
+    }
+    let surfaces: Vec<String> = SURFACES.iter().map(|s| s.to_string()).collect();
+    let items: Vec<String> = Condition::ALL
+        .iter()
+        .map(|c| c.item().to_string())
+        .collect();
+    let token = crate::api::support::new_token();
+    let env = store
+        .create_environment(
+            DEMO_ENVIRONMENT,
+            &surfaces,
+            &items,
+            &crate::api::support::hash_token(&token),
+            (seed >> 1) as i64,
+            &crate::api::persistence::initial_stats(),
+        )
+        .await?;
+    let apartment = Apartment::new(seed, 2);
+    let visits = robot_visits(seed, b"demo-robot", 0, 2);
+    for &(t, s) in &visits {
+        let obs = apartment.observe(s, t);
+        let snap = crate::store::NewSnapshot {
+            surface: obs.surface,
+            observed_at: obs.time,
+            items: obs.items,
+            kind: crate::api::persistence::OBSERVATION.into(),
+            idempotency_key: None,
+        };
+        let update = crate::api::persistence::snapshot_update(&env, &snap);
+        store
+            .ingest_snapshot(env.id, &snap, std::slice::from_ref(&snap.surface), update)
+            .await?;
+    }
+    Ok(DemoEnvironment {
+        environment_id: env.id,
+        robot_token: Some(token),
+        snapshots: visits.len(),
+        created: true,
+    })
+}

@@ -207,6 +207,9 @@ pub struct PersistenceOutput {
     pub stats: String,
     /// `(item, surface, state JSON)` of new or changed pairs.
     pub pairs: Vec<(String, String, String)>,
+    /// The `out_of_order` flag to store with the snapshot: true when the update did not
+    /// apply it (normally `input.out_of_order`; the update may know more, e.g. robot moves).
+    pub out_of_order: bool,
 }
 
 /// The model update run inside the snapshot transaction.

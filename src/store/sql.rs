@@ -780,6 +780,7 @@ macro_rules! impl_store {
                         pairs.extend(rows);
                     }
                     let out = update(PersistenceInput { stats, pairs, out_of_order }).map_err(StoreError::Invalid)?;
+                    let out_of_order = out.out_of_order;
                     for (item, surface, state) in &out.pairs {
                         sqlx::query(
                             "INSERT INTO persistence_pairs (environment_id, item, surface, state, updated_at) \
