@@ -64,9 +64,17 @@ fn known_surface(env: &EnvironmentRecord, field: &str, surface: Option<&str>) ->
     Ok(surface.to_string())
 }
 
-/// The stored model state of an environment: statistics and every pair state.
-async fn load_models(st: &AppState, id: i64) -> ApiResult<(EnvStats, Vec<PairState>)> {
-    let (stats, rows) = st.store.persistence_state(id).await?;
+/// The stored model state of an environment: statistics and every pair state (of `item`
+/// only, if given).
+async fn load_models(
+    st: &AppState,
+    id: i64,
+    item: Option<&str>,
+) -> ApiResult<(EnvStats, Vec<PairState>)> {
+    let (stats, rows) = match item {
+        Some(item) => st.store.item_persistence_state(id, item).await?,
+        None => st.store.persistence_state(id).await?,
+    };
     let stats = EnvStats::parse(&stats).map_err(ApiError::internal)?;
     let pairs = decode_pairs(&rows).map_err(ApiError::internal)?;
     Ok((stats, pairs))
@@ -112,7 +120,7 @@ pub async fn search(
             .parse::<u64>()
             .map_err(|_| ApiError::invalid("seed", "must be an unsigned 64-bit integer"))?,
     };
-    let (stats, pairs) = load_models(&st, id).await?;
+    let (stats, pairs) = load_models(&st, id, Some(&item)).await?;
     let clocks = stats.clocks_of(&env.surfaces);
     let ctx = QueryContext {
         strategy,
@@ -166,10 +174,7 @@ pub async fn models(
         Some(i) => Some(known_item(&env, "item", Some(i))?),
         None => None,
     };
-    let (stats, mut pairs) = load_models(&st, id).await?;
-    if let Some(item) = &item {
-        pairs.retain(|p| &p.item == item);
-    }
+    let (stats, pairs) = load_models(&st, id, item.as_deref()).await?;
     Ok(Json(ModelsView {
         environment_id: id,
         seed: env.seed,
@@ -215,7 +220,7 @@ pub async fn curve(
             .parse::<usize>()
             .map_err(|_| ApiError::invalid("points", "must be a whole number"))?,
     };
-    let (_, pairs) = load_models(&st, id).await?;
+    let (_, pairs) = load_models(&st, id, Some(&item)).await?;
     let pair = pairs
         .iter()
         .find(|p| p.item == item && p.surface == surface)
@@ -300,7 +305,7 @@ pub async fn post_move(
         .ingest_snapshot(id, &snap, &[from.clone(), to.clone()], update)
         .await?;
     let outcome = slot.lock().unwrap_or_else(|p| p.into_inner()).take();
-    let (_, pairs) = load_models(&st, id).await?;
+    let (_, pairs) = load_models(&st, id, Some(&item)).await?;
     let pairs = pairs
         .into_iter()
         .filter(|p| p.item == item && (p.surface == from || p.surface == to))

@@ -422,6 +422,13 @@ pub trait Store: Send + Sync + 'static {
         &self,
         environment_id: i64,
     ) -> BoxFut<'_, (String, Vec<(String, String, String)>)>;
+    /// [`Store::persistence_state`] restricted to the pairs of one item (a search query).
+    #[allow(clippy::type_complexity)]
+    fn item_persistence_state<'a>(
+        &'a self,
+        environment_id: i64,
+        item: &'a str,
+    ) -> BoxFut<'a, (String, Vec<(String, String, String)>)>;
     /// `(count, largest id)` of a task's placements: the watermark a training records.
     fn task_watermark(&self, task_id: i64) -> BoxFut<'_, (i64, i64)>;
 

@@ -896,6 +896,27 @@ macro_rules! impl_store {
                     Ok((stats, pairs))
                 })
             }
+            fn item_persistence_state<'a>(
+                &'a self,
+                environment_id: i64,
+                item: &'a str,
+            ) -> BoxFut<'a, (String, Vec<(String, String, String)>)> {
+                Box::pin(async move {
+                    let stats: Option<String> = sqlx::query_scalar("SELECT stats FROM environments WHERE id = $1")
+                        .bind(environment_id)
+                        .fetch_optional(&self.pool)
+                        .await?;
+                    let stats = stats.ok_or_else(|| not_found("environment", environment_id))?;
+                    let pairs: Vec<(String, String, String)> = sqlx::query_as(
+                        "SELECT item, surface, state FROM persistence_pairs WHERE environment_id = $1 AND item = $2 ORDER BY surface",
+                    )
+                    .bind(environment_id)
+                    .bind(item)
+                    .fetch_all(&self.pool)
+                    .await?;
+                    Ok((stats, pairs))
+                })
+            }
             fn task_watermark(&self, task_id: i64) -> BoxFut<'_, (i64, i64)> {
                 Box::pin(async move {
                     let (n, max): (i64, Option<i64>) =
