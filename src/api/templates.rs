@@ -552,7 +552,7 @@ pub async fn place(
     };
     let frames = world
         .as_ref()
-        .map(|w| w.frames(&model.reference))
+        .map(|w| frames_by_preference(t, w, &r.item, &model.reference))
         .unwrap_or_default();
     let hypothesis = Hypothesis {
         pose_in_reference: model.mean,
@@ -643,6 +643,39 @@ pub struct PlanView {
     pub grounded: Option<Vec<GroundedStep>>,
 }
 
+/// World frames of every instance of `reference`, the likeliest first: for a POI type
+/// (several chairs on several tables), instances on the surface where the crowd put `item`
+/// most often (the surface model with the most points) come first.
+fn frames_by_preference(
+    t: &TrainedTemplate,
+    world: &World<'_>,
+    item: &str,
+    reference: &Reference,
+) -> Vec<(String, Pose)> {
+    let mut frames = world.frames(reference);
+    if reference.kind != RefKind::Poi {
+        return frames;
+    }
+    let favourite = t
+        .models
+        .iter()
+        .filter(|m| m.item == item && m.reference.kind == RefKind::Surface)
+        .max_by(|a, b| {
+            a.n.cmp(&b.n)
+                .then_with(|| b.reference.name.cmp(&a.reference.name))
+        })
+        .map(|m| m.reference.name.clone());
+    if let Some(surface) = favourite
+        && let Some((_, s)) = world.layout.surface(&surface)
+    {
+        let on_it: std::collections::BTreeSet<&str> =
+            s.poi.iter().map(|p| p.name.as_str()).collect();
+        // Stable: instances on the favourite surface first, document order otherwise.
+        frames.sort_by_key(|(name, _)| !on_it.contains(name.as_str()));
+    }
+    frames
+}
+
 fn ground(
     plan: &Plan,
     t: &TrainedTemplate,
@@ -657,7 +690,9 @@ fn ground(
                 layout,
                 items: &placed,
             };
-            let frame = world.frames(&s.reference).into_iter().next();
+            let frame = frames_by_preference(t, &world, &s.item, &s.reference)
+                .into_iter()
+                .next();
             let mean = t.model(&s.item, &s.reference).map(|m| m.mean);
             let (instance, pose) = match (frame, mean) {
                 (Some((name, f)), Some(m)) => (Some(name), Some(f.compose(&m))),
