@@ -149,6 +149,14 @@ async fn napkin_trains_by_itself(t: &TestApp) {
         "{}",
         r.text
     );
+    // The plate goes at a chair of the Dining Table, where the crowd set the table, not at
+    // the Kitchen Table's chairs (5–7).
+    let plate = grounded.iter().find(|g| g["item"] == "Plate").unwrap();
+    let chair = plate["reference_instance"].as_str().unwrap();
+    assert!(
+        ["Chair 1", "Chair 2", "Chair 3", "Chair 4"].contains(&chair),
+        "{chair}"
+    );
     let greedy = t
         .get(&format!("/api/v1/tasks/{task}/plan?strategy=greedy"))
         .await;
