@@ -80,21 +80,6 @@ async fn postgres_write_survives_kill9() {
     }
 }
 
-fn napkin_sessions(config_ids: &[i64], users: usize, seed: u64, prefix: &str) -> Value {
-    let w = spat::demo::household();
-    let mut sessions: std::collections::BTreeMap<i64, Value> = Default::default();
-    for p in spat::demo::generate(&w, "napkin", users, 0.25, seed).unwrap() {
-        let e = sessions.entry(p.session).or_insert_with(|| {
-            json!({"external_id": format!("{prefix}{}", p.session), "configuration_id": config_ids[p.configuration as usize], "placements": []})
-        });
-        e["placements"]
-            .as_array_mut()
-            .unwrap()
-            .push(json!({"item": p.item, "surface": p.surface, "pose": p.pose, "seq": p.seq}));
-    }
-    Value::Array(sessions.into_values().collect())
-}
-
 async fn wait_version(node: &Server, task: i64, version: i64) -> Value {
     let start = Instant::now();
     loop {
@@ -146,7 +131,7 @@ async fn two_nodes_share_one_postgres() {
             "POST",
             &format!("/api/v1/tasks/{task}/import"),
             Some(ADMIN),
-            Some(&napkin_sessions(&ids, 100, 1, "a")),
+            Some(&common::napkin_sessions(&ids, 100, 1, "a")),
         )
         .await;
     assert_eq!(status, 201, "{r}");
@@ -157,7 +142,7 @@ async fn two_nodes_share_one_postgres() {
             "POST",
             &format!("/api/v1/tasks/{task}/import"),
             Some(ADMIN),
-            Some(&napkin_sessions(&ids, 80, 2, "b")),
+            Some(&common::napkin_sessions(&ids, 80, 2, "b")),
         )
         .await;
     assert_eq!(status, 201, "{r}");

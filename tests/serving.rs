@@ -74,19 +74,7 @@ async fn napkin_import(t: &TestApp, users: usize, seed: u64) -> (i64, Value) {
         .iter()
         .map(|c| c["id"].as_i64().unwrap())
         .collect();
-    let w = spat::demo::household();
-    let placements = spat::demo::generate(&w, "napkin", users, 0.25, seed).unwrap();
-    let mut sessions: std::collections::BTreeMap<i64, Value> = Default::default();
-    for p in placements {
-        let e = sessions.entry(p.session).or_insert_with(|| {
-            json!({"external_id": format!("u{}", p.session), "configuration_id": ids[p.configuration as usize], "placements": []})
-        });
-        e["placements"]
-            .as_array_mut()
-            .unwrap()
-            .push(json!({"item": p.item, "surface": p.surface, "pose": p.pose, "seq": p.seq}));
-    }
-    (task, Value::Array(sessions.into_values().collect()))
+    (task, common::napkin_sessions(&ids, users, seed, "u"))
 }
 
 async fn wait_for_version(t: &TestApp, task: i64, version: i64, within: Duration) -> Value {

@@ -213,6 +213,23 @@ impl TestApp {
     }
 }
 
+/// The demo napkin crowd (`users` users, 25 % noisy) as import sessions for the stored
+/// configuration ids, external ids `<prefix><session>`.
+pub fn napkin_sessions(config_ids: &[i64], users: usize, seed: u64, prefix: &str) -> Value {
+    let w = spat::demo::household();
+    let mut sessions: std::collections::BTreeMap<i64, Value> = Default::default();
+    for p in spat::demo::generate(&w, "napkin", users, 0.25, seed).unwrap() {
+        let e = sessions.entry(p.session).or_insert_with(|| {
+            serde_json::json!({"external_id": format!("{prefix}{}", p.session),
+                "configuration_id": config_ids[p.configuration as usize], "placements": []})
+        });
+        e["placements"].as_array_mut().unwrap().push(
+            serde_json::json!({"item": p.item, "surface": p.surface, "pose": p.pose, "seq": p.seq}),
+        );
+    }
+    Value::Array(sessions.into_values().collect())
+}
+
 /// Asserts a problem+json error with the given status.
 pub fn assert_problem(r: &Reply, status: u16) {
     assert_eq!(
