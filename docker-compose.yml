@@ -22,6 +22,8 @@ services:
       SPAT_BIND: 0.0.0.0:8080
       SPAT_ADMIN_TOKEN: ${SPAT_ADMIN_TOKEN:?set SPAT_ADMIN_TOKEN (16+ characters)}
       SPAT_WORKERS: "1"
+      # Rate limits per crowd client, not per proxy: nginx appends the client address.
+      SPAT_TRUST_FORWARDED_FOR: "true"
     depends_on:
       db: { condition: service_healthy }
     restart: unless-stopped

@@ -55,6 +55,9 @@ enum Command {
         /// Placements per second allowed per crowd session and per client address.
         #[arg(long, env = "SPAT_PLACEMENT_RATE", default_value_t = 20.0)]
         placement_rate: f64,
+        /// Behind a reverse proxy: rate-limit by the last X-Forwarded-For entry.
+        #[arg(long, env = "SPAT_TRUST_FORWARDED_FOR")]
+        trust_forwarded_for: bool,
         #[command(flatten)]
         workers: WorkerArgs,
     },
@@ -190,12 +193,14 @@ fn main() -> anyhow::Result<()> {
             demo,
             body_limit,
             placement_rate,
+            trust_forwarded_for,
             workers,
         } => {
             init_tracing();
             let config = ApiConfig {
                 body_limit,
                 placement_rate,
+                trust_forwarded_for,
                 ..ApiConfig::default()
             };
             tokio::runtime::Runtime::new()?.block_on(serve(db, bind, demo, config, workers))

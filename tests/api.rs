@@ -949,3 +949,32 @@ async fn placement_rate_limit() {
     }
     assert!(limited >= 3, "{limited}");
 }
+
+#[tokio::test]
+async fn session_rate_limit_per_forwarded_client() {
+    async fn start(t: &TestApp, task: i64, client: &str) -> u16 {
+        let req = axum::http::Request::post(format!("/api/v1/tasks/{task}/sessions"))
+            .header("x-forwarded-for", format!("203.0.113.9, {client}"))
+            .body(axum::body::Body::empty())
+            .unwrap();
+        t.raw(req).await.status.as_u16()
+    }
+    for trust in [true, false] {
+        let cfg = spat::api::ApiConfig {
+            session_rate: 0.5,
+            trust_forwarded_for: trust,
+            ..common::config()
+        };
+        let t = common::sqlite_with(cfg).await;
+        let (_, task, _) = small_task(&t).await;
+        let mut a = Vec::new();
+        for _ in 0..8 {
+            a.push(start(&t, task, "198.51.100.1").await);
+        }
+        assert!(a.contains(&429), "{a:?}");
+        let b = start(&t, task, "198.51.100.2").await;
+        // Trusted: the second client has its own bucket. Untrusted: the header is ignored
+        // and both share the socket peer's.
+        assert_eq!(b, if trust { 201 } else { 429 }, "trust = {trust}");
+    }
+}

@@ -37,6 +37,9 @@ pub struct ApiConfig {
     pub placement_rate: f64,
     /// Crowd sessions started per second per client address (burst is 10×).
     pub session_rate: f64,
+    /// Behind a reverse proxy: take the client address from the last `X-Forwarded-For`
+    /// entry (the one the proxy appended) instead of the socket peer.
+    pub trust_forwarded_for: bool,
 }
 
 impl Default for ApiConfig {
@@ -47,6 +50,7 @@ impl Default for ApiConfig {
             request_timeout: Duration::from_secs(30),
             placement_rate: 20.0,
             session_rate: 2.0,
+            trust_forwarded_for: false,
         }
     }
 }
@@ -108,12 +112,25 @@ impl FromRequestParts<AppState> for Admin {
     }
 }
 
-/// The client's address (the socket peer; `local` when driven without a socket).
+/// The client's address, for rate limits: the socket peer (`local` when driven without a
+/// socket), or behind a trusted proxy the last `X-Forwarded-For` entry.
 pub struct ClientAddr(pub String);
 
-impl<S: Send + Sync> FromRequestParts<S> for ClientAddr {
+impl FromRequestParts<AppState> for ClientAddr {
     type Rejection = ApiError;
-    async fn from_request_parts(parts: &mut Parts, _: &S) -> Result<Self, Self::Rejection> {
+    async fn from_request_parts(parts: &mut Parts, st: &AppState) -> Result<Self, Self::Rejection> {
+        if st.config.trust_forwarded_for
+            && let Some(last) = parts
+                .headers
+                .get_all("x-forwarded-for")
+                .iter()
+                .filter_map(|v| v.to_str().ok())
+                .flat_map(|v| v.split(','))
+                .map(str::trim)
+                .rfind(|v| !v.is_empty())
+        {
+            return Ok(ClientAddr(last.to_string()));
+        }
         Ok(ClientAddr(
             parts
                 .extensions
