@@ -116,12 +116,7 @@ pub async fn list_environments(
             snapshots,
         });
     }
-    Ok(Json(Paged {
-        items,
-        total,
-        offset: page.offset,
-        limit: page.limit,
-    }))
+    Ok(Json(Paged::new(items, total, page)))
 }
 
 /// Read an environment.
@@ -261,10 +256,5 @@ pub async fn list_snapshots(
         .store
         .list_snapshots(id, q.surface.as_deref(), page)
         .await?;
-    Ok(Json(Paged {
-        items,
-        total,
-        offset: page.offset,
-        limit: page.limit,
-    }))
+    Ok(Json(Paged::new(items, total, page)))
 }

@@ -217,6 +217,18 @@ pub struct Paged<T> {
     pub limit: i64,
 }
 
+impl<T> Paged<T> {
+    /// The rows of `page` out of `total`.
+    pub fn new(items: Vec<T>, total: i64, page: crate::store::Page) -> Paged<T> {
+        Paged {
+            items,
+            total,
+            offset: page.offset,
+            limit: page.limit,
+        }
+    }
+}
+
 /// The `Idempotency-Key` header, if any: 1 to 200 visible ASCII characters.
 pub fn idempotency_key(headers: &HeaderMap) -> ApiResult<Option<String>> {
     let Some(v) = headers.get("idempotency-key") else {

@@ -126,12 +126,7 @@ pub async fn list_tasks(
     for t in tasks {
         items.push(task_view(&st, t).await?);
     }
-    Ok(Json(Paged {
-        items,
-        total,
-        offset: page.offset,
-        limit: page.limit,
-    }))
+    Ok(Json(Paged::new(items, total, page)))
 }
 
 /// Read a task.

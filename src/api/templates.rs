@@ -394,12 +394,7 @@ pub async fn list_jobs(
     let page = q.page()?;
     st.store.get_task(id).await?;
     let (items, total) = st.store.list_jobs(id, page).await?;
-    Ok(Json(Paged {
-        items,
-        total,
-        offset: page.offset,
-        limit: page.limit,
-    }))
+    Ok(Json(Paged::new(items, total, page)))
 }
 
 /// The world a robot asks about: a stored configuration, or its own layout, plus the

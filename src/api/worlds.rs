@@ -154,12 +154,7 @@ pub async fn list_worlds(
 ) -> ApiResult<Json<Paged<WorldRecord>>> {
     let page = q.page()?;
     let (items, total) = st.store.list_worlds(page).await?;
-    Ok(Json(Paged {
-        items,
-        total,
-        offset: page.offset,
-        limit: page.limit,
-    }))
+    Ok(Json(Paged::new(items, total, page)))
 }
 
 /// Read a world.
@@ -247,10 +242,5 @@ pub async fn list_items(
 ) -> ApiResult<Json<Paged<ItemRecord>>> {
     let page = q.page()?;
     let (items, total) = st.store.list_items(page).await?;
-    Ok(Json(Paged {
-        items,
-        total,
-        offset: page.offset,
-        limit: page.limit,
-    }))
+    Ok(Json(Paged::new(items, total, page)))
 }
