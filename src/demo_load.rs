@@ -2,8 +2,8 @@
 //! catalogue, the four thesis tasks with generated crowd demonstrations, and a robot
 //! environment (`spat demo`, `spat serve --demo`).
 
-use crate::demo::{self, DemoWorld};
 use crate::store::{ImportSession, NewPlacement, Store, StoreError};
+use spat_lab::demo::{self, DemoWorld};
 use std::collections::BTreeMap;
 
 /// What the demo loader created.
@@ -66,7 +66,7 @@ pub async fn load_with(
             Err(e) => return Err(e.into()),
         }
     }
-    let configs: Vec<(String, crate::model::Layout)> = world
+    let configs: Vec<(String, spat_core::model::Layout)> = world
         .configurations
         .iter()
         .enumerate()
@@ -140,7 +140,7 @@ pub const DEMO_ENVIRONMENT: &str = "Apartment";
 /// snapshots through the same model update as `POST …/snapshots`. `seed` fixes the
 /// simulation and the environment's removal-time seed.
 pub async fn load_environment(store: &dyn Store, seed: u64) -> anyhow::Result<DemoEnvironment> {
-    use crate::search::sim::{Apartment, Condition, SURFACES, robot_visits};
+    use spat_lab::sim::{Apartment, Condition, SURFACES, robot_visits};
     let (envs, _) = store
         .list_environments(crate::store::Page {
             offset: 0,

@@ -1,24 +1,9 @@
-//! SPAT: spatial and temporal pick-and-place templates learned from what crowds and robots
-//! show and see.
-//!
-//! The pure algorithm code ([`geometry`], [`learn`], [`search`], [`demo`], [`eval`]) does no
-//! I/O and builds without the `server` feature; the service ([`store`], [`api`], [`jobs`])
-//! needs it.
+//! The SPAT service: storage ([`store`]), background retraining ([`jobs`]), the HTTP API
+//! ([`api`]) and the pages ([`pages`]). The algorithms live in the `spat-core` crate, the
+//! generators and experiments in `spat-lab`.
 
-#[cfg(feature = "server")]
 pub mod api;
-pub mod bench;
-pub mod demo;
-#[cfg(feature = "server")]
 pub mod demo_load;
-pub mod eval;
-pub mod geometry;
-#[cfg(feature = "server")]
 pub mod jobs;
-pub mod learn;
-pub mod model;
-#[cfg(feature = "server")]
 pub mod pages;
-pub mod search;
-#[cfg(feature = "server")]
 pub mod store;

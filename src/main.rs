@@ -3,7 +3,7 @@
 use clap::{Parser, Subcommand};
 use spat::api::support::{hash_token, new_token};
 use spat::api::{self, ApiConfig, AppState};
-use spat::eval::EvalOptions;
+use spat_lab::eval::EvalOptions;
 use std::net::SocketAddr;
 
 #[derive(Parser)]
@@ -223,9 +223,9 @@ fn main() -> anyhow::Result<()> {
             let opts = EvalOptions { seed, seeds, json };
             let report = match experiment.as_str() {
                 "tower" | "pyramid" | "household" => {
-                    spat::eval::templates::run(&experiment, &opts)?
+                    spat_lab::eval::templates::run(&experiment, &opts)?
                 }
-                "apartment" | "mobility" => spat::eval::search_eval::run(&experiment, &opts)?,
+                "apartment" | "mobility" => spat_lab::eval::search_eval::run(&experiment, &opts)?,
                 other => anyhow::bail!(
                     "unknown experiment {other:?}: choose tower, pyramid, household, apartment or mobility"
                 ),
@@ -235,8 +235,8 @@ fn main() -> anyhow::Result<()> {
         }
         Command::Bench { which, quick } => {
             let report = match which.as_str() {
-                "learn" => spat::bench::learn::run(quick)?,
-                "search" => spat::bench::search::run(quick)?,
+                "learn" => spat_lab::bench::learn::run(quick)?,
+                "search" => spat_lab::bench::search::run(quick)?,
                 other => anyhow::bail!("unknown benchmark {other:?}: choose learn or search"),
             };
             println!("{report}");

@@ -8,8 +8,8 @@ use axum::http::Method;
 use common::{ADMIN, Reply, TestApp, assert_problem};
 use serde_json::{Value, json};
 use spat::api::persistence::{EnvStats, decode_move, decode_pairs};
-use spat::search::{Environment, PairState, Snapshot};
 use spat::store::Page;
+use spat_core::search::{Environment, PairState, Snapshot};
 
 const T0: i64 = 1_704_092_400_000;
 const M: i64 = 60_000;
@@ -271,7 +271,7 @@ fn assert_same(env: &Environment, stored: &(String, Vec<(String, String, String)
 }
 
 async fn replay_equals_stored(t: &TestApp) {
-    use spat::search::sim::{Apartment, Condition, SURFACES, robot_visits};
+    use spat_lab::sim::{Apartment, Condition, SURFACES, robot_visits};
     let items: Vec<&str> = Condition::ALL.iter().map(|c| c.item()).collect();
     let e = environment(t, "Apartment", &SURFACES, &items).await;
     let apt = Apartment::new(3, 3);
@@ -312,7 +312,7 @@ async fn replay_equals_stored(t: &TestApp) {
         let at = last + 60 * M;
         let r = search(t, &e, &format!("item={}&at={at}", c.item())).await;
         let s = env
-            .suggest(c.item(), at, spat::search::Strategy::Tpm, 0)
+            .suggest(c.item(), at, spat_core::search::Strategy::Tpm, 0)
             .unwrap();
         assert_eq!(r.body["suggestion"], json!(s.suggestion), "{}", c.item());
         let got = r.body["surfaces"].as_array().unwrap();
@@ -558,7 +558,7 @@ async fn demo_environment_loads_once(t: &TestApp) {
         .get(&format!(
             "/api/v1/environments/{}/search?item=plant&at={}",
             d.environment_id,
-            spat::search::sim::APARTMENT_START + 3 * spat::search::sim::DAY
+            spat_lab::sim::APARTMENT_START + 3 * spat_lab::sim::DAY
         ))
         .await;
     assert_eq!(r.status, 200, "{}", r.text);

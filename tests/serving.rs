@@ -200,7 +200,7 @@ async fn burst_is_debounced(t: &TestApp) {
         assert_eq!(status, 201);
         let sid = started["session"]["id"].as_i64().unwrap();
         let token = started["token"].as_str().unwrap().to_string();
-        let layout: spat::model::Layout =
+        let layout: spat_core::model::Layout =
             serde_json::from_value(started["configuration"]["layout"].clone()).unwrap();
         assert!(layout.surface("Dining Table").is_some());
         for (seq, item) in ["Plate", "Fork", "Spoon", "Cup"].iter().enumerate() {

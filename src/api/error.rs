@@ -224,7 +224,7 @@ pub fn finite(field: &str, v: f64) -> ApiResult<f64> {
 }
 
 /// Requires a finite pose.
-pub fn finite_pose(field: &str, p: &crate::geometry::Pose) -> ApiResult<()> {
+pub fn finite_pose(field: &str, p: &spat_core::geometry::Pose) -> ApiResult<()> {
     finite(&format!("{field}.x"), p.x)?;
     finite(&format!("{field}.y"), p.y)?;
     finite(&format!("{field}.theta"), p.theta)?;

@@ -1,4 +1,4 @@
-//! Glue between snapshot ingestion and the persistence models of `crate::search`.
+//! Glue between snapshot ingestion and the persistence models of `spat_core::search`.
 //!
 //! # What is stored
 //! * `environments.stats`: one [`EnvStats`] JSON: the TP Random gap statistics, one
@@ -12,27 +12,27 @@
 //! # Order
 //! An observation is applied (Alg. 5, [`apply_snapshot`]) unless it is older than the
 //! newest applied observation of its surface (the library's reading, see
-//! [`crate::search::apply_snapshot`]) or older than the newest applied robot move touching
+//! [`spat_core::search::apply_snapshot`]) or older than the newest applied robot move touching
 //! that surface. A robot move is applied ([`robot_moved`], exact removal time) unless it is
 //! older than the newest applied observation or move of its `from` or `to` surface. What is
 //! not applied is still stored, with `out_of_order = true`, and changes nothing but the
 //! surface clock's `stale` count. So the stored flag says exactly which records the models
 //! contain, and replaying the unflagged records in arrival (id) order through the library
-//! ([`crate::search::Environment::ingest`] / [`crate::search::Environment::robot_moved`])
+//! ([`spat_core::search::Environment::ingest`] / [`spat_core::search::Environment::robot_moved`])
 //! gives the stored pair states.
 //!
 //! A robot move is stored as a snapshot record of kind [`ROBOT_MOVE`] with
 //! `surface = from` and `items = [item, to]` ([`decode_move`]).
 
-use crate::search::{
-    GapStats, Millis, MoveOutcome, PairState, SearchError, SeededSampler, Snapshot,
-    SnapshotOutcome, SurfaceClock, UpdateMode, apply_snapshot, robot_moved,
-};
 use crate::store::{
     EnvironmentRecord, NewSnapshot, PersistenceInput, PersistenceOutput, PersistenceUpdate,
     SnapshotRecord,
 };
 use serde::{Deserialize, Serialize};
+use spat_core::search::{
+    GapStats, Millis, MoveOutcome, PairState, SearchError, SeededSampler, Snapshot,
+    SnapshotOutcome, SurfaceClock, UpdateMode, apply_snapshot, robot_moved,
+};
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
 use utoipa::ToSchema;

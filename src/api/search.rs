@@ -6,16 +6,16 @@ use super::environments::check_time;
 use super::error::{ApiError, ApiJson, ApiResult, Problem};
 use super::persistence::{self, EnvStats, MoveSlot, decode_pairs};
 use super::support::{idempotency_key, require_token};
-use crate::search::{
-    Curve, GapStats, PairState, QueryContext, Removal, Strategy, Suggestion, SurfaceClock,
-    default_window, millis_from_f64, persistence_curve, suggest,
-};
 use crate::store::{EnvironmentRecord, SnapshotRecord, now_ms};
 use axum::extract::{Path, Query, State};
 use axum::http::{HeaderMap, StatusCode};
 use axum::routing::{get, post};
 use axum::{Json, Router};
 use serde::{Deserialize, Serialize};
+use spat_core::search::{
+    Curve, GapStats, PairState, QueryContext, Removal, Strategy, Suggestion, SurfaceClock,
+    default_window, millis_from_f64, persistence_curve, suggest,
+};
 use utoipa::{IntoParams, OpenApi, ToSchema};
 
 #[derive(OpenApi)]
@@ -109,7 +109,7 @@ pub async fn search(
     let at = parse_time("at", q.at.as_deref())?.unwrap_or_else(now_ms);
     let strategy: Strategy = match q.strategy.as_deref() {
         None => Strategy::Tpm,
-        Some(s) => s.parse().map_err(|e: crate::search::SearchError| {
+        Some(s) => s.parse().map_err(|e: spat_core::search::SearchError| {
             ApiError::invalid("strategy", e.to_string())
         })?,
     };
@@ -234,7 +234,7 @@ pub async fn curve(
             from + (d_to - d_from)
         }
     });
-    let field = if (2..=crate::search::query::MAX_CURVE_POINTS).contains(&points) {
+    let field = if (2..=spat_core::search::query::MAX_CURVE_POINTS).contains(&points) {
         "to"
     } else {
         "points"

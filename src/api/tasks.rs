@@ -3,8 +3,6 @@
 use super::error::{ApiError, ApiJson, ApiResult, finite_pose, name, parse_json, read_body};
 use super::support::{PageQuery, Paged, hash_token, idempotency_key, new_token, require_token};
 use super::{Admin, AppState, ClientAddr};
-use crate::geometry::Pose;
-use crate::model::{Layout, TaskItem};
 use crate::store::{
     ConfigurationRecord, ImportOutcome, ImportSession, NewPlacement, PlacementRecord,
     SessionRecord, TaskRecord,
@@ -13,6 +11,8 @@ use axum::Json;
 use axum::extract::{Path, Query, Request, State};
 use axum::http::{HeaderMap, StatusCode};
 use serde::{Deserialize, Serialize};
+use spat_core::geometry::Pose;
+use spat_core::model::{Layout, TaskItem};
 use std::collections::{BTreeMap, HashMap, HashSet};
 use utoipa::ToSchema;
 

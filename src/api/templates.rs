@@ -4,12 +4,6 @@
 use super::error::{ApiError, ApiJson, ApiResult, finite, finite_pose};
 use super::support::{PageQuery, Paged};
 use super::{Admin, AppState};
-use crate::geometry::Pose;
-use crate::learn::{
-    FailedDataset, Hypothesis, Model, Plan, PlanOptions, RefKind, Reference, TrainedTemplate,
-    World, sample_poses,
-};
-use crate::model::Layout;
 use crate::store::{JobRecord, Pin, now_ms};
 use axum::Json;
 use axum::extract::{Path, Query, State};
@@ -17,6 +11,12 @@ use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post, put};
 use serde::{Deserialize, Serialize};
+use spat_core::geometry::Pose;
+use spat_core::learn::{
+    FailedDataset, Hypothesis, Model, Plan, PlanOptions, RefKind, Reference, TrainedTemplate,
+    World, sample_poses,
+};
+use spat_core::model::Layout;
 use std::collections::{BTreeMap, HashMap};
 use std::sync::{Arc, Mutex};
 use utoipa::{IntoParams, OpenApi, ToSchema};
@@ -146,11 +146,11 @@ pub struct TemplateView {
     pub code_version: String,
     pub trained_at: i64,
     pub duration_ms: i64,
-    pub params: crate::learn::LearnParams,
+    pub params: spat_core::learn::LearnParams,
     pub items: Vec<String>,
     /// With `valid=true`, only the valid hypotheses, best first.
     pub models: Vec<Model>,
-    pub plans: crate::learn::Plans,
+    pub plans: spat_core::learn::Plans,
     pub pruned: Vec<PrunedDataset>,
     pub failed: Vec<FailedDataset>,
     pub pins: Vec<Pin>,
@@ -553,7 +553,7 @@ pub async fn place(
         pose_in_reference: model.mean,
         world: frames
             .iter()
-            .map(|(reference_instance, frame)| crate::learn::WorldPose {
+            .map(|(reference_instance, frame)| spat_core::learn::WorldPose {
                 reference_instance: reference_instance.clone(),
                 frame: *frame,
                 pose: frame.compose(&model.mean),

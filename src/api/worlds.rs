@@ -3,12 +3,12 @@
 use super::error::{ApiError, ApiJson, ApiResult, finite, finite_pose, name};
 use super::support::{PageQuery, Paged};
 use super::{Admin, AppState};
-use crate::model::{Footprint, Layout};
 use crate::store::{ConfigurationRecord, ItemRecord, WorldRecord};
 use axum::Json;
 use axum::extract::{Path, Query, State};
 use axum::http::StatusCode;
 use serde::{Deserialize, Serialize};
+use spat_core::model::{Footprint, Layout};
 use std::collections::HashSet;
 use utoipa::ToSchema;
 

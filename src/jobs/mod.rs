@@ -8,10 +8,10 @@
 //! fenced by the lease, so a template version is written once even if a stale worker
 //! finishes late. Training runs on the blocking pool, off the async runtime.
 
-use crate::learn::{LearnParams, TrainedTemplate};
-use crate::model::{Layout, Placement};
 use crate::store::{JobOutcome, JobRecord, NewTemplateVersion, Store, StoreError, now_ms};
 use sha2::{Digest, Sha256};
+use spat_core::learn::{LearnParams, TrainedTemplate};
+use spat_core::model::{Layout, Placement};
 use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::Duration;
@@ -110,7 +110,7 @@ pub fn train_task(
 ) -> Result<Trained, String> {
     let start = std::time::Instant::now();
     let mut template =
-        crate::learn::train(placements, layouts, params).map_err(|e| e.to_string())?;
+        spat_core::learn::train(placements, layouts, params).map_err(|e| e.to_string())?;
     let datasets = std::mem::take(&mut template.datasets);
     let datasets_json = serde_json::to_string(&DatasetsDoc {
         datasets: &datasets,
@@ -137,8 +137,8 @@ pub fn train_task(
 
 #[derive(serde::Serialize)]
 struct DatasetsDoc<'a> {
-    datasets: &'a [crate::learn::FittedDataset],
-    pruned: &'a [crate::learn::Dataset],
+    datasets: &'a [spat_core::learn::FittedDataset],
+    pruned: &'a [spat_core::learn::Dataset],
 }
 
 /// Loads what a retrain of `task_id` needs: placements (with their configurations) and

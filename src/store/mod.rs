@@ -8,10 +8,10 @@ pub mod postgres;
 mod sql;
 pub mod sqlite;
 
-use crate::geometry::Pose;
-use crate::model::{Footprint, Layout, TaskItem};
 use futures::future::BoxFuture;
 use serde::{Deserialize, Serialize};
+use spat_core::geometry::Pose;
+use spat_core::model::{Footprint, Layout, TaskItem};
 use std::sync::Arc;
 use utoipa::ToSchema;
 

@@ -1345,7 +1345,7 @@ pub(super) fn placement_from_row(r: PlacementRow) -> super::PlacementRecord {
         task_id: r.2,
         item: r.3,
         surface: r.4,
-        pose: crate::geometry::Pose {
+        pose: spat_core::geometry::Pose {
             x: r.5,
             y: r.6,
             theta: r.7,

@@ -216,9 +216,9 @@ impl TestApp {
 /// The demo napkin crowd (`users` users, 25 % noisy) as import sessions for the stored
 /// configuration ids, external ids `<prefix><session>`.
 pub fn napkin_sessions(config_ids: &[i64], users: usize, seed: u64, prefix: &str) -> Value {
-    let w = spat::demo::household();
+    let w = spat_lab::demo::household();
     let mut sessions: std::collections::BTreeMap<i64, Value> = Default::default();
-    for p in spat::demo::generate(&w, "napkin", users, 0.25, seed).unwrap() {
+    for p in spat_lab::demo::generate(&w, "napkin", users, 0.25, seed).unwrap() {
         let e = sessions.entry(p.session).or_insert_with(|| {
             serde_json::json!({"external_id": format!("{prefix}{}", p.session),
                 "configuration_id": config_ids[p.configuration as usize], "placements": []})

@@ -49,8 +49,6 @@ pub mod context;
 pub mod env;
 pub mod model;
 pub mod query;
-pub mod rng;
-pub mod sim;
 
 #[cfg(test)]
 mod tests;

@@ -5,12 +5,12 @@
 //! above right of the plate) mostly plate first and the napkin before fork and spoon, and
 //! a share of the placements is noise (a random pose on a random surface).
 
-use super::gmm::std_normal;
-use crate::geometry::Pose;
-use crate::model::{Footprint, Layout, Placement, Poi, Room, Surface};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
+use spat_core::geometry::Pose;
+use spat_core::learn::gmm::std_normal;
+use spat_core::model::{Footprint, Layout, Placement, Poi, Room, Surface};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
@@ -158,9 +158,14 @@ pub fn napkin_task(sessions: usize, noise: f64, seed: u64) -> Vec<Placement> {
 
 /// A model with only the fields the planners read (the thesis's printed tables give no
 /// more): π, Φ, validity π ≤ 1.1.
-pub fn table_model(item: &str, reference: super::Reference, pi: f64, phi: f64) -> super::Model {
-    super::Model {
-        key: super::dataset::dataset_key(item, &reference),
+pub fn table_model(
+    item: &str,
+    reference: spat_core::learn::Reference,
+    pi: f64,
+    phi: f64,
+) -> spat_core::learn::Model {
+    spat_core::learn::Model {
+        key: spat_core::learn::dataset::dataset_key(item, &reference),
         item: item.into(),
         reference,
         pi,
@@ -182,7 +187,7 @@ pub fn table_model(item: &str, reference: super::Reference, pi: f64, phi: f64) -
 /// A random template of `n_items` items for planner tests and benchmarks: each item has a
 /// surface model with probability 0.8 and a model relative to each other item with
 /// probability 0.4, with random π ∈ [0, 1.5) and Φ ∈ [0, 1).
-pub fn random_models(n_items: usize, seed: u64) -> (Vec<super::Model>, Vec<String>) {
+pub fn random_models(n_items: usize, seed: u64) -> (Vec<spat_core::learn::Model>, Vec<String>) {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     let items: Vec<String> = (0..n_items).map(|i| format!("i{i:02}")).collect();
     let mut models = Vec::new();
@@ -191,7 +196,7 @@ pub fn random_models(n_items: usize, seed: u64) -> (Vec<super::Model>, Vec<Strin
             let pi = rng.random::<f64>() * 1.5;
             models.push(table_model(
                 a,
-                super::Reference::surface("s"),
+                spat_core::learn::Reference::surface("s"),
                 pi,
                 rng.random::<f64>(),
             ));
@@ -201,7 +206,7 @@ pub fn random_models(n_items: usize, seed: u64) -> (Vec<super::Model>, Vec<Strin
                 let pi = rng.random::<f64>() * 1.5;
                 models.push(table_model(
                     a,
-                    super::Reference::item(b),
+                    spat_core::learn::Reference::item(b),
                     pi,
                     rng.random::<f64>(),
                 ));

@@ -4,13 +4,13 @@
 //! Both use one surface, `world` (the thesis's S_world), and no POIs. Demonstrations are
 //! deterministic for a seed.
 
-use super::gmm::std_normal;
-use crate::geometry::Pose;
-use crate::model::{Footprint, Layout, Placement, Room, Surface};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
+use spat_core::geometry::Pose;
+use spat_core::learn::gmm::std_normal;
+use spat_core::model::{Footprint, Layout, Placement, Room, Surface};
 use std::collections::BTreeMap;
 use utoipa::ToSchema;
 

@@ -18,18 +18,13 @@
 //!   [`PlanOptions`] (pinned model per item, present surfaces/POI types);
 //! - [`sample_poses`] / [`sample_world_poses`] from a model's Gaussian, seeded.
 
-pub mod blocks;
 pub mod dataset;
 pub mod gmm;
 pub mod kfold;
 pub mod params;
 pub mod plan;
 pub mod ranking;
-pub mod synthetic;
 pub mod template;
-
-#[cfg(test)]
-mod tests;
 
 pub use dataset::{DataPoint, Dataset, DatasetSet, RefKind, Reference, build_datasets};
 pub use gmm::{Component, FitReport, GmmError};

@@ -8,7 +8,7 @@ use utoipa::ToSchema;
 
 use super::SearchError;
 use super::model::{GapStats, Millis, PairState, SurfaceClock, log_probability, mu_opt_serde};
-use super::rng::{SplitMix64, fnv1a64};
+use crate::rng::{SplitMix64, fnv1a64};
 
 /// How to rank the surfaces for an item.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, ToSchema)]

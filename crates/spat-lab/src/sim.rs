@@ -1,8 +1,8 @@
 //! Simulators for the thesis's experiments (§7.4): the robotic apartment and generated GPS
 //! trajectories. Pure and deterministic for a seed.
 
-use super::model::{Millis, Snapshot};
-use super::rng::SplitMix64;
+use spat_core::rng::SplitMix64;
+use spat_core::search::model::{Millis, Snapshot};
 
 pub const MINUTE: Millis = 60_000;
 pub const HOUR: Millis = 60 * MINUTE;

@@ -28,13 +28,13 @@
 //! reference are tight and relations further down the chain are looser.
 
 use super::world::DemoWorld;
-use crate::geometry::{Pose, wrap_angle};
-use crate::model::{Footprint, Layout, Placement};
 use rand::rngs::StdRng;
 use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
+use spat_core::geometry::{Pose, wrap_angle};
+use spat_core::model::{Footprint, Layout, Placement};
 use std::f64::consts::PI;
 
 /// The task has no crowd behaviour in this generator (or is not a task of the world).

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::SearchError;
-use super::rng::{SplitMix64, fnv1a64};
+use crate::rng::{SplitMix64, fnv1a64};
 
 /// Epoch milliseconds.
 pub type Millis = i64;

@@ -2,7 +2,7 @@
 //!
 //! # Apartment (§7.4.2, Table 7.2, Fig. 7.7)
 //! Simulated, since the thesis's robot log is not available: 7 surfaces, 6 items on the
-//! RA1/RA2/RA3/PC/S/R schedules of §7.4.2 (see [`crate::search::sim::Apartment`]). The
+//! RA1/RA2/RA3/PC/S/R schedules of §7.4.2 (see [`crate::sim::Apartment`]). The
 //! schedules run over a 16-hour household day from 07:00 ("for the remainder of the day");
 //! at night items stay put. PC's pattern alternates by week: weeks 1 and 3 "kitchen table
 //! 1 h then shelf", weeks 2 and 4 "TV stand 3 h then shelf". The cup moves to a uniform
@@ -28,7 +28,7 @@
 //!
 //! # Mobility (§7.4.1, Table 7.1)
 //! GeoLife cannot be downloaded here, so ten people are generated
-//! ([`crate::search::sim::mobility_users`]): home, work, errand places, weekday/weekend
+//! ([`crate::sim::mobility_users`]): home, work, errand places, weekday/weekend
 //! routines with jittered departure times, travel at 8 m/s, a GPS fix every 2–5 min with
 //! 15 m noise, over 1–8 weeks. Each trajectory (fixed by `--seed`) is discretised on a
 //! 10 × 10 grid over its bounding box; each visited cell is a surface (so Random picks
@@ -41,11 +41,11 @@
 //! and test fixes are merged in time order and each test fix is queried with the model of
 //! the past only, then applied track-only.
 use super::EvalOptions;
-use crate::search::sim::{
+use crate::sim::{
     Apartment, Condition, SURFACES, discretise, mobility_users, robot_visits, trajectory,
 };
-use crate::search::{Environment, Millis, Snapshot, Strategy, UpdateMode};
 use serde_json::json;
+use spat_core::search::{Environment, Millis, Snapshot, Strategy, UpdateMode};
 
 /// Runs one object-search experiment and returns the printed report.
 pub fn run(name: &str, opts: &EvalOptions) -> anyhow::Result<String> {
@@ -104,7 +104,7 @@ fn apartment_test(
 ) -> Vec<[f64; 6]> {
     let mut env = env.clone();
     let mut hits = vec![[0u64; 6]; methods.len()];
-    let sampler = crate::search::FixedSampler(0.0); // unused in track-only mode
+    let sampler = spat_core::search::FixedSampler(0.0); // unused in track-only mode
     for &(t, s) in test {
         for (ci, c) in Condition::ALL.iter().enumerate() {
             let truth = SURFACES[apt.location(*c, t)];
@@ -351,7 +351,7 @@ const THESIS_71_N: [u32; 10] = [17387, 8748, 29118, 2477, 883, 4556, 17570, 1551
 
 /// One trial for one generated user: accuracy per method (percent), training size.
 pub fn mobility_trial(cells: &[(Millis, usize)], trial_seed: u64) -> ([f64; 6], usize) {
-    let mut rng = crate::search::rng::SplitMix64::derive(trial_seed, b"mobility-sample");
+    let mut rng = spat_core::rng::SplitMix64::derive(trial_seed, b"mobility-sample");
     let mut idx: Vec<usize> = (0..cells.len()).collect();
     rng.shuffle(&mut idx);
     let n_train = cells.len() / 10;
@@ -371,7 +371,7 @@ pub fn mobility_trial(cells: &[(Millis, usize)], trial_seed: u64) -> ([f64; 6], 
     let refs: Vec<&str> = visited.iter().map(|&c| names[c].as_str()).collect();
     let mut env = Environment::new(trial_seed, &refs, Some(&["person"])).expect("grid");
     let mut hits = [0u64; 6];
-    let sampler = crate::search::SeededSampler { seed: trial_seed };
+    let sampler = spat_core::search::SeededSampler { seed: trial_seed };
     let user = vec!["person".to_string()];
     for (i, is_train) in events {
         let (t, cell) = cells[i];
@@ -556,7 +556,7 @@ mod tests {
 
     #[test]
     fn apartment_schedules_match_the_thesis() {
-        use crate::search::sim::{APARTMENT_START as S0, HOUR, MINUTE};
+        use crate::sim::{APARTMENT_START as S0, HOUR, MINUTE};
         let apt = Apartment::new(1, 28);
         let at = |c, h: f64| SURFACES[apt.location(c, S0 + (h * HOUR as f64) as i64)];
         assert_eq!(at(Condition::Ra1, 0.5), "kitchen counter");

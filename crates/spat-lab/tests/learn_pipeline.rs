@@ -1,15 +1,16 @@
 //! Tests of the learning pipeline against SPEC §4's golden vector and the thesis's tables.
 
-use super::blocks::{self, TOWER_BLOCKS, WORLD};
-use super::dataset::{DataPoint, Dataset, RefKind, Reference, dataset_key};
-use super::gmm::Point;
-use super::*;
-use crate::geometry::{Pose, wrap_angle};
 use proptest::prelude::*;
+use spat_core::geometry::{Pose, wrap_angle};
+use spat_core::learn::dataset::{DataPoint, Dataset, RefKind, Reference, dataset_key};
+use spat_core::learn::gmm::Point;
+use spat_core::learn::*;
+use spat_lab::blocks::{self, TOWER_BLOCKS, WORLD};
+use spat_lab::synthetic;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
-pub(crate) fn golden() -> Vec<Point> {
+fn golden() -> Vec<Point> {
     vec![
         [1.0, 1.0, PI],
         [0.5, 0.5, PI / 2.0],
@@ -106,7 +107,7 @@ fn pi_invariant_under_rigid_motion() {
         assert!(expect.distance(&m1.mean) < 1e-6);
     }
     // With K chosen by Alg. 1 on a three-cluster dataset as well.
-    let pts = crate::bench::learn::bench_points(300, 3);
+    let pts = spat_lab::bench::learn::bench_points(300, 3);
     let flags: Vec<bool> = (0..300).map(|i| i % 3 == 0).collect();
     let (m0, f0) = train_dataset(
         &dataset_of(&pts, &flags, Reference::item("x")),
@@ -191,7 +192,7 @@ const TABLE_6_2: [f64; 25] = [
     0.0391,
 ];
 
-pub(crate) use super::synthetic::table_model;
+use spat_lab::synthetic::table_model;
 
 fn tower_table(phis: Option<&[f64; 25]>) -> Vec<Model> {
     TABLE_6_1
@@ -567,7 +568,7 @@ fn threads_do_not_change_results() {
     assert_eq!(a, b);
 }
 
-use super::synthetic::random_models;
+use spat_lab::synthetic::random_models;
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(24))]

@@ -7,11 +7,11 @@
 //! poses in their rooms differ. The variation is drawn from a fixed seed, so
 //! [`household`] always returns the same world.
 
-use crate::geometry::{Pose, wrap_angle};
-use crate::model::{Footprint, Layout, Poi, Room, Surface, TaskItem};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
+use spat_core::geometry::{Pose, wrap_angle};
+use spat_core::model::{Footprint, Layout, Poi, Room, Surface, TaskItem};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Number of world configurations of the demo world (thesis §5.4: 16).

@@ -11,14 +11,15 @@
 //! fits exactly the same points. It prints figures; it asserts nothing.
 
 use crate::demo;
-use crate::learn::gmm::{self, Point};
-use crate::learn::kfold::{em_settings, select_k};
-use crate::learn::params::sub_seed;
-use crate::learn::{
-    LearnParams, PlanOptions, optimal_cost_dijkstra, optimal_plan, synthetic, train_with_threads,
-};
-use crate::model::Layout;
+use crate::synthetic;
 use serde::{Deserialize, Serialize};
+use spat_core::learn::gmm::{self, Point};
+use spat_core::learn::kfold::{em_settings, select_k};
+use spat_core::learn::params::sub_seed;
+use spat_core::learn::{
+    LearnParams, PlanOptions, optimal_cost_dijkstra, optimal_plan, train_with_threads,
+};
+use spat_core::model::Layout;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::time::Instant;
@@ -197,7 +198,7 @@ pub fn run(quick: bool) -> anyhow::Result<String> {
     } {
         let pts = bench_points(n, 3);
         let t0 = Instant::now();
-        let pi = crate::learn::ranking::cluster_pi(&pts, n).unwrap_or(f64::NAN);
+        let pi = spat_core::learn::ranking::cluster_pi(&pts, n).unwrap_or(f64::NAN);
         writeln!(
             out,
             "  π of one {n}-point cluster (all {} pairs): {:.1} ms (π = {pi:.4})",

@@ -11,11 +11,13 @@
 //! The thesis's pyramid tables name the world frame `P_chair`; it is our surface `world`.
 
 use super::EvalOptions;
+use crate::blocks::{self, PyramidCondition, TOWER_BLOCKS, WORLD};
 use crate::demo;
-use crate::learn::blocks::{self, PyramidCondition, TOWER_BLOCKS, WORLD};
-use crate::learn::{LearnParams, Model, Plan, Plans, RefKind, Reference, TrainedTemplate, train};
-use crate::model::Layout;
 use serde::Serialize;
+use spat_core::learn::{
+    LearnParams, Model, Plan, Plans, RefKind, Reference, TrainedTemplate, train,
+};
+use spat_core::model::Layout;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 

@@ -8,14 +8,14 @@
 //! ranked answer, every surface, strings included) for items that have a model on all 100
 //! surfaces.
 //!
-//! [`apply_snapshot`]: crate::search::apply_snapshot
-//! [`suggest`]: crate::search::suggest
+//! [`apply_snapshot`]: spat_core::search::apply_snapshot
+//! [`suggest`]: spat_core::search::suggest
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use crate::search::rng::SplitMix64;
-use crate::search::{Environment, PairState, Snapshot, Strategy};
+use spat_core::rng::SplitMix64;
+use spat_core::search::{Environment, PairState, Snapshot, Strategy};
 
 const SURFACES: usize = 100;
 const ITEMS: usize = 200;
