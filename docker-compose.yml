@@ -26,6 +26,14 @@ services:
       SPAT_TRUST_FORWARDED_FOR: "true"
     depends_on:
       db: { condition: service_healthy }
+    healthcheck:
+      test: ["CMD", "spat", "healthcheck"]
+      interval: 5s
+      timeout: 3s
+      start_period: 10s
+      retries: 5
+    # Time to drain in-flight requests and release job leases after SIGTERM.
+    stop_grace_period: 30s
     restart: unless-stopped
 
   spat-b: *spat
@@ -34,7 +42,9 @@ services:
     image: nginx:1.27-alpine
     volumes: ["./deploy/nginx.conf:/etc/nginx/nginx.conf:ro"]
     ports: ["8080:8080"]
-    depends_on: [spat-a, spat-b]
+    depends_on:
+      spat-a: { condition: service_healthy }
+      spat-b: { condition: service_healthy }
 
 volumes:
   pgdata:
