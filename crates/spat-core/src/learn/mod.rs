@@ -20,6 +20,7 @@
 
 pub mod dataset;
 pub mod gmm;
+pub mod grounding;
 pub mod kfold;
 pub mod params;
 pub mod plan;
