@@ -160,15 +160,15 @@ pub async fn load_environment(store: &dyn Store, seed: u64) -> anyhow::Result<De
         .iter()
         .map(|c| c.item().to_string())
         .collect();
-    let token = crate::api::support::new_token();
+    let token = crate::app::auth::new_token();
     let env = store
         .create_environment(
             DEMO_ENVIRONMENT,
             &surfaces,
             &items,
-            &crate::api::support::hash_token(&token),
+            &crate::app::auth::hash_token(&token),
             (seed >> 1) as i64,
-            &crate::api::persistence::initial_stats(),
+            &crate::app::persistence::initial_stats(),
         )
         .await?;
     let apartment = Apartment::new(seed, 2);
@@ -179,10 +179,10 @@ pub async fn load_environment(store: &dyn Store, seed: u64) -> anyhow::Result<De
             surface: obs.surface,
             observed_at: obs.time,
             items: obs.items,
-            kind: crate::api::persistence::OBSERVATION.into(),
+            kind: crate::app::persistence::OBSERVATION.into(),
             idempotency_key: None,
         };
-        let update = crate::api::persistence::snapshot_update(&env, &snap);
+        let update = crate::app::persistence::snapshot_update(&env, &snap);
         store
             .ingest_snapshot(env.id, &snap, std::slice::from_ref(&snap.surface), update)
             .await?;

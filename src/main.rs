@@ -1,8 +1,9 @@
 //! `spat`: the service, the demo loader, the thesis experiments and the benchmarks.
 
 use clap::{Parser, Subcommand};
-use spat::api::support::{hash_token, new_token};
 use spat::api::{self, ApiConfig, AppState};
+use spat::app::App;
+use spat::app::auth::{hash_token, new_token};
 use spat_lab::eval::EvalOptions;
 use std::net::SocketAddr;
 
@@ -142,9 +143,9 @@ async fn serve(
         lease: std::time::Duration::from_millis(workers.lease_ms),
         ..Default::default()
     };
-    let mut state = AppState::new(store.clone(), hash, config);
-    state.on_placements = Some(spat::jobs::retrain_hook(store.clone(), wcfg.clone()));
-    let _stop_workers = spat::jobs::spawn_workers(store.clone(), &wcfg, workers.workers);
+    let app = App::new(store.clone(), hash)
+        .with_notifier(spat::jobs::retrain_notifier(store.clone(), wcfg.clone()));
+    let retrain_workers = spat::jobs::spawn_workers(store.clone(), &wcfg, workers.workers);
     if demo {
         // Train the demo tasks right away so the dashboards have templates.
         let (tasks, _) = store
@@ -156,13 +157,13 @@ async fn serve(
         for t in tasks {
             if store.template_head(t.id).await?.is_none() {
                 store
-                    .enqueue_job(spat::jobs::RETRAIN, t.id, spat::store::now_ms(), 5, true, 0)
+                    .enqueue_job(spat::app::templates::RETRAIN, t.id, spat::store::now_ms(), 5, true, 0)
                     .await?;
             }
         }
     }
     tracing::info!(workers = workers.workers, "retrain workers started");
-    let app = api::app(state);
+    let router = api::app(AppState::for_app(app, config));
     let listener = tokio::net::TcpListener::bind(bind).await?;
     tracing::info!("listening on http://{}", listener.local_addr()?);
     // Without TCP_NODELAY, Nagle's algorithm and the client's delayed ACK hold about one
@@ -175,12 +176,14 @@ async fn serve(
     });
     axum::serve(
         listener,
-        app.into_make_service_with_connect_info::<SocketAddr>(),
+        router.into_make_service_with_connect_info::<SocketAddr>(),
     )
     .with_graceful_shutdown(async {
         let _ = tokio::signal::ctrl_c().await;
     })
     .await?;
+    // Let a retrain in progress finish and record its outcome before the process exits.
+    retrain_workers.stop().await;
     Ok(())
 }
 

@@ -7,7 +7,7 @@ mod common;
 use axum::http::Method;
 use common::{ADMIN, Reply, TestApp, assert_problem};
 use serde_json::{Value, json};
-use spat::api::persistence::{EnvStats, decode_move, decode_pairs};
+use spat::app::persistence::{EnvStats, decode_move, decode_pairs};
 use spat::store::Page;
 use spat_core::search::{Environment, PairState, Snapshot};
 

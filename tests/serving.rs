@@ -22,12 +22,12 @@ fn fast_workers(owner: &str, debounce_ms: u64) -> WorkerConfig {
 
 /// An app whose placement hook schedules retrains (as `spat serve` does).
 fn with_hook(t: &TestApp, cfg: &WorkerConfig) -> axum::Router {
-    let mut state = spat::api::AppState::new(
+    let state = spat::api::AppState::new(
         t.store.clone(),
         spat::api::support::hash_token(ADMIN),
         common::config(),
     );
-    state.on_placements = Some(spat::jobs::retrain_hook(t.store.clone(), cfg.clone()));
+    let state = state.with_notifier(spat::jobs::retrain_notifier(t.store.clone(), cfg.clone()));
     spat::api::app(state)
 }
 

@@ -1,5 +1,8 @@
-//! The one error type of the API, rendered as RFC 9457 `application/problem+json`.
+//! The error type of the HTTP API, rendered as RFC 9457 `application/problem+json`:
+//! [`AppError`]s of the application layer and the failures of HTTP itself (bodies that are
+//! not JSON, too large, malformed; rate limits).
 
+use crate::app::AppError;
 use crate::store::StoreError;
 use axum::body::Bytes;
 use axum::extract::{FromRequest, Request};
@@ -110,21 +113,31 @@ impl IntoResponse for ApiError {
     }
 }
 
+impl From<AppError> for ApiError {
+    fn from(e: AppError) -> Self {
+        use StatusCode as S;
+        match e {
+            AppError::NotFound(d) => ApiError::not_found(d),
+            AppError::Invalid { field, detail } => ApiError::invalid(field, detail),
+            AppError::Unprocessable { kind, detail } => {
+                ApiError::new(S::UNPROCESSABLE_ENTITY, kind, detail)
+            }
+            AppError::BadRequest(d) => ApiError::bad_request(d),
+            AppError::Conflict(d) => ApiError::conflict(d),
+            AppError::Unauthorized(d) => ApiError::unauthorized(d),
+            AppError::Forbidden(d) => ApiError::new(S::FORBIDDEN, "forbidden", d),
+            AppError::TooLarge(d) => ApiError::new(S::PAYLOAD_TOO_LARGE, "body-too-large", d),
+            AppError::Unavailable { kind, detail } => {
+                ApiError::new(S::SERVICE_UNAVAILABLE, kind, detail)
+            }
+            AppError::Internal(d) => ApiError::internal(d),
+        }
+    }
+}
+
 impl From<StoreError> for ApiError {
     fn from(e: StoreError) -> Self {
-        match e {
-            StoreError::NotFound(what) => ApiError::not_found(format!("{what} does not exist")),
-            StoreError::Conflict(d) => ApiError::conflict(d),
-            StoreError::Invalid(d) => ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "invalid", d),
-            StoreError::Db(e) => ApiError::new(
-                StatusCode::SERVICE_UNAVAILABLE,
-                "storage-unavailable",
-                format!("the database could not complete the request: {e}"),
-            ),
-            StoreError::Corrupt(d) => {
-                ApiError::internal(format!("stored data could not be read: {d}"))
-            }
-        }
+        AppError::from(e).into()
     }
 }
 
@@ -212,38 +225,4 @@ fn field_of(msg: &str) -> Option<String> {
     let rest = &msg[start + 1..];
     let end = rest.find('`')?;
     Some(rest[..end].to_string())
-}
-
-/// Requires a finite number.
-pub fn finite(field: &str, v: f64) -> ApiResult<f64> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(ApiError::invalid(field, "must be a finite number"))
-    }
-}
-
-/// Requires a finite pose.
-pub fn finite_pose(field: &str, p: &spat_core::geometry::Pose) -> ApiResult<()> {
-    finite(&format!("{field}.x"), p.x)?;
-    finite(&format!("{field}.y"), p.y)?;
-    finite(&format!("{field}.theta"), p.theta)?;
-    Ok(())
-}
-
-/// Requires a non-empty name of at most 200 characters.
-pub fn name(field: &str, v: &str) -> ApiResult<()> {
-    if v.trim().is_empty() {
-        return Err(ApiError::invalid(field, "must not be empty"));
-    }
-    if v.chars().count() > 200 {
-        return Err(ApiError::invalid(field, "must be at most 200 characters"));
-    }
-    if v.chars().any(|c| c.is_control()) {
-        return Err(ApiError::invalid(
-            field,
-            "must not contain control characters",
-        ));
-    }
-    Ok(())
 }

@@ -1,15 +1,19 @@
-//! The HTTP API: thin handlers per resource, one problem+json error type, and [`app`], the
-//! router factory tests drive without a socket.
+//! The HTTP transport: handlers that extract a request, call one use case of
+//! [`crate::app::App`] and render its result; problem+json errors ([`error`]); the
+//! HTTP-only concerns (rate limits, metrics, body limits, timeout, client address); and
+//! [`app`], the router factory tests drive without a socket.
 
 pub mod environments;
 pub mod error;
-pub mod persistence;
+pub mod pins;
+pub mod placement;
 pub mod search;
 pub mod support;
 pub mod tasks;
 pub mod templates;
 pub mod worlds;
 
+use crate::app::{AdminGrant, App, Notifier};
 use crate::store::Store;
 use axum::Router;
 use axum::extract::{ConnectInfo, FromRequestParts, MatchedPath, Request, State};
@@ -22,7 +26,7 @@ use error::{ApiError, Problem, problem_response};
 use std::net::SocketAddr;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-use support::{Metrics, RateLimiter, require_token};
+use support::{Metrics, RateLimiter, bearer};
 use utoipa::OpenApi;
 use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
 
@@ -55,29 +59,25 @@ impl Default for ApiConfig {
     }
 }
 
-/// Hook the serving layer installs to hear that a task received placements.
-pub type PlacementHook = Arc<dyn Fn(i64) -> futures::future::BoxFuture<'static, ()> + Send + Sync>;
-
-/// Everything a handler needs.
+/// Everything a handler needs: the application and the HTTP-only state.
 #[derive(Clone)]
 pub struct AppState {
-    pub store: Arc<dyn Store>,
-    /// SHA-256 of the admin token.
-    pub admin_token_hash: Arc<String>,
+    pub app: App,
     pub metrics: Arc<Metrics>,
     pub placement_limiter: Arc<RateLimiter>,
     pub session_limiter: Arc<RateLimiter>,
     pub config: ApiConfig,
-    pub on_placements: Option<PlacementHook>,
-    /// Parsed template versions.
-    pub templates: Arc<templates::TemplateCache>,
 }
 
 impl AppState {
     pub fn new(store: Arc<dyn Store>, admin_token_hash: String, config: ApiConfig) -> AppState {
+        AppState::for_app(App::new(store, admin_token_hash), config)
+    }
+
+    /// The HTTP state around an existing application.
+    pub fn for_app(app: App, config: ApiConfig) -> AppState {
         AppState {
-            store,
-            admin_token_hash: Arc::new(admin_token_hash),
+            app,
             metrics: Arc::new(Metrics::default()),
             placement_limiter: Arc::new(RateLimiter::new(
                 config.placement_rate,
@@ -88,27 +88,40 @@ impl AppState {
                 config.session_rate * 10.0,
             )),
             config,
-            on_placements: None,
-            templates: Arc::default(),
         }
     }
 
-    /// Tells the serving layer (if any) that a task has new placements.
-    pub async fn placements_arrived(&self, task_id: i64) {
-        if let Some(hook) = &self.on_placements {
-            hook(task_id).await;
-        }
+    /// The same state, the application telling `notifier` about changes.
+    pub fn with_notifier(mut self, notifier: Arc<dyn Notifier>) -> AppState {
+        self.app = self.app.with_notifier(notifier);
+        self
     }
 }
 
-/// Proof that the request carried the admin bearer token.
-pub struct Admin;
+/// The bearer token of the request, if any; the application decides what it allows.
+pub struct Bearer(pub Option<String>);
+
+impl<S: Send + Sync> FromRequestParts<S> for Bearer {
+    type Rejection = ApiError;
+    async fn from_request_parts(parts: &mut Parts, _: &S) -> Result<Self, Self::Rejection> {
+        Ok(Bearer(bearer(&parts.headers).map(str::to_string)))
+    }
+}
+
+impl Bearer {
+    pub fn as_deref(&self) -> Option<&str> {
+        self.0.as_deref()
+    }
+}
+
+/// The admin grant, checked before the body is read (a request without the admin token
+/// is refused whatever its body).
+pub struct Admin(pub AdminGrant);
 
 impl FromRequestParts<AppState> for Admin {
     type Rejection = ApiError;
     async fn from_request_parts(parts: &mut Parts, st: &AppState) -> Result<Self, Self::Rejection> {
-        require_token(&parts.headers, &st.admin_token_hash, "admin")?;
-        Ok(Admin)
+        Ok(Admin(st.app.admin(bearer(&parts.headers))?))
     }
 }
 
@@ -151,17 +164,14 @@ async fn healthz() -> &'static str {
 #[utoipa::path(get, path = "/readyz", tag = "operations",
     responses((status = 200, body = String), (status = 503, body = Problem)))]
 async fn readyz(State(st): State<AppState>) -> Result<&'static str, ApiError> {
-    st.store
-        .ping()
-        .await
-        .map_err(|e| ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "not-ready", e.to_string()))?;
+    st.app.ready().await?;
     Ok("ready")
 }
 
 /// Prometheus metrics: requests by route and status, latency histograms, rows stored.
 #[utoipa::path(get, path = "/metrics", tag = "operations", responses((status = 200, body = String, content_type = "text/plain")))]
 async fn metrics(State(st): State<AppState>) -> Response {
-    let c = st.store.counts().await.unwrap_or_default();
+    let c = st.app.counts().await;
     let rows = [
         ("worlds", c.worlds),
         ("tasks", c.tasks),
@@ -229,6 +239,8 @@ pub fn openapi() -> utoipa::openapi::OpenApi {
     let mut doc = ApiDoc::openapi();
     doc.merge(search::SearchApi::openapi());
     doc.merge(templates::TemplatesApi::openapi());
+    doc.merge(placement::PlacementApi::openapi());
+    doc.merge(pins::PinsApi::openapi());
     doc
 }
 
@@ -351,6 +363,8 @@ pub fn app(state: AppState) -> Router {
         )
         .merge(search::routes())
         .merge(templates::routes())
+        .merge(placement::routes())
+        .merge(pins::routes())
         .layer(DefaultBodyLimit::max(state.config.body_limit));
     let import = Router::new()
         .route("/api/v1/tasks/{id}/import", post(tasks::import))

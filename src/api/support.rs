@@ -1,32 +1,15 @@
-//! Cross-cutting pieces of the API: tokens, rate limits, metrics, pagination.
+//! HTTP-only pieces of the API: bearer extraction, rate limits, metrics, pagination
+//! query. Tokens themselves live in the application layer (`crate::app::auth`).
 
-use super::error::{ApiError, ApiResult};
+use super::error::ApiResult;
 use axum::http::HeaderMap;
-use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
+use serde::Deserialize;
 use std::collections::HashMap;
 use std::sync::Mutex;
 use std::time::Instant;
-use subtle::ConstantTimeEq;
-use utoipa::{IntoParams, ToSchema};
+use utoipa::IntoParams;
 
-/// A fresh random token: 32 bytes, hex.
-pub fn new_token() -> String {
-    let a: u128 = rand::random();
-    let b: u128 = rand::random();
-    format!("{a:032x}{b:032x}")
-}
-
-/// The SHA-256 of a token, hex. Only hashes are stored.
-pub fn hash_token(token: &str) -> String {
-    hex::encode(Sha256::digest(token.as_bytes()))
-}
-
-/// Compares a presented token against a stored hash in constant time.
-pub fn token_matches(presented: &str, stored_hash: &str) -> bool {
-    let h = hash_token(presented);
-    !stored_hash.is_empty() && bool::from(h.as_bytes().ct_eq(stored_hash.as_bytes()))
-}
+pub use crate::app::auth::{hash_token, new_token};
 
 /// The bearer token of a request, if any.
 pub fn bearer(headers: &HeaderMap) -> Option<&str> {
@@ -36,19 +19,6 @@ pub fn bearer(headers: &HeaderMap) -> Option<&str> {
         .ok()?;
     let (scheme, token) = v.split_once(' ')?;
     scheme.eq_ignore_ascii_case("bearer").then(|| token.trim())
-}
-
-/// Requires `Authorization: Bearer <token>` matching `stored_hash`.
-pub fn require_token(headers: &HeaderMap, stored_hash: &str, what: &str) -> ApiResult<()> {
-    match bearer(headers) {
-        Some(t) if token_matches(t, stored_hash) => Ok(()),
-        Some(_) => Err(ApiError::unauthorized(format!(
-            "the {what} token is not valid"
-        ))),
-        None => Err(ApiError::unauthorized(format!(
-            "this endpoint needs `Authorization: Bearer <{what} token>`"
-        ))),
-    }
 }
 
 /// A token-bucket rate limiter keyed by string (session id, client address).
@@ -196,52 +166,13 @@ pub struct PageQuery {
 
 impl PageQuery {
     pub fn page(&self) -> ApiResult<crate::store::Page> {
-        let offset = self.offset.unwrap_or(0);
-        let limit = self.limit.unwrap_or(50);
-        if offset < 0 {
-            return Err(ApiError::invalid("offset", "must be 0 or more"));
-        }
-        if !(1..=500).contains(&limit) {
-            return Err(ApiError::invalid("limit", "must be between 1 and 500"));
-        }
-        Ok(crate::store::Page { offset, limit })
+        Ok(crate::app::validate::page(self.offset, self.limit)?)
     }
 }
 
-/// A page of a list.
-#[derive(Debug, Serialize, Deserialize, ToSchema)]
-pub struct Paged<T> {
-    pub items: Vec<T>,
-    pub total: i64,
-    pub offset: i64,
-    pub limit: i64,
+/// The raw `Idempotency-Key` header, if any (the application layer checks it).
+pub fn idempotency_key(headers: &HeaderMap) -> Option<&[u8]> {
+    headers.get("idempotency-key").map(|v| v.as_bytes())
 }
 
-impl<T> Paged<T> {
-    /// The rows of `page` out of `total`.
-    pub fn new(items: Vec<T>, total: i64, page: crate::store::Page) -> Paged<T> {
-        Paged {
-            items,
-            total,
-            offset: page.offset,
-            limit: page.limit,
-        }
-    }
-}
-
-/// The `Idempotency-Key` header, if any: 1 to 200 visible ASCII characters.
-pub fn idempotency_key(headers: &HeaderMap) -> ApiResult<Option<String>> {
-    let Some(v) = headers.get("idempotency-key") else {
-        return Ok(None);
-    };
-    let k = v
-        .to_str()
-        .map_err(|_| ApiError::invalid("Idempotency-Key", "must be visible ASCII"))?;
-    if k.is_empty() || k.len() > 200 {
-        return Err(ApiError::invalid(
-            "Idempotency-Key",
-            "must be 1 to 200 characters",
-        ));
-    }
-    Ok(Some(k.to_string()))
-}
+pub use crate::app::Paged;
