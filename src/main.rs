@@ -157,7 +157,14 @@ async fn serve(
         for t in tasks {
             if store.template_head(t.id).await?.is_none() {
                 store
-                    .enqueue_job(spat::app::templates::RETRAIN, t.id, spat::store::now_ms(), 5, true, 0)
+                    .enqueue_job(
+                        spat::app::templates::RETRAIN,
+                        t.id,
+                        spat::store::now_ms(),
+                        5,
+                        true,
+                        0,
+                    )
                     .await?;
             }
         }

@@ -169,6 +169,40 @@ async fn napkin_trains_by_itself(t: &TestApp) {
     assert_eq!(r.body["samples_in_world"].as_array().unwrap().len(), 5);
     let wp = &r.body["hypothesis"]["world"][0]["pose"];
     assert!((wp["x"].as_f64().unwrap() - 1.0).abs() < 0.2, "{}", r.text);
+    // The served Eq. 5.1 answer is the library's (`spat_core::learn::grounding`): same
+    // model, same reference instances in the same order, same world poses.
+    let rec = t.store.get_template(task, None).await.unwrap().unwrap();
+    let tpl: spat_core::learn::TrainedTemplate = serde_json::from_str(&rec.template).unwrap();
+    let layout = t.store.get_configuration(cfg_id).await.unwrap().layout;
+    let no_items = std::collections::BTreeMap::new();
+    let world = spat_core::learn::World {
+        layout: &layout,
+        items: &no_items,
+    };
+    let expected = spat_core::learn::grounding::query_in_world(&tpl, "Plate", &world).unwrap();
+    let r = t
+        .call(
+            Method::POST,
+            &format!("/api/v1/tasks/{task}/place"),
+            None,
+            Some(json!({"item": "Plate", "configuration_id": cfg_id})),
+        )
+        .await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    let h = &r.body["hypothesis"];
+    assert_eq!(h["model"]["key"], expected.model.key.as_str(), "{}", r.text);
+    let served = h["world"].as_array().unwrap();
+    assert_eq!(served.len(), expected.world.len(), "{}", r.text);
+    for (s, e) in served.iter().zip(&expected.world) {
+        assert_eq!(s["reference_instance"], e.reference_instance.as_str());
+        for (k, v) in [("x", e.pose.x), ("y", e.pose.y), ("theta", e.pose.theta)] {
+            assert!(
+                (s["pose"][k].as_f64().unwrap() - v).abs() < 1e-9,
+                "{}",
+                r.text
+            );
+        }
+    }
     // Datasets for plotting.
     let d = t
         .get(&format!("/api/v1/tasks/{task}/template/datasets"))

@@ -22,7 +22,10 @@ pub async fn create_environment(
     Admin(g): Admin,
     ApiJson(e): ApiJson<NewEnvironment>,
 ) -> ApiResult<(StatusCode, Json<CreatedEnvironment>)> {
-    Ok((StatusCode::CREATED, Json(st.app.create_environment(&g, e).await?)))
+    Ok((
+        StatusCode::CREATED,
+        Json(st.app.create_environment(&g, e).await?),
+    ))
 }
 
 /// List environments.

@@ -1,8 +1,8 @@
 //! The Eq. 5.1 placement answer and execution plans (Alg. 3/4) over HTTP: handlers over
 //! `crate::app::placement`, which serves what `spat_core::learn::grounding` computes.
 
-use super::error::{ApiJson, ApiResult, Problem};
 use super::AppState;
+use super::error::{ApiJson, ApiResult, Problem};
 use crate::app::placement::{PlaceRequest, PlaceResponse, PlanQuery, PlanRequest, PlanView};
 use axum::Json;
 use axum::extract::{Path, Query, State};

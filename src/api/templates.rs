@@ -26,11 +26,7 @@ fn json_with_etag(r: &Rendered, headers: &HeaderMap) -> Response {
     let mut res = if not_modified(headers, &r.etag) {
         StatusCode::NOT_MODIFIED.into_response()
     } else {
-        (
-            [(header::CONTENT_TYPE, "application/json")],
-            r.json.clone(),
-        )
-            .into_response()
+        ([(header::CONTENT_TYPE, "application/json")], r.json.clone()).into_response()
     };
     if let Ok(v) = HeaderValue::from_str(&r.etag) {
         res.headers_mut().insert(header::ETAG, v);
@@ -76,7 +72,10 @@ pub async fn get_datasets(
     Query(q): Query<VersionQuery>,
     headers: HeaderMap,
 ) -> ApiResult<Response> {
-    Ok(json_with_etag(&st.app.template_datasets(id, q).await?, &headers))
+    Ok(json_with_etag(
+        &st.app.template_datasets(id, q).await?,
+        &headers,
+    ))
 }
 
 /// Force a retrain now (admin). A pending retrain of the task is brought forward.

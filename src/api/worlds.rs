@@ -65,7 +65,10 @@ pub async fn add_configuration(
     Path(id): Path<i64>,
     ApiJson(c): ApiJson<NewConfiguration>,
 ) -> ApiResult<(StatusCode, Json<ConfigurationRecord>)> {
-    Ok((StatusCode::CREATED, Json(st.app.add_configuration(&g, id, c).await?)))
+    Ok((
+        StatusCode::CREATED,
+        Json(st.app.add_configuration(&g, id, c).await?),
+    ))
 }
 
 /// List a world's configurations with their layouts.

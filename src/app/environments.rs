@@ -96,10 +96,7 @@ impl App {
             offset: 0,
             limit: 1,
         };
-        let (_, snapshots) = self
-            .store
-            .list_snapshots(environment.id, None, one)
-            .await?;
+        let (_, snapshots) = self.store.list_snapshots(environment.id, None, one).await?;
         Ok(EnvironmentView {
             environment,
             snapshots,

@@ -67,7 +67,10 @@ pub fn check_time(field: &str, t: i64) -> AppResult<i64> {
 pub fn idempotency_key(raw: Option<&[u8]>) -> AppResult<Option<String>> {
     const FIELD: &str = "Idempotency-Key";
     let Some(raw) = raw else { return Ok(None) };
-    if !raw.iter().all(|&b| b == b'\t' || (b' '..=b'~').contains(&b)) {
+    if !raw
+        .iter()
+        .all(|&b| b == b'\t' || (b' '..=b'~').contains(&b))
+    {
         return Err(AppError::invalid(FIELD, "must be visible ASCII"));
     }
     if raw.is_empty() || raw.len() > 200 {

@@ -138,4 +138,3 @@ pub async fn retrain(
         started_at,
     })
 }
-

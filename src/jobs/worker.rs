@@ -53,11 +53,7 @@ pub async fn run_job(store: Arc<dyn Store>, job: JobRecord, cfg: &WorkerConfig) 
 }
 
 /// A worker loop: claim, run, repeat, until `shutdown` turns true.
-pub async fn worker(
-    store: Arc<dyn Store>,
-    cfg: WorkerConfig,
-    mut shutdown: watch::Receiver<bool>,
-) {
+pub async fn worker(store: Arc<dyn Store>, cfg: WorkerConfig, mut shutdown: watch::Receiver<bool>) {
     let lease_ms = cfg.lease.as_millis() as i64;
     loop {
         if *shutdown.borrow() {

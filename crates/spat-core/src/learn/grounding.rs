@@ -266,7 +266,13 @@ mod tests {
 
     fn cup_template() -> TrainedTemplate {
         template(vec![
-            model("Cup", Reference::poi("Chair"), 0.2, 30, Pose::new(0.0, 0.3, 0.0)),
+            model(
+                "Cup",
+                Reference::poi("Chair"),
+                0.2,
+                30,
+                Pose::new(0.0, 0.3, 0.0),
+            ),
             model(
                 "Cup",
                 Reference::surface("Dining Table"),
@@ -281,7 +287,13 @@ mod tests {
                 5,
                 Pose::new(0.0, 0.0, 0.0),
             ),
-            model("Cup", Reference::item("Plate"), 3.0, 20, Pose::new(0.0, 0.0, 0.0)),
+            model(
+                "Cup",
+                Reference::item("Plate"),
+                3.0,
+                20,
+                Pose::new(0.0, 0.0, 0.0),
+            ),
         ])
     }
 
@@ -344,7 +356,13 @@ mod tests {
                 30,
                 Pose::new(0.2, 0.0, 0.0),
             ),
-            model("Fork", Reference::item("Plate"), 0.1, 30, Pose::new(0.0, 0.2, 0.0)),
+            model(
+                "Fork",
+                Reference::item("Plate"),
+                0.1,
+                30,
+                Pose::new(0.0, 0.2, 0.0),
+            ),
         ]);
         let layout = layout();
         let opts = PlanOptions {
