@@ -23,16 +23,12 @@ pub struct DemoSummary {
 pub const DEMO_WORLD: &str = "Household";
 
 /// Writes the demo unless a world named [`DEMO_WORLD`] exists. `seed` fixes the crowd.
-pub async fn load(store: &dyn Store, seed: u64) -> anyhow::Result<DemoSummary> {
+pub async fn load(store: &Store, seed: u64) -> anyhow::Result<DemoSummary> {
     load_with(store, seed, true).await
 }
 
 /// [`load`], optionally without the generated crowd placements (world, items, tasks only).
-pub async fn load_with(
-    store: &dyn Store,
-    seed: u64,
-    with_crowd: bool,
-) -> anyhow::Result<DemoSummary> {
+pub async fn load_with(store: &Store, seed: u64, with_crowd: bool) -> anyhow::Result<DemoSummary> {
     let (worlds, _) = store
         .list_worlds(crate::store::Page {
             offset: 0,
@@ -139,7 +135,7 @@ pub const DEMO_ENVIRONMENT: &str = "Apartment";
 /// environment named [`DEMO_ENVIRONMENT`] exists, and ingests two days of simulated robot
 /// snapshots through the same model update as `POST …/snapshots`. `seed` fixes the
 /// simulation and the environment's removal-time seed.
-pub async fn load_environment(store: &dyn Store, seed: u64) -> anyhow::Result<DemoEnvironment> {
+pub async fn load_environment(store: &Store, seed: u64) -> anyhow::Result<DemoEnvironment> {
     use spat_lab::sim::{Apartment, Condition, SURFACES, robot_visits};
     let (envs, _) = store
         .list_environments(crate::store::Page {

@@ -103,7 +103,7 @@ fn init_tracing() {
 
 /// The admin token's hash: from `SPAT_ADMIN_TOKEN`, else generated at first start, stored
 /// as a hash only, and printed once.
-async fn admin_token_hash(store: &dyn spat::store::Store) -> anyhow::Result<String> {
+async fn admin_token_hash(store: &spat::store::Store) -> anyhow::Result<String> {
     if let Ok(t) = std::env::var("SPAT_ADMIN_TOKEN") {
         if t.len() < 16 {
             anyhow::bail!("SPAT_ADMIN_TOKEN must be at least 16 characters");

@@ -75,8 +75,8 @@ async fn sqlite_write_survives_kill9() {
 
 #[tokio::test]
 async fn postgres_write_survives_kill9() {
-    if let Some((url, _)) = common::fresh_pg_database().await {
-        durable_after_kill9(&url).await;
+    if let Some(db) = common::fresh_pg().await {
+        durable_after_kill9(&db.url).await;
     }
 }
 
@@ -101,9 +101,10 @@ async fn wait_version(node: &Server, task: i64, version: i64) -> Value {
 /// template the other serves, and every training runs exactly once.
 #[tokio::test]
 async fn two_nodes_share_one_postgres() {
-    let Some((url, _)) = common::fresh_pg_database().await else {
+    let Some(db) = common::fresh_pg().await else {
         return;
     };
+    let url = db.url.clone();
     let store = spat::store::connect(&url).await.unwrap();
     let demo = spat::demo_load::load_with(store.as_ref(), 7, false)
         .await

@@ -63,12 +63,12 @@ async fn search(t: &TestApp, e: &Env, query: &str) -> Reply {
         .await
 }
 
-async fn state(t: &TestApp, e: &Env) -> (String, Vec<(String, String, String)>) {
+async fn state(t: &TestApp, e: &Env) -> spat::store::PersistenceState {
     t.store.persistence_state(e.id).await.unwrap()
 }
 
-fn pairs_of(state: &(String, Vec<(String, String, String)>)) -> Vec<PairState> {
-    decode_pairs(&state.1).unwrap()
+fn pairs_of(state: &spat::store::PersistenceState) -> Vec<PairState> {
+    decode_pairs(&state.pairs).unwrap()
 }
 
 fn surface<'a>(r: &'a Reply, name: &str) -> &'a Value {
@@ -266,7 +266,7 @@ fn assert_same(env: &Environment, stored: &(String, Vec<(String, String, String)
         assert_eq!(r.mu_history, p.mu_history, "{}@{}", p.item, p.surface);
         assert_eq!(r, p);
     }
-    let stats = EnvStats::parse(&stored.0).unwrap();
+    let stats = EnvStats::parse(&stored.stats).unwrap();
     assert_eq!(stats.gaps, env.gaps);
 }
 

@@ -112,17 +112,21 @@ impl IntoResponse for ApiError {
 
 impl From<StoreError> for ApiError {
     fn from(e: StoreError) -> Self {
-        match e {
+        match &e {
             StoreError::NotFound(what) => ApiError::not_found(format!("{what} does not exist")),
             StoreError::Conflict(d) => ApiError::conflict(d),
             StoreError::Invalid(d) => ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "invalid", d),
-            StoreError::Db(e) => ApiError::new(
-                StatusCode::SERVICE_UNAVAILABLE,
-                "storage-unavailable",
-                format!("the database could not complete the request: {e}"),
-            ),
-            StoreError::Corrupt(d) => {
-                ApiError::internal(format!("stored data could not be read: {d}"))
+            StoreError::Unavailable(_) => {
+                tracing::warn!(error = %e, "storage unavailable");
+                ApiError::new(
+                    StatusCode::SERVICE_UNAVAILABLE,
+                    "storage-unavailable",
+                    e.client_message(),
+                )
+            }
+            StoreError::Internal { .. } => {
+                tracing::error!(error = %e, "storage internal error");
+                ApiError::internal(e.client_message())
             }
         }
     }

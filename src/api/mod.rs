@@ -61,7 +61,7 @@ pub type PlacementHook = Arc<dyn Fn(i64) -> futures::future::BoxFuture<'static, 
 /// Everything a handler needs.
 #[derive(Clone)]
 pub struct AppState {
-    pub store: Arc<dyn Store>,
+    pub store: Arc<Store>,
     /// SHA-256 of the admin token.
     pub admin_token_hash: Arc<String>,
     pub metrics: Arc<Metrics>,
@@ -74,7 +74,7 @@ pub struct AppState {
 }
 
 impl AppState {
-    pub fn new(store: Arc<dyn Store>, admin_token_hash: String, config: ApiConfig) -> AppState {
+    pub fn new(store: Arc<Store>, admin_token_hash: String, config: ApiConfig) -> AppState {
         AppState {
             store,
             admin_token_hash: Arc::new(admin_token_hash),
@@ -151,10 +151,13 @@ async fn healthz() -> &'static str {
 #[utoipa::path(get, path = "/readyz", tag = "operations",
     responses((status = 200, body = String), (status = 503, body = Problem)))]
 async fn readyz(State(st): State<AppState>) -> Result<&'static str, ApiError> {
-    st.store
-        .ping()
-        .await
-        .map_err(|e| ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "not-ready", e.to_string()))?;
+    st.store.ping().await.map_err(|e| {
+        ApiError::new(
+            StatusCode::SERVICE_UNAVAILABLE,
+            "not-ready",
+            e.client_message(),
+        )
+    })?;
     Ok("ready")
 }
 

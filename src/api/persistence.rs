@@ -26,7 +26,7 @@
 
 use crate::store::{
     EnvironmentRecord, NewSnapshot, PersistenceInput, PersistenceOutput, PersistenceUpdate,
-    SnapshotRecord,
+    SnapshotRecord, StoredPair,
 };
 use serde::{Deserialize, Serialize};
 use spat_core::search::{
@@ -87,25 +87,35 @@ pub fn initial_stats() -> String {
 }
 
 /// Decodes stored pair rows, checking that each state names its row's pair.
-pub fn decode_pairs(rows: &[(String, String, String)]) -> Result<Vec<PairState>, String> {
+pub fn decode_pairs(rows: &[StoredPair]) -> Result<Vec<PairState>, String> {
     rows.iter()
-        .map(|(item, surface, json)| {
-            let p: PairState = serde_json::from_str(json)
-                .map_err(|e| format!("stored state of {item}@{surface}: {e}"))?;
-            if &p.item != item || &p.surface != surface {
-                return Err(format!(
-                    "stored state of {item}@{surface} names {}@{}",
-                    p.item, p.surface
-                ));
-            }
-            Ok(p)
-        })
+        .map(
+            |StoredPair {
+                 item,
+                 surface,
+                 state: json,
+             }| {
+                let p: PairState = serde_json::from_str(json)
+                    .map_err(|e| format!("stored state of {item}@{surface}: {e}"))?;
+                if &p.item != item || &p.surface != surface {
+                    return Err(format!(
+                        "stored state of {item}@{surface} names {}@{}",
+                        p.item, p.surface
+                    ));
+                }
+                Ok(p)
+            },
+        )
         .collect()
 }
 
-fn encode(p: &PairState) -> Result<(String, String, String), String> {
-    let json = serde_json::to_string(p).map_err(|e| e.to_string())?;
-    Ok((p.item.clone(), p.surface.clone(), json))
+fn encode(p: &PairState) -> Result<StoredPair, String> {
+    let state = serde_json::to_string(p).map_err(|e| e.to_string())?;
+    Ok(StoredPair {
+        item: p.item.clone(),
+        surface: p.surface.clone(),
+        state,
+    })
 }
 
 fn stats_json(stats: &EnvStats) -> Result<String, String> {

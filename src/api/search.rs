@@ -71,12 +71,12 @@ async fn load_models(
     id: i64,
     item: Option<&str>,
 ) -> ApiResult<(EnvStats, Vec<PairState>)> {
-    let (stats, rows) = match item {
+    let state = match item {
         Some(item) => st.store.item_persistence_state(id, item).await?,
         None => st.store.persistence_state(id).await?,
     };
-    let stats = EnvStats::parse(&stats).map_err(ApiError::internal)?;
-    let pairs = decode_pairs(&rows).map_err(ApiError::internal)?;
+    let stats = EnvStats::parse(&state.stats).map_err(ApiError::internal)?;
+    let pairs = decode_pairs(&state.pairs).map_err(ApiError::internal)?;
     Ok((stats, pairs))
 }
 

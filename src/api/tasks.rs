@@ -104,7 +104,12 @@ pub async fn create_task(
 }
 
 async fn task_view(st: &AppState, task: TaskRecord) -> ApiResult<TaskView> {
-    let (sessions, completed_sessions, placements) = st.store.task_counts(task.id).await?;
+    let counts = st.store.task_counts(task.id).await?;
+    let (sessions, completed_sessions, placements) = (
+        counts.sessions,
+        counts.completed_sessions,
+        counts.placements,
+    );
     Ok(TaskView {
         task,
         sessions,
@@ -171,9 +176,9 @@ pub async fn task_placements(
     let rows = st.store.task_placements(id).await?;
     Ok(Json(
         rows.into_iter()
-            .map(|(placement, configuration_id)| TaskPlacement {
-                placement,
-                configuration_id,
+            .map(|r| TaskPlacement {
+                placement: r.placement,
+                configuration_id: r.configuration_id,
             })
             .collect(),
     ))

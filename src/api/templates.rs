@@ -298,15 +298,13 @@ pub async fn list_versions(
     let rows = st.store.list_template_versions(id).await?;
     Ok(Json(
         rows.into_iter()
-            .map(
-                |(version, etag, watermark, placements, trained_at)| VersionSummary {
-                    version,
-                    etag,
-                    watermark,
-                    placements,
-                    trained_at,
-                },
-            )
+            .map(|v| VersionSummary {
+                version: v.version,
+                etag: v.etag,
+                watermark: v.watermark,
+                placements: v.placements,
+                trained_at: v.trained_at,
+            })
             .collect(),
     ))
 }

@@ -57,7 +57,7 @@ fn hostname() -> String {
 /// Queues a debounced retrain of `task_id`: a pending one absorbs it and waits
 /// `debounce` after the newest placement.
 pub async fn schedule_retrain(
-    store: &dyn Store,
+    store: &Store,
     task_id: i64,
     cfg: &WorkerConfig,
 ) -> Result<JobRecord, StoreError> {
@@ -76,7 +76,7 @@ pub async fn schedule_retrain(
 }
 
 /// The hook the API calls when a task receives placements: a debounced retrain.
-pub fn retrain_hook(store: Arc<dyn Store>, cfg: WorkerConfig) -> crate::api::PlacementHook {
+pub fn retrain_hook(store: Arc<Store>, cfg: WorkerConfig) -> crate::api::PlacementHook {
     Arc::new(move |task_id| {
         let store = store.clone();
         let cfg = cfg.clone();
@@ -144,14 +144,15 @@ struct DatasetsDoc<'a> {
 /// Loads what a retrain of `task_id` needs: placements (with their configurations) and
 /// the layouts of the task's world, and the watermark.
 async fn load_inputs(
-    store: &dyn Store,
+    store: &Store,
     task_id: i64,
 ) -> Result<(Vec<Placement>, BTreeMap<i64, Layout>, i64), StoreError> {
     let task = store.get_task(task_id).await?;
     let rows = store.task_placements(task_id).await?;
-    let watermark = rows.iter().map(|(p, _)| p.id).max().unwrap_or(0);
+    let watermark = rows.iter().map(|r| r.placement.id).max().unwrap_or(0);
     let placements = rows
         .into_iter()
+        .map(|r| (r.placement, r.configuration_id))
         .map(|(p, configuration)| Placement {
             session: p.session_id,
             configuration,
@@ -171,7 +172,7 @@ async fn load_inputs(
 }
 
 /// Runs one claimed retrain job to its end (success, retry or failure).
-pub async fn run_job(store: Arc<dyn Store>, job: JobRecord, cfg: &WorkerConfig) {
+pub async fn run_job(store: Arc<Store>, job: JobRecord, cfg: &WorkerConfig) {
     let started_at = now_ms();
     let owner = cfg.owner.clone();
     // Keep the lease alive while training.
@@ -213,11 +214,7 @@ pub async fn run_job(store: Arc<dyn Store>, job: JobRecord, cfg: &WorkerConfig) 
     }
 }
 
-async fn retrain(
-    store: &dyn Store,
-    job: &JobRecord,
-    started_at: i64,
-) -> Result<JobOutcome, String> {
+async fn retrain(store: &Store, job: &JobRecord, started_at: i64) -> Result<JobOutcome, String> {
     let (placements, layouts, watermark) = load_inputs(store, job.task_id)
         .await
         .map_err(|e| e.to_string())?;
@@ -225,12 +222,12 @@ async fn retrain(
         .list_template_versions(job.task_id)
         .await
         .map_err(|e| e.to_string())?;
-    if let Some(&(version, _, seen, count, _)) = versions.first()
-        && seen == watermark
-        && count == placements.len() as i64
+    if let Some(v) = versions.first()
+        && v.watermark == watermark
+        && v.placements == placements.len() as i64
     {
         return Ok(JobOutcome::Succeeded {
-            result: serde_json::json!({"up_to_date": true, "version": version}),
+            result: serde_json::json!({"up_to_date": true, "version": v.version}),
             version: None,
             started_at,
         });
@@ -269,7 +266,7 @@ async fn retrain(
 
 /// A worker loop: claim, run, repeat, until `shutdown` turns true.
 pub async fn worker(
-    store: Arc<dyn Store>,
+    store: Arc<Store>,
     cfg: WorkerConfig,
     mut shutdown: tokio::sync::watch::Receiver<bool>,
 ) {
@@ -301,7 +298,7 @@ pub async fn worker(
 
 /// Starts `n` workers; dropping or sending `true` on the returned sender stops them.
 pub fn spawn_workers(
-    store: Arc<dyn Store>,
+    store: Arc<Store>,
     cfg: &WorkerConfig,
     n: usize,
 ) -> tokio::sync::watch::Sender<bool> {

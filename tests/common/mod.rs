@@ -19,11 +19,47 @@ pub const ADMIN: &str = "admin-token-for-tests-0123456789";
 
 pub struct TestApp {
     pub app: Router,
-    pub store: Arc<dyn Store>,
+    pub store: Arc<Store>,
     pub backend: &'static str,
     pub url: String,
-    pg_db: Option<String>,
+    pg_db: Option<PgTestDatabase>,
     _dir: Option<tempfile::TempDir>,
+}
+
+/// A PostgreSQL test database, dropped (`WITH (FORCE)`) when the guard goes: also when the
+/// test panics, so a failing test leaves no database behind.
+pub struct PgTestDatabase {
+    pub name: String,
+    pub url: String,
+}
+
+impl PgTestDatabase {
+    async fn drop_now(name: &str) {
+        use sqlx::Connection;
+        if let Ok(mut c) = sqlx::PgConnection::connect(&pg_admin_url()).await {
+            let sql = format!("DROP DATABASE IF EXISTS {name} WITH (FORCE)");
+            let _ = sqlx::query(sqlx::AssertSqlSafe(sql)).execute(&mut c).await;
+        }
+    }
+}
+
+impl Drop for PgTestDatabase {
+    fn drop(&mut self) {
+        let name = std::mem::take(&mut self.name);
+        if name.is_empty() {
+            return;
+        }
+        // Drop may run inside a runtime (a test's own), so drop on a thread of our own.
+        let _ = std::thread::spawn(move || {
+            if let Ok(rt) = tokio::runtime::Builder::new_current_thread()
+                .enable_all()
+                .build()
+            {
+                rt.block_on(PgTestDatabase::drop_now(&name));
+            }
+        })
+        .join();
+    }
 }
 
 /// The PostgreSQL server tests use (`SPAT_TEST_PG`, default the local trust-auth server).
@@ -53,8 +89,15 @@ pub async fn sqlite_with(config: ApiConfig) -> TestApp {
 
 static COUNTER: AtomicU32 = AtomicU32::new(0);
 
-/// A fresh PostgreSQL database URL, or None (with a loud message) when no server answers.
+/// A fresh PostgreSQL database, or None (with a loud message) when no server answers.
 /// Under `CI` an unreachable server is a failure, not a skip.
+pub async fn fresh_pg() -> Option<PgTestDatabase> {
+    let (url, name) = fresh_pg_database().await?;
+    Some(PgTestDatabase { name, url })
+}
+
+/// A fresh PostgreSQL database `(url, name)` that nothing drops (see [`fresh_pg`] for one
+/// that is dropped), or None when no server answers.
 pub async fn fresh_pg_database() -> Option<(String, String)> {
     use sqlx::Connection;
     let admin = pg_admin_url();
@@ -90,16 +133,17 @@ pub async fn postgres() -> Option<TestApp> {
 }
 
 pub async fn postgres_with(config: ApiConfig) -> Option<TestApp> {
-    let (url, name) = fresh_pg_database().await?;
-    let store = spat::store::connect(&url).await.unwrap();
-    Some(build(store, "postgres", url, Some(name), None, config))
+    let db = fresh_pg().await?;
+    let store = spat::store::connect(&db.url).await.unwrap();
+    let url = db.url.clone();
+    Some(build(store, "postgres", url, Some(db), None, config))
 }
 
 fn build(
-    store: Arc<dyn Store>,
+    store: Arc<Store>,
     backend: &'static str,
     url: String,
-    pg_db: Option<String>,
+    pg_db: Option<PgTestDatabase>,
     dir: Option<tempfile::TempDir>,
     config: ApiConfig,
 ) -> TestApp {
@@ -198,17 +242,13 @@ impl TestApp {
 
     /// Drops the PostgreSQL database of this test.
     pub async fn finish(self) {
-        use sqlx::Connection;
         let TestApp {
             app, store, pg_db, ..
         } = self;
         drop(app);
         drop(store);
-        if let Some(name) = pg_db
-            && let Ok(mut c) = sqlx::PgConnection::connect(&pg_admin_url()).await
-        {
-            let sql = format!("DROP DATABASE IF EXISTS {name} WITH (FORCE)");
-            let _ = sqlx::query(sqlx::AssertSqlSafe(sql)).execute(&mut c).await;
+        if let Some(mut db) = pg_db {
+            PgTestDatabase::drop_now(&std::mem::take(&mut db.name)).await;
         }
     }
 }

@@ -1,0 +1,216 @@
+//! The storage layer on its own: readiness, error classification, and the idle job claim.
+
+mod common;
+
+use spat::store::{Store, StoreConfig, StoreErrorKind};
+use spat_core::model::Footprint;
+use sqlx::Connection;
+use std::time::Duration;
+
+/// A fresh SQLite file; the directory lives as long as the returned guard.
+fn sqlite_file() -> (tempfile::TempDir, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("spat.db").display().to_string();
+    (dir, path)
+}
+
+/// A short lock wait, so a held write lock shows as an error instead of a long wait.
+fn impatient() -> StoreConfig {
+    StoreConfig {
+        statement_timeout: Duration::from_millis(200),
+        ..StoreConfig::default()
+    }
+}
+
+async fn raw_sqlite(path: &str) -> sqlx::SqliteConnection {
+    sqlx::SqliteConnection::connect(&format!("sqlite://{path}"))
+        .await
+        .unwrap()
+}
+
+#[tokio::test]
+async fn sqlite_readiness_is_ready_when_writable() {
+    let (_dir, path) = sqlite_file();
+    let store = Store::connect(&path, StoreConfig::default()).await.unwrap();
+    let r = store.readiness().await;
+    assert!(r.ready, "{r:?}");
+    assert_eq!(r.reason, None);
+}
+
+#[tokio::test]
+async fn readiness_of_a_read_only_sqlite_file_is_not_ready() {
+    let (_dir, path) = sqlite_file();
+    drop(Store::connect(&path, StoreConfig::default()).await.unwrap());
+    let ro = Store::connect(&format!("sqlite://{path}?mode=ro"), StoreConfig::default())
+        .await
+        .unwrap();
+    // Reads still work …
+    assert_eq!(ro.counts().await.unwrap().worlds, 0);
+    // … but the store is not ready, and a write is classified as unavailable.
+    let r = ro.readiness().await;
+    assert!(!r.ready, "{r:?}");
+    let reason = r.reason.unwrap();
+    assert!(!reason.to_lowercase().contains("readonly"), "{reason}");
+    let e = ro
+        .create_item(
+            "cup",
+            Footprint {
+                width: 0.1,
+                depth: 0.1,
+            },
+        )
+        .await
+        .unwrap_err();
+    assert_eq!(e.kind(), StoreErrorKind::Unavailable, "{e}");
+}
+
+#[tokio::test]
+async fn sqlite_busy_is_unavailable_and_the_client_message_names_no_driver() {
+    let (_dir, path) = sqlite_file();
+    let store = Store::connect(&path, impatient()).await.unwrap();
+    let mut holder = raw_sqlite(&path).await;
+    sqlx::query("BEGIN IMMEDIATE")
+        .execute(&mut holder)
+        .await
+        .unwrap();
+    let e = store
+        .create_item(
+            "cup",
+            Footprint {
+                width: 0.1,
+                depth: 0.1,
+            },
+        )
+        .await
+        .unwrap_err();
+    assert_eq!(e.kind(), StoreErrorKind::Unavailable, "{e}");
+    let msg = e.client_message().to_lowercase();
+    assert!(!msg.contains("lock") && !msg.contains("sqlite"), "{msg}");
+    assert!(!store.readiness().await.ready);
+    sqlx::query("ROLLBACK").execute(&mut holder).await.unwrap();
+    assert!(store.readiness().await.ready);
+}
+
+#[tokio::test]
+async fn idle_sqlite_claim_takes_no_write_lock() {
+    let (_dir, path) = sqlite_file();
+    let store = Store::connect(&path, impatient()).await.unwrap();
+    let world = store.create_world("w", "", &[]).await.unwrap();
+    let task = store.create_task("t", "", world.id, &[]).await.unwrap();
+    let now = spat::store::now_ms();
+    // A job due only later: the queue is idle now.
+    store
+        .enqueue_job("retrain", task.id, now + 3_600_000, 3, true, 0)
+        .await
+        .unwrap();
+
+    let mut holder = raw_sqlite(&path).await;
+    sqlx::query("BEGIN IMMEDIATE")
+        .execute(&mut holder)
+        .await
+        .unwrap();
+    // Nothing due: the claim answers from a plain read despite the held write lock.
+    assert_eq!(store.claim_job("w1", now, 1000).await.unwrap(), None);
+    // A due job needs the write lock: with it held, the claim fails as unavailable, which
+    // shows the lock really is held above.
+    let e = store
+        .claim_job("w1", now + 3_600_000, 1000)
+        .await
+        .unwrap_err();
+    assert_eq!(e.kind(), StoreErrorKind::Unavailable, "{e}");
+    sqlx::query("ROLLBACK").execute(&mut holder).await.unwrap();
+    let job = store.claim_job("w1", now + 3_600_000, 1000).await.unwrap();
+    assert_eq!(job.map(|j| j.owner), Some(Some("w1".to_string())));
+}
+
+/// Conflict, not-found, invalid and internal errors, on a store of either backend.
+async fn classified_kinds(store: &Store, corrupt: impl AsyncFnOnce(i64)) {
+    let world = store.create_world("w", "", &[]).await.unwrap();
+    let e = store.create_world("w", "", &[]).await.unwrap_err();
+    assert_eq!(e.kind(), StoreErrorKind::Conflict);
+    assert!(
+        e.client_message().contains("\"w\""),
+        "{}",
+        e.client_message()
+    );
+
+    let e = store.get_task(424242).await.unwrap_err();
+    assert_eq!(e.kind(), StoreErrorKind::NotFound);
+    assert_eq!(e.client_message(), "task 424242 does not exist");
+
+    // A session of a task that does not exist breaks a foreign key.
+    let e = store.create_session(424242, 1, "h").await.unwrap_err();
+    assert_eq!(e.kind(), StoreErrorKind::Invalid, "{e}");
+
+    let task = store.create_task("t", "", world.id, &[]).await.unwrap();
+    corrupt(task.id).await;
+    let e = store.get_task(task.id).await.unwrap_err();
+    assert_eq!(e.kind(), StoreErrorKind::Internal, "{e}");
+    assert_eq!(e.client_message(), "the store could not read its data");
+    assert!(std::error::Error::source(&e).is_some());
+}
+
+const CORRUPT_TASK: &str = "UPDATE tasks SET items = 'not json' WHERE id = $1";
+
+#[tokio::test]
+async fn sqlite_error_kinds() {
+    let (_dir, path) = sqlite_file();
+    let store = Store::connect(&path, StoreConfig::default()).await.unwrap();
+    classified_kinds(&store, async |id| {
+        let mut c = raw_sqlite(&path).await;
+        sqlx::query(CORRUPT_TASK)
+            .bind(id)
+            .execute(&mut c)
+            .await
+            .unwrap();
+    })
+    .await;
+}
+
+#[tokio::test]
+async fn postgres_error_kinds_and_readiness() {
+    let Some(db) = common::fresh_pg().await else {
+        return;
+    };
+    let store = Store::connect(&db.url, StoreConfig::default())
+        .await
+        .unwrap();
+    assert!(store.readiness().await.ready);
+    classified_kinds(&store, async |id| {
+        let mut c = sqlx::PgConnection::connect(&db.url).await.unwrap();
+        sqlx::query(CORRUPT_TASK)
+            .bind(id)
+            .execute(&mut c)
+            .await
+            .unwrap();
+    })
+    .await;
+}
+
+#[tokio::test]
+async fn postgres_read_only_database_is_not_ready() {
+    let Some(db) = common::fresh_pg().await else {
+        return;
+    };
+    drop(
+        Store::connect(&db.url, StoreConfig::default())
+            .await
+            .unwrap(),
+    );
+    let mut admin = sqlx::PgConnection::connect(&db.url).await.unwrap();
+    let sql = format!(
+        "ALTER DATABASE {} SET default_transaction_read_only = on",
+        db.name
+    );
+    sqlx::query(sqlx::AssertSqlSafe(sql))
+        .execute(&mut admin)
+        .await
+        .unwrap();
+    // New connections are read-only, like those of a standby.
+    let pool = sqlx::PgPool::connect(&db.url).await.unwrap();
+    let store = Store::from_pool(spat::store::Pool::Postgres(pool), StoreConfig::default());
+    let r = store.readiness().await;
+    assert!(!r.ready, "{r:?}");
+    let e = store.init_setting("k", "v").await.unwrap_err();
+    assert_eq!(e.kind(), StoreErrorKind::Unavailable, "{e}");
+}
