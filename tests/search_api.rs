@@ -253,7 +253,7 @@ async fn replay(t: &TestApp, e: &Env, surfaces: &[&str], items: &[&str]) -> Envi
     env
 }
 
-fn assert_same(env: &Environment, stored: &(String, Vec<(String, String, String)>)) {
+fn assert_same(env: &Environment, stored: &spat::store::PersistenceState) {
     let pairs = pairs_of(stored);
     let n: usize = env.pairs.iter().map(Vec::len).sum();
     assert_eq!(n, pairs.len());

@@ -246,7 +246,7 @@ async fn burst_is_debounced(t: &TestApp) {
         versions.len()
     );
     assert_eq!(
-        versions[0].3, 1000,
+        versions[0].placements, 1000,
         "the newest version saw every placement"
     );
     assert!(t.store.count_job_runs(task).await.unwrap() <= 3);
