@@ -8,8 +8,6 @@
 //!   failing on a lock upgrade; PostgreSQL uses `BEGIN` plus row locks (`FOR UPDATE`);
 //! - the job claim: PostgreSQL skips rows other workers hold (`FOR UPDATE SKIP LOCKED`),
 //!   SQLite needs no clause because its write transaction is exclusive.
-//!
-//! (docs/design.md, storage.)
 
 use sqlx::postgres::{PgConnectOptions, PgPoolOptions};
 use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};

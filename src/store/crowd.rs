@@ -1,5 +1,5 @@
 //! The crowd: sessions, their placements, and bulk import of finished sessions (thesis
-//! Ch. 4: the arrangements people make are the training data of Ch. 5–6).
+//! §5.3.1: the arrangements people make are the training data of Ch. 5–6).
 
 use super::backend::Backend;
 use super::error::{conflict_on_unique, not_found};
@@ -16,6 +16,22 @@ const PLACEMENT_COLUMNS: &str =
 const INSERT_PLACEMENT: &str = "INSERT INTO placements \
      (session_id, task_id, item, surface, x, y, theta, seq, created_at) \
      VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9) RETURNING id";
+
+/// Binds the parameters of [`INSERT_PLACEMENT`] to `query`.
+macro_rules! bind_placement {
+    ($query:expr, $session_id:expr, $task_id:expr, $placement:expr, $now:expr) => {
+        $query
+            .bind($session_id)
+            .bind($task_id)
+            .bind(&$placement.item)
+            .bind(&$placement.surface)
+            .bind($placement.pose.x)
+            .bind($placement.pose.y)
+            .bind($placement.pose.theta)
+            .bind($placement.seq)
+            .bind($now)
+    };
+}
 
 #[derive(sqlx::FromRow)]
 struct PlacementRow {
@@ -100,12 +116,7 @@ impl Store {
     #[tracing::instrument(skip_all)]
     pub async fn get_session(&self, id: i64) -> Result<SessionRecord, StoreError> {
         let sql = format!("SELECT {SESSION_COLUMNS} FROM crowd_sessions WHERE id = $1");
-        let row: Option<SessionRecord> = with_pool!(&self.pool, |p| {
-            sqlx::query_as(sqlx::AssertSqlSafe(sql))
-                .bind(id)
-                .fetch_optional(p)
-                .await?
-        });
+        let row: Option<SessionRecord> = self.fetch_by_id(sql, id).await?;
         row.ok_or_else(|| not_found("session", id))
     }
 
@@ -170,16 +181,8 @@ impl Store {
                     p_.item
                 )));
             }
-            let id: i64 = sqlx::query_scalar(INSERT_PLACEMENT)
-                .bind(session_id)
-                .bind(task_id)
-                .bind(&p_.item)
-                .bind(&p_.surface)
-                .bind(p_.pose.x)
-                .bind(p_.pose.y)
-                .bind(p_.pose.theta)
-                .bind(p_.seq)
-                .bind(now)
+            let insert = sqlx::query_scalar(INSERT_PLACEMENT);
+            let id: i64 = bind_placement!(insert, session_id, task_id, p_, now)
                 .fetch_one(&mut *tx)
                 .await
                 .map_err(|e| conflict_on_unique(e, || "sequence number already used".into()))?;
@@ -332,16 +335,8 @@ impl Store {
                     })
                 })?;
                 for pl in &s.placements {
-                    let _: i64 = sqlx::query_scalar(INSERT_PLACEMENT)
-                        .bind(sid)
-                        .bind(task_id)
-                        .bind(&pl.item)
-                        .bind(&pl.surface)
-                        .bind(pl.pose.x)
-                        .bind(pl.pose.y)
-                        .bind(pl.pose.theta)
-                        .bind(pl.seq)
-                        .bind(now)
+                    let insert = sqlx::query_scalar(INSERT_PLACEMENT);
+                    let _: i64 = bind_placement!(insert, sid, task_id, pl, now)
                         .fetch_one(&mut *tx)
                         .await
                         .map_err(|e| {

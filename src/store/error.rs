@@ -1,4 +1,4 @@
-//! Why a storage call failed, classified for the caller (docs/design.md, storage).
+//! Why a storage call failed, classified for the caller.
 //!
 //! The store turns every driver error into one of five kinds, so the HTTP layer can answer
 //! truthfully: a database that is down, busy or read-only is [`StoreErrorKind::Unavailable`]

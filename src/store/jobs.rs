@@ -1,12 +1,12 @@
-//! The job queue: retrains of a task's template, leased to workers (docs/design.md,
-//! background jobs).
+//! The job queue: retrains of a task's template, leased to workers.
 //!
 //! A job is `pending` until a worker claims it (`running`, with a lease `locked_until`);
 //! a worker that dies lets its lease expire and another worker takes the job over. At most
 //! one job of a task runs at a time.
 
 use super::backend::{Backend, CLAIM_CANDIDATE_PEEK};
-use super::error::{conflict_on_unique, not_found};
+use super::error::conflict_on_unique;
+use super::query::decode_all;
 use super::{JobOutcome, JobRecord, Page, Store, StoreError, now_ms, with_pool};
 
 const JOB_COLUMNS: &str = "id, kind, task_id, state, attempts, max_attempts, run_at, \
@@ -342,13 +342,7 @@ impl Store {
     #[tracing::instrument(skip_all)]
     pub async fn get_job(&self, id: i64) -> Result<JobRecord, StoreError> {
         let sql = format!("SELECT {JOB_COLUMNS} FROM jobs WHERE id = $1");
-        let row: Option<JobRow> = with_pool!(&self.pool, |p| {
-            sqlx::query_as(sqlx::AssertSqlSafe(sql))
-                .bind(id)
-                .fetch_optional(p)
-                .await?
-        });
-        row.ok_or_else(|| not_found("job", id))?.try_into()
+        self.fetch_record::<JobRow, _>(sql, id, "job").await
     }
 
     /// A page of a task's jobs, newest first, and how many there are.
@@ -374,11 +368,7 @@ impl Store {
                 .await?;
             (rows, total)
         });
-        let jobs = rows
-            .into_iter()
-            .map(JobRecord::try_from)
-            .collect::<Result<_, _>>()?;
-        Ok((jobs, total))
+        Ok((decode_all(rows)?, total))
     }
 
     /// Number of accepted trainings of a task (rows of `job_runs`).

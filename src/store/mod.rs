@@ -1,4 +1,4 @@
-//! Storage: one concrete [`Store`] over SQLite or PostgreSQL (docs/design.md, storage).
+//! Storage: one concrete [`Store`] over SQLite or PostgreSQL.
 //!
 //! The methods live in one file per aggregate: [`settings`], [`worlds`] (worlds,
 //! configurations, items, tasks), [`crowd`] (sessions, placements, import), [`robots`]
@@ -13,6 +13,7 @@ pub mod backend;
 mod crowd;
 mod error;
 mod jobs;
+mod query;
 mod records;
 mod robots;
 mod settings;

@@ -150,7 +150,7 @@ pub struct NewSnapshot {
 }
 
 /// The stored state of one (item, surface) pair of an environment's persistence model
-/// (thesis Ch. 8): the pair's JSON state as the model update wrote it.
+/// (thesis Ch. 7): the pair's JSON state as the model update wrote it.
 #[derive(Debug, Clone, PartialEq, sqlx::FromRow)]
 pub struct StoredPair {
     pub item: String,

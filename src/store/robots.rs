@@ -1,8 +1,9 @@
 //! Robot environments, their observation snapshots, and the persistence-model state the
-//! snapshots update (thesis Ch. 8).
+//! snapshots update (thesis Ch. 7).
 
 use super::backend::Backend;
 use super::error::{conflict_on_unique, not_found};
+use super::query::decode_all;
 use super::{
     EnvironmentRecord, NewSnapshot, Page, PersistenceInput, PersistenceState, PersistenceUpdate,
     SnapshotRecord, Store, StoreError, StoredPair, now_ms, with_pool,
@@ -68,10 +69,6 @@ impl TryFrom<SnapshotRow> for SnapshotRecord {
     }
 }
 
-fn decode_all<R, T: TryFrom<R, Error = StoreError>>(rows: Vec<R>) -> Result<Vec<T>, StoreError> {
-    rows.into_iter().map(T::try_from).collect()
-}
-
 impl Store {
     /// Stores a robot environment with its initial statistics (JSON).
     #[tracing::instrument(skip_all)]
@@ -121,13 +118,8 @@ impl Store {
     #[tracing::instrument(skip_all)]
     pub async fn get_environment(&self, id: i64) -> Result<EnvironmentRecord, StoreError> {
         let sql = format!("SELECT {ENVIRONMENT_COLUMNS} FROM environments WHERE id = $1");
-        let row: Option<EnvironmentRow> = with_pool!(&self.pool, |p| {
-            sqlx::query_as(sqlx::AssertSqlSafe(sql))
-                .bind(id)
-                .fetch_optional(p)
-                .await?
-        });
-        row.ok_or_else(|| not_found("environment", id))?.try_into()
+        self.fetch_record::<EnvironmentRow, _>(sql, id, "environment")
+            .await
     }
 
     /// A page of environments in id order, and how many there are.
@@ -139,22 +131,14 @@ impl Store {
         let sql = format!(
             "SELECT {ENVIRONMENT_COLUMNS} FROM environments ORDER BY id LIMIT $1 OFFSET $2"
         );
-        let (rows, total): (Vec<EnvironmentRow>, i64) = with_pool!(&self.pool, |p| {
-            let rows = sqlx::query_as(sqlx::AssertSqlSafe(sql))
-                .bind(page.limit)
-                .bind(page.offset)
-                .fetch_all(p)
-                .await?;
-            let total = sqlx::query_scalar("SELECT COUNT(*) FROM environments")
-                .fetch_one(p)
-                .await?;
-            (rows, total)
-        });
+        let (rows, total): (Vec<EnvironmentRow>, i64) = self
+            .fetch_page(sql, "SELECT COUNT(*) FROM environments", page)
+            .await?;
         Ok((decode_all(rows)?, total))
     }
 
     /// Stores a snapshot and, in the same transaction, the persistence-model update that
-    /// `update` computes from the state of the pairs on `touched_surfaces` (thesis §8.3).
+    /// `update` computes from the state of the pairs on `touched_surfaces` (thesis §7.3).
     /// The environment row is locked first, so snapshots of one environment apply one at
     /// a time. A repeated idempotency key returns the stored snapshot and `false`,
     /// without running `update`.

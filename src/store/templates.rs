@@ -1,5 +1,5 @@
-//! Template versions (the trained model of a task, thesis Ch. 6) and pins, a caller's
-//! preferred hypothesis for an item.
+//! Template versions (the model trained from a task's placements, thesis Ch. 5–6) and
+//! pins, a caller's preferred hypothesis for an item (thesis §8.3).
 
 use super::backend::Backend;
 use super::error::{conflict_on_unique, not_found};

@@ -1,8 +1,9 @@
-//! Worlds and their configurations, items, and tasks (thesis Ch. 4: the layouts a crowd
-//! arranges items in).
+//! Worlds and their configurations, the item catalogue, and tasks (thesis §4.2: the
+//! layouts a crowd arranges items in).
 
 use super::backend::Backend;
 use super::error::{conflict_on_unique, not_found};
+use super::query::decode_all;
 use super::{
     ConfigurationRecord, ConfigurationSummary, ItemRecord, Page, Store, StoreError, TaskCounts,
     TaskRecord, WorldRecord, now_ms, with_pool,
@@ -89,11 +90,6 @@ impl TryFrom<TaskRow> for TaskRecord {
     }
 }
 
-/// Decodes every row, failing on the first that does not.
-fn decode_all<R, T: TryFrom<R, Error = StoreError>>(rows: Vec<R>) -> Result<Vec<T>, StoreError> {
-    rows.into_iter().map(T::try_from).collect()
-}
-
 const INSERT_CONFIGURATION: &str = "INSERT INTO world_configurations \
      (world_id, name, layout, created_at) VALUES ($1, $2, $3, $4) RETURNING id";
 const WORLD_EXISTS: &str = "SELECT id FROM worlds WHERE id = $1";
@@ -154,12 +150,7 @@ impl Store {
     #[tracing::instrument(skip_all)]
     pub async fn get_world(&self, id: i64) -> Result<WorldRecord, StoreError> {
         let sql = format!("SELECT {WORLD_COLUMNS} FROM worlds WHERE id = $1");
-        let row: Option<WorldRow> = with_pool!(&self.pool, |p| {
-            sqlx::query_as(sqlx::AssertSqlSafe(sql))
-                .bind(id)
-                .fetch_optional(p)
-                .await?
-        });
+        let row: Option<WorldRow> = self.fetch_by_id(sql, id).await?;
         self.world_record(row.ok_or_else(|| not_found("world", id))?)
             .await
     }
@@ -168,17 +159,9 @@ impl Store {
     #[tracing::instrument(skip_all)]
     pub async fn list_worlds(&self, page: Page) -> Result<(Vec<WorldRecord>, i64), StoreError> {
         let sql = format!("SELECT {WORLD_COLUMNS} FROM worlds ORDER BY id LIMIT $1 OFFSET $2");
-        let (rows, total): (Vec<WorldRow>, i64) = with_pool!(&self.pool, |p| {
-            let rows = sqlx::query_as(sqlx::AssertSqlSafe(sql))
-                .bind(page.limit)
-                .bind(page.offset)
-                .fetch_all(p)
-                .await?;
-            let total = sqlx::query_scalar("SELECT COUNT(*) FROM worlds")
-                .fetch_one(p)
-                .await?;
-            (rows, total)
-        });
+        let (rows, total): (Vec<WorldRow>, i64) = self
+            .fetch_page(sql, "SELECT COUNT(*) FROM worlds", page)
+            .await?;
         let mut out = Vec::with_capacity(rows.len());
         for row in rows {
             out.push(self.world_record(row).await?);
@@ -233,14 +216,8 @@ impl Store {
     #[tracing::instrument(skip_all)]
     pub async fn get_configuration(&self, id: i64) -> Result<ConfigurationRecord, StoreError> {
         let sql = format!("SELECT {CONFIGURATION_COLUMNS} FROM world_configurations WHERE id = $1");
-        let row: Option<ConfigurationRow> = with_pool!(&self.pool, |p| {
-            sqlx::query_as(sqlx::AssertSqlSafe(sql))
-                .bind(id)
-                .fetch_optional(p)
-                .await?
-        });
-        row.ok_or_else(|| not_found("configuration", id))?
-            .try_into()
+        self.fetch_record::<ConfigurationRow, _>(sql, id, "configuration")
+            .await
     }
 
     /// The configurations of a world in id order.
@@ -297,17 +274,9 @@ impl Store {
     #[tracing::instrument(skip_all)]
     pub async fn list_items(&self, page: Page) -> Result<(Vec<ItemRecord>, i64), StoreError> {
         let sql = format!("SELECT {ITEM_COLUMNS} FROM items ORDER BY id LIMIT $1 OFFSET $2");
-        let (rows, total): (Vec<ItemRow>, i64) = with_pool!(&self.pool, |p| {
-            let rows = sqlx::query_as(sqlx::AssertSqlSafe(sql))
-                .bind(page.limit)
-                .bind(page.offset)
-                .fetch_all(p)
-                .await?;
-            let total = sqlx::query_scalar("SELECT COUNT(*) FROM items")
-                .fetch_one(p)
-                .await?;
-            (rows, total)
-        });
+        let (rows, total): (Vec<ItemRow>, i64) = self
+            .fetch_page(sql, "SELECT COUNT(*) FROM items", page)
+            .await?;
         Ok((rows.into_iter().map(ItemRecord::from).collect(), total))
     }
 
@@ -367,30 +336,16 @@ impl Store {
     #[tracing::instrument(skip_all)]
     pub async fn get_task(&self, id: i64) -> Result<TaskRecord, StoreError> {
         let sql = format!("SELECT {TASK_COLUMNS} FROM tasks WHERE id = $1");
-        let row: Option<TaskRow> = with_pool!(&self.pool, |p| {
-            sqlx::query_as(sqlx::AssertSqlSafe(sql))
-                .bind(id)
-                .fetch_optional(p)
-                .await?
-        });
-        row.ok_or_else(|| not_found("task", id))?.try_into()
+        self.fetch_record::<TaskRow, _>(sql, id, "task").await
     }
 
     /// A page of tasks in id order, and how many there are.
     #[tracing::instrument(skip_all)]
     pub async fn list_tasks(&self, page: Page) -> Result<(Vec<TaskRecord>, i64), StoreError> {
         let sql = format!("SELECT {TASK_COLUMNS} FROM tasks ORDER BY id LIMIT $1 OFFSET $2");
-        let (rows, total): (Vec<TaskRow>, i64) = with_pool!(&self.pool, |p| {
-            let rows = sqlx::query_as(sqlx::AssertSqlSafe(sql))
-                .bind(page.limit)
-                .bind(page.offset)
-                .fetch_all(p)
-                .await?;
-            let total = sqlx::query_scalar("SELECT COUNT(*) FROM tasks")
-                .fetch_one(p)
-                .await?;
-            (rows, total)
-        });
+        let (rows, total): (Vec<TaskRow>, i64) = self
+            .fetch_page(sql, "SELECT COUNT(*) FROM tasks", page)
+            .await?;
         Ok((decode_all(rows)?, total))
     }
 
