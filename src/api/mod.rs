@@ -70,7 +70,7 @@ pub struct AppState {
 }
 
 impl AppState {
-    pub fn new(store: Arc<dyn Store>, admin_token_hash: String, config: ApiConfig) -> AppState {
+    pub fn new(store: Arc<Store>, admin_token_hash: String, config: ApiConfig) -> AppState {
         AppState::for_app(App::new(store, admin_token_hash), config)
     }
 

@@ -69,12 +69,16 @@ impl From<StoreError> for AppError {
                 kind: "invalid",
                 detail: d,
             },
-            StoreError::Db(e) => AppError::Unavailable {
-                kind: "storage-unavailable",
-                detail: format!("the database could not complete the request: {e}"),
-            },
-            StoreError::Corrupt(d) => {
-                AppError::Internal(format!("stored data could not be read: {d}"))
+            StoreError::Unavailable(_) => {
+                tracing::warn!(error = %e, "database unavailable");
+                AppError::Unavailable {
+                    kind: "storage-unavailable",
+                    detail: e.client_message().into_owned(),
+                }
+            }
+            StoreError::Internal { .. } => {
+                tracing::error!(error = ?e, "storage error");
+                AppError::Internal(e.client_message().into_owned())
             }
         }
     }

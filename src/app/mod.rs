@@ -43,7 +43,7 @@ pub trait Notifier: Send + Sync {
 /// The application: the store and what every use case shares. Cheap to clone.
 #[derive(Clone)]
 pub struct App {
-    pub store: Arc<dyn Store>,
+    pub store: Arc<Store>,
     /// SHA-256 of the admin token.
     admin_token_hash: Arc<String>,
     /// Parsed template versions.
@@ -52,7 +52,7 @@ pub struct App {
 }
 
 impl App {
-    pub fn new(store: Arc<dyn Store>, admin_token_hash: String) -> App {
+    pub fn new(store: Arc<Store>, admin_token_hash: String) -> App {
         App {
             store,
             admin_token_hash: Arc::new(admin_token_hash),

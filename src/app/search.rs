@@ -129,12 +129,12 @@ impl App {
         id: i64,
         item: Option<&str>,
     ) -> AppResult<(EnvStats, Vec<PairState>)> {
-        let (stats, rows) = match item {
+        let state = match item {
             Some(item) => self.store.item_persistence_state(id, item).await?,
             None => self.store.persistence_state(id).await?,
         };
-        let stats = EnvStats::parse(&stats).map_err(AppError::Internal)?;
-        let pairs = decode_pairs(&rows).map_err(AppError::Internal)?;
+        let stats = EnvStats::parse(&state.stats).map_err(AppError::Internal)?;
+        let pairs = decode_pairs(&state.pairs).map_err(AppError::Internal)?;
         Ok((stats, pairs))
     }
 

@@ -226,7 +226,11 @@ impl App {
     }
 
     async fn task_view(&self, task: TaskRecord) -> AppResult<TaskView> {
-        let (sessions, completed_sessions, placements) = self.store.task_counts(task.id).await?;
+        let crate::store::TaskCounts {
+            sessions,
+            completed_sessions,
+            placements,
+        } = self.store.task_counts(task.id).await?;
         Ok(TaskView {
             task,
             sessions,
@@ -259,9 +263,9 @@ impl App {
         let rows = self.store.task_placements(id).await?;
         Ok(rows
             .into_iter()
-            .map(|(placement, configuration_id)| TaskPlacement {
-                placement,
-                configuration_id,
+            .map(|row| TaskPlacement {
+                placement: row.placement,
+                configuration_id: row.configuration_id,
             })
             .collect())
     }

@@ -46,7 +46,7 @@ fn hostname() -> String {
 /// Queues a debounced retrain of `task_id`: a pending one absorbs it and waits
 /// `debounce` after the newest placement.
 pub async fn schedule_retrain(
-    store: &dyn Store,
+    store: &Store,
     task_id: i64,
     cfg: &WorkerConfig,
 ) -> Result<JobRecord, StoreError> {
@@ -66,7 +66,7 @@ pub async fn schedule_retrain(
 
 /// Schedules a debounced retrain whenever the application reports new placements.
 pub struct RetrainNotifier {
-    store: Arc<dyn Store>,
+    store: Arc<Store>,
     cfg: WorkerConfig,
 }
 
@@ -83,6 +83,6 @@ impl Notifier for RetrainNotifier {
 }
 
 /// The notifier to install in the application (`App::with_notifier`).
-pub fn retrain_notifier(store: Arc<dyn Store>, cfg: WorkerConfig) -> Arc<dyn Notifier> {
+pub fn retrain_notifier(store: Arc<Store>, cfg: WorkerConfig) -> Arc<dyn Notifier> {
     Arc::new(RetrainNotifier { store, cfg })
 }

@@ -57,14 +57,15 @@ struct DatasetsDoc<'a> {
 /// Loads what a retrain of `task_id` needs: placements (with their configurations) and
 /// the layouts of the task's world, and the watermark.
 async fn load_inputs(
-    store: &dyn Store,
+    store: &Store,
     task_id: i64,
 ) -> Result<(Vec<Placement>, BTreeMap<i64, Layout>, i64), StoreError> {
     let task = store.get_task(task_id).await?;
     let rows = store.task_placements(task_id).await?;
-    let watermark = rows.iter().map(|(p, _)| p.id).max().unwrap_or(0);
+    let watermark = rows.iter().map(|r| r.placement.id).max().unwrap_or(0);
     let placements = rows
         .into_iter()
+        .map(|r| (r.placement, r.configuration_id))
         .map(|(p, configuration)| Placement {
             session: p.session_id,
             configuration,
@@ -86,7 +87,7 @@ async fn load_inputs(
 /// Retrains the task of a claimed job: nothing when the newest version saw the same
 /// placements, otherwise a new version (trained on the blocking pool).
 pub async fn retrain(
-    store: &dyn Store,
+    store: &Store,
     job: &JobRecord,
     started_at: i64,
 ) -> Result<JobOutcome, String> {
@@ -97,12 +98,12 @@ pub async fn retrain(
         .list_template_versions(job.task_id)
         .await
         .map_err(|e| e.to_string())?;
-    if let Some(&(version, _, seen, count, _)) = versions.first()
-        && seen == watermark
-        && count == placements.len() as i64
+    if let Some(latest) = versions.first()
+        && latest.watermark == watermark
+        && latest.placements == placements.len() as i64
     {
         return Ok(JobOutcome::Succeeded {
-            result: serde_json::json!({"up_to_date": true, "version": version}),
+            result: serde_json::json!({"up_to_date": true, "version": latest.version}),
             version: None,
             started_at,
         });

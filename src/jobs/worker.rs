@@ -10,7 +10,7 @@ use tokio::sync::watch;
 use tokio::task::JoinHandle;
 
 /// Runs one claimed retrain job to its end (success, retry or failure).
-pub async fn run_job(store: Arc<dyn Store>, job: JobRecord, cfg: &WorkerConfig) {
+pub async fn run_job(store: Arc<Store>, job: JobRecord, cfg: &WorkerConfig) {
     let started_at = now_ms();
     let owner = cfg.owner.clone();
     // Keep the lease alive while training.
@@ -53,7 +53,7 @@ pub async fn run_job(store: Arc<dyn Store>, job: JobRecord, cfg: &WorkerConfig) 
 }
 
 /// A worker loop: claim, run, repeat, until `shutdown` turns true.
-pub async fn worker(store: Arc<dyn Store>, cfg: WorkerConfig, mut shutdown: watch::Receiver<bool>) {
+pub async fn worker(store: Arc<Store>, cfg: WorkerConfig, mut shutdown: watch::Receiver<bool>) {
     let lease_ms = cfg.lease.as_millis() as i64;
     loop {
         if *shutdown.borrow() {
@@ -107,7 +107,7 @@ impl Drop for Workers {
 }
 
 /// Starts `n` workers, named `owner#0`, `owner#1`, …
-pub fn spawn_workers(store: Arc<dyn Store>, cfg: &WorkerConfig, n: usize) -> Workers {
+pub fn spawn_workers(store: Arc<Store>, cfg: &WorkerConfig, n: usize) -> Workers {
     let (stop, rx) = watch::channel(false);
     let handles = (0..n)
         .map(|i| {
