@@ -697,10 +697,29 @@ async fn serving_rejects_bad_input(t: &TestApp) {
     assert!(t.store.list_pins(task).await.unwrap().is_empty());
 }
 
+/// Stopping workers waits for them and returns; a dropped handle stops them too (their
+/// loop ends instead of polling a closed channel).
+async fn workers_stop_when_asked_or_dropped(t: &TestApp) {
+    let cfg = fast_workers("stopper", 100);
+    let workers = spawn_workers(t.store.clone(), &cfg, 2);
+    tokio::time::sleep(Duration::from_millis(50)).await;
+    tokio::time::timeout(Duration::from_secs(10), workers.stop())
+        .await
+        .expect("stopped workers finish");
+    let (tx, rx) = tokio::sync::watch::channel(false);
+    let lone = tokio::spawn(spat::jobs::worker(t.store.clone(), cfg.clone(), rx));
+    drop(tx);
+    tokio::time::timeout(Duration::from_secs(10), lone)
+        .await
+        .expect("a worker whose stop channel is gone ends")
+        .unwrap();
+}
+
 both_backends!(
     napkin_trains_by_itself,
     burst_is_debounced,
     dead_worker_job_is_taken_over,
     versions_are_immutable,
     serving_rejects_bad_input,
+    workers_stop_when_asked_or_dropped,
 );
