@@ -214,3 +214,50 @@ async fn postgres_read_only_database_is_not_ready() {
     let e = store.init_setting("k", "v").await.unwrap_err();
     assert_eq!(e.kind(), StoreErrorKind::Unavailable, "{e}");
 }
+
+#[tokio::test]
+async fn unreachable_postgres_is_not_ready_and_unavailable() {
+    // Nothing listens on port 1: every connection attempt is refused.
+    let opts: sqlx::postgres::PgConnectOptions =
+        "postgres://postgres@127.0.0.1:1/postgres".parse().unwrap();
+    let config = StoreConfig {
+        acquire_timeout: Duration::from_millis(300),
+        ..StoreConfig::default()
+    };
+    let pool = sqlx::postgres::PgPoolOptions::new()
+        .acquire_timeout(config.acquire_timeout)
+        .connect_lazy_with(opts);
+    let store = Store::from_pool(spat::store::Pool::Postgres(pool), config);
+    let started = std::time::Instant::now();
+    let r = store.readiness().await;
+    // A figure for the report, not an assertion.
+    println!(
+        "readiness on a refused port answered in {:?}",
+        started.elapsed()
+    );
+    assert!(!r.ready, "{r:?}");
+    let e = store.get_task(1).await.unwrap_err();
+    assert_eq!(e.kind(), StoreErrorKind::Unavailable, "{e}");
+    assert!(!e.client_message().contains("127.0.0.1"));
+}
+
+#[tokio::test]
+async fn the_postgres_test_database_goes_with_its_guard() {
+    let Some(db) = common::fresh_pg().await else {
+        return;
+    };
+    let name = db.name.clone();
+    let mut admin = sqlx::PgConnection::connect(&common::pg_admin_url())
+        .await
+        .unwrap();
+    let exists = async |c: &mut sqlx::PgConnection| -> bool {
+        sqlx::query_scalar("SELECT EXISTS (SELECT 1 FROM pg_database WHERE datname = $1)")
+            .bind(&name)
+            .fetch_one(c)
+            .await
+            .unwrap()
+    };
+    assert!(exists(&mut admin).await);
+    drop(db);
+    assert!(!exists(&mut admin).await);
+}
