@@ -89,23 +89,18 @@ pub fn initial_stats() -> String {
 /// Decodes stored pair rows, checking that each state names its row's pair.
 pub fn decode_pairs(rows: &[StoredPair]) -> Result<Vec<PairState>, String> {
     rows.iter()
-        .map(
-            |StoredPair {
-                 item,
-                 surface,
-                 state: json,
-             }| {
-                let p: PairState = serde_json::from_str(json)
-                    .map_err(|e| format!("stored state of {item}@{surface}: {e}"))?;
-                if &p.item != item || &p.surface != surface {
-                    return Err(format!(
-                        "stored state of {item}@{surface} names {}@{}",
-                        p.item, p.surface
-                    ));
-                }
-                Ok(p)
-            },
-        )
+        .map(|r| {
+            let (item, surface, json) = (&r.item, &r.surface, &r.state);
+            let p: PairState = serde_json::from_str(json)
+                .map_err(|e| format!("stored state of {item}@{surface}: {e}"))?;
+            if &p.item != item || &p.surface != surface {
+                return Err(format!(
+                    "stored state of {item}@{surface} names {}@{}",
+                    p.item, p.surface
+                ));
+            }
+            Ok(p)
+        })
         .collect()
 }
 
