@@ -130,7 +130,7 @@ impl Store {
         placement: &NewPlacement,
         max_of_item: i64,
     ) -> Result<(PlacementRecord, bool), StoreError> {
-        let p_ = placement;
+        let new = placement;
         let now = now_ms();
         let by_seq = format!(
             "SELECT {PLACEMENT_COLUMNS} FROM placements p WHERE p.session_id = $1 AND p.seq = $2"
@@ -146,21 +146,21 @@ impl Store {
                 session.ok_or_else(|| not_found("session", session_id))?;
             let existing: Option<PlacementRow> = sqlx::query_as(sqlx::AssertSqlSafe(by_seq))
                 .bind(session_id)
-                .bind(p_.seq)
+                .bind(new.seq)
                 .fetch_optional(&mut *tx)
                 .await?;
             if let Some(existing) = existing {
                 tx.commit().await?;
                 let existing = PlacementRecord::from(existing);
-                let same = existing.item == p_.item
-                    && existing.surface == p_.surface
-                    && existing.pose == p_.pose;
+                let same = existing.item == new.item
+                    && existing.surface == new.surface
+                    && existing.pose == new.pose;
                 if same {
                     return Ok((existing, false));
                 }
                 return Err(StoreError::Conflict(format!(
                     "sequence number {} of this session already holds a different placement",
-                    p_.seq
+                    new.seq
                 )));
             }
             if completed_at.is_some() {
@@ -172,17 +172,17 @@ impl Store {
                 "SELECT COUNT(*) FROM placements WHERE session_id = $1 AND item = $2",
             )
             .bind(session_id)
-            .bind(&p_.item)
+            .bind(&new.item)
             .fetch_one(&mut *tx)
             .await?;
             if placed >= max_of_item {
                 return Err(StoreError::Conflict(format!(
                     "all {max_of_item} of item {:?} are already placed in this session",
-                    p_.item
+                    new.item
                 )));
             }
             let insert = sqlx::query_scalar(INSERT_PLACEMENT);
-            let id: i64 = bind_placement!(insert, session_id, task_id, p_, now)
+            let id: i64 = bind_placement!(insert, session_id, task_id, new, now)
                 .fetch_one(&mut *tx)
                 .await
                 .map_err(|e| conflict_on_unique(e, || "sequence number already used".into()))?;
@@ -191,10 +191,10 @@ impl Store {
                 id,
                 session_id,
                 task_id,
-                item: p_.item.clone(),
-                surface: p_.surface.clone(),
-                pose: p_.pose,
-                seq: p_.seq,
+                item: new.item.clone(),
+                surface: new.surface.clone(),
+                pose: new.pose,
+                seq: new.seq,
                 created_at: now,
             };
             Ok((record, true))
