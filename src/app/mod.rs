@@ -81,9 +81,15 @@ impl App {
 
     /// The database answers.
     pub async fn ready(&self) -> AppResult<()> {
-        self.store.ping().await.map_err(|e| AppError::Unavailable {
+        let r = self.store.readiness().await;
+        if r.ready {
+            return Ok(());
+        }
+        Err(AppError::Unavailable {
             kind: "not-ready",
-            detail: e.to_string(),
+            detail: r
+                .reason
+                .unwrap_or_else(|| "the database is not ready".to_string()),
         })
     }
 
