@@ -19,7 +19,10 @@ const SPAT = (() => {
   async function api(path, opts = {}) {
     const headers = Object.assign({ Accept: 'application/json' }, opts.headers || {});
     const init = { method: opts.method || 'GET', headers, cache: 'no-store' };
-    if (opts.token) headers.Authorization = 'Bearer ' + opts.token;
+    // An explicit token (the crowd session's) wins; else the page's default one (the
+    // dashboards' admin token from static/auth.js), if any.
+    const token = opts.token !== undefined ? opts.token : defaultToken();
+    if (token) headers.Authorization = 'Bearer ' + token;
     if (opts.body !== undefined) {
       headers['Content-Type'] = 'application/json';
       init.body = JSON.stringify(opts.body);
@@ -31,11 +34,18 @@ const SPAT = (() => {
       try { data = JSON.parse(text); } catch (_) { data = text; }
     }
     if (!res.ok) {
+      if (res.status === 401 || res.status === 403) {
+        document.dispatchEvent(new CustomEvent('spat:denied', { detail: { path, status: res.status, sent: !!token } }));
+      }
       const detail = data && typeof data === 'object' ? (data.detail || data.title) : null;
       throw new ApiError(res.status, data, detail || ('HTTP ' + res.status));
     }
     return { status: res.status, data };
   }
+
+  let defaultToken = () => null;
+  /** Sets where api() takes a bearer token from when a call gives none. */
+  function authorize(get) { defaultToken = get; }
 
   /** GET that returns null on 404 / 405 / 501 (an endpoint not built yet, or no data). */
   async function apiOptional(path) {
@@ -223,5 +233,17 @@ const SPAT = (() => {
     return new Date(ms).toISOString().replace('T', ' ').replace(/\.\d+Z$/, ' UTC');
   }
 
-  return { api, apiOptional, apiAll, has, ApiError, wrap, compose, inverse, relative, corners, flatten, bounds, el, pts, drawLayout, drawItem, colour, escapeHtml, fmtTime, SVG_NS };
+  /** A wide table inside a labelled region that scrolls sideways on a narrow screen and
+   *  can be focused, so keyboard users can scroll it too (WCAG 2.1.1). */
+  function scrollBox(tableHtml, label) {
+    const d = document.createElement('div');
+    d.className = 'table-scroll';
+    d.tabIndex = 0;
+    d.setAttribute('role', 'region');
+    d.setAttribute('aria-label', label);
+    d.innerHTML = tableHtml;
+    return d;
+  }
+
+  return { api, apiOptional, authorize, scrollBox, apiAll, has, ApiError, wrap, compose, inverse, relative, corners, flatten, bounds, el, pts, drawLayout, drawItem, colour, escapeHtml, fmtTime, SVG_NS };
 })();

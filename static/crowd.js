@@ -1,12 +1,20 @@
 // The crowd page (thesis §5.3.1, Fig. 4.2b, 5.1): one user places the items of a task in
 // the world configuration the server assigned. Shows only this user's own placements.
-'use strict';
+// The map's view maths, label layout and gestures live in crowd-map.js.
+import { bindMap, layoutLabels, screenCentre, trackInput, viewAt } from '/static/crowd-map.js';
 
 (() => {
   const { api, apiAll, ApiError, el, flatten, bounds, drawLayout, drawItem, relative, compose, wrap, colour } = SPAT;
   const $ = (id) => document.getElementById(id);
   const STEP = Math.PI / 12; // 15° per key press
   const NUDGE = 0.02; // metres per arrow key (×5 with Shift)
+  // What to do next with an item chosen, in the words of the input in use.
+  const HOW = {
+    pointer: 'point at a surface (it turns green) and click, or drag the item from the list onto it.',
+    touch: 'tap a surface, or drag the item from the list onto one: the surface under your finger turns green.',
+    keyboard: 'pick a surface in the list and press Put it there.',
+  };
+  const inputMode = trackInput(() => {});
 
   const st = {
     taskId: null,
@@ -181,6 +189,15 @@
     const stat = el('g', { class: 'layout' });
     svg.appendChild(stat);
     polys = drawLayout(stat, st.flat);
+    // Each label with the shape it names, for the label layout.
+    const roomPolys = [...stat.querySelectorAll('polygon.room')];
+    const withFootprint = st.flat.rooms.filter((r) => r.footprint);
+    const area = (f) => f.width * f.depth;
+    st.labels = [
+      ...[...stat.querySelectorAll('text.room-label')].map((t, i) => ({ text: t, shape: st.flat.rooms[i].footprint ? roomPolys[withFootprint.indexOf(st.flat.rooms[i])] : null, kind: 'room', priority: 5 })),
+      ...[...stat.querySelectorAll('text.surface-label')].map((t, i) => ({ text: t, shape: polys.get(st.flat.surfaces[i].name), kind: 'surface', name: st.flat.surfaces[i].name, base: 3 + 1 / (1 + area(st.flat.surfaces[i].footprint)) })),
+      ...[...stat.querySelectorAll('text.poi-label')].map((t, i) => ({ text: t, shape: stat.querySelectorAll('polygon.poi')[i], kind: 'poi', priority: 6 })),
+    ];
     dyn = el('g', { class: 'dynamic' });
     svg.appendChild(dyn);
 
@@ -217,6 +234,7 @@
     svg.style.setProperty('--k', String(k));
     svg.classList.toggle('near', k < 0.016);
     placePendingPanel();
+    relayout();
   }
 
   function itemIndex(name) {
@@ -250,7 +268,9 @@
       const g = drawItem(st.pending.item, wp, st.footprints.get(st.pending.item), 'pending', `${st.pending.item} (not confirmed)`);
       g.style.setProperty('--c', colour(itemIndex(st.pending.item)));
       dyn.appendChild(g);
-      dyn.appendChild(itemLabel(st.pending.item, wp));
+      const lab = itemLabel(st.pending.item, wp);
+      lab.dataset.pending = '1';
+      dyn.appendChild(lab);
       const fp = st.footprints.get(st.pending.item) || { width: 0.12, depth: 0.12 };
       const r = Math.max(fp.width, fp.depth) / 2 + 0.12;
       const hx = wp.x + r * Math.cos(wp.theta), hy = wp.y + r * Math.sin(wp.theta);
@@ -258,13 +278,34 @@
       dyn.appendChild(el('circle', { class: 'rot-handle', id: 'rot-handle', cx: hx, cy: -hy, r: 0.06 }, el('title', {}, 'Drag to turn')));
     }
     placePendingPanel();
-    // Surface highlighting.
+    // Surface highlighting: green under the pointer or finger (thesis §5.3.1).
     for (const [name, poly] of polys) {
       poly.classList.toggle('allowed', !!(st.hover === name && (st.selected || st.pending)));
-      poly.classList.toggle('droppable', !!(st.selected || st.pending));
       poly.classList.toggle('target', !!(st.pending && st.pending.surface === name));
     }
     renderPanel();
+    relayout();
+  }
+
+  /** The surface under the pointer (or null): it turns green while an item is chosen. */
+  function setHover(name) {
+    if (name === st.hover) return;
+    st.hover = name;
+    for (const [n, poly] of polys) poly.classList.toggle('allowed', !!(n === name && (st.selected || st.pending)));
+  }
+
+  /** Labels: none overlaps another or is cut off by the map's edge or its tools; the
+   *  pending item's and the target surface's names go first, POI names last. */
+  function relayout() {
+    if (!svg || !st.labels) return;
+    const entries = st.labels.slice();
+    for (const t of dyn.querySelectorAll('text.item-label')) entries.push({ text: t, shape: t.previousSibling, kind: 'item', priority: t.dataset.pending ? 0 : 2 });
+    for (const e of entries) {
+      if (e.kind === 'surface') e.priority = st.pending && st.pending.surface === e.name ? 1 : st.hover === e.name ? 1.5 : e.base;
+    }
+    const tools = document.querySelector('.map-tools');
+    const pend = $('pending');
+    layoutLabels(svg, entries, [tools && tools.getBoundingClientRect(), pend && !pend.hidden ? pend.getBoundingClientRect() : null]);
   }
 
   /** A faint preview of the chosen item under the mouse, where a click would put it. */
@@ -346,6 +387,7 @@
     const done = $('done');
     done.hidden = !st.completion;
     if (st.completion) $('completion-code').textContent = st.completion.completion_code;
+    $('copy-code').hidden = !st.completion;
   }
 
   // ---- interaction -------------------------------------------------------------------
@@ -354,7 +396,7 @@
     if (st.pending) st.pending = null; // switching items drops the unconfirmed one
     st.selected = st.selected === name ? null : name;
     render();
-    if (st.selected) setStatus(`${name} chosen: click or tap a surface, or pick one in the list.`);
+    if (st.selected) setStatus(`${name} chosen: ${HOW[inputMode()] || HOW.pointer}`);
   }
 
   function toWorld(evt) {
@@ -542,107 +584,13 @@
   function bindInput() {
     if (bound) return;
     bound = true;
-    const pointers = new Map();
-    let mode = null; // 'click' | 'pan' | 'rotate' | 'move' | 'pinch'
-    let start = null;
-    let pinch = null;
-
-    svg.addEventListener('pointerdown', (e) => {
-      svg.setPointerCapture(e.pointerId);
-      pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
-      if (pointers.size === 2) {
-        const [a, b] = [...pointers.values()];
-        pinch = { d: Math.hypot(a.x - b.x, a.y - b.y), view: Object.assign({}, st.view), mid: toWorld({ clientX: (a.x + b.x) / 2, clientY: (a.y + b.y) / 2 }) };
-        mode = 'pinch';
-        return;
-      }
-      start = { x: e.clientX, y: e.clientY, view: Object.assign({}, st.view), scale: svg.getScreenCTM().a };
-      if (e.target.id === 'rot-handle') mode = 'rotate';
-      else if (st.pending && e.target.closest && e.target.closest('.item.pending')) mode = 'move';
-      else mode = 'click';
-      if (mode !== 'click') e.preventDefault();
+    bindMap({
+      svg, st, hit, toWorld, placeAt, render, setStatus, ghost, setHover, applyView, zoomAbout, zoomCentre, clampWidth, compose, relative, wrap, clampPending,
+      surfacePose: (name) => surfaceOf(name).pose, colourOf: (item) => colour(itemIndex(item)), tray: $('item-buttons'),
     });
 
-    svg.addEventListener('pointermove', (e) => {
-      if (pointers.has(e.pointerId)) pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
-      const w = toWorld(e);
-      if (mode === 'pinch' && pointers.size === 2) {
-        const [a, b] = [...pointers.values()];
-        const d = Math.hypot(a.x - b.x, a.y - b.y);
-        if (pinch.d > 0 && d > 0) zoomView(pinch.view, pinch.d / d, pinch.mid);
-        return;
-      }
-      if (mode === 'rotate' && st.pending) {
-        const s = surfaceOf(st.pending.surface);
-        const wp = compose(s.pose, st.pending.pose);
-        st.pending.pose.theta = wrap(Math.atan2(w.y - wp.y, w.x - wp.x) - s.pose.theta);
-        render();
-        return;
-      }
-      if (mode === 'move' && st.pending) {
-        const s = surfaceOf(st.pending.surface);
-        const local = relative(s.pose, { x: w.x, y: w.y, theta: 0 });
-        st.pending.pose.x = local.x;
-        st.pending.pose.y = local.y;
-        clampPending();
-        render();
-        return;
-      }
-      if (mode === 'click' && start && Math.hypot(e.clientX - start.x, e.clientY - start.y) > 6) mode = 'pan';
-      if (mode === 'pan') {
-        const k = 1 / start.scale;
-        st.view = Object.assign({}, start.view, { x: start.view.x - (e.clientX - start.x) * k, y: start.view.y - (e.clientY - start.y) * k });
-        applyView();
-        return;
-      }
-      const h = hit(w);
-      const name = h ? h.surface.name : null;
-      if (name !== st.hover) {
-        st.hover = name;
-        for (const [n, poly] of polys) poly.classList.toggle('allowed', !!(n === name && (st.selected || st.pending)));
-      }
-      ghost(h && st.selected && !st.pending && e.pointerType === 'mouse' ? { item: st.selected, pose: { x: w.x, y: w.y, theta: h.surface.pose.theta } } : null);
-    });
-
-    const end = (e) => {
-      const wasClick = mode === 'click' && pointers.size === 1;
-      pointers.delete(e.pointerId);
-      if (pointers.size === 0) {
-        if (wasClick && e.type === 'pointerup') {
-          const w = toWorld(e);
-          const h = hit(w);
-          if (h && (st.selected || st.pending)) placeAt(h.surface.name, h.local);
-          else if (st.selected && !h) setStatus('That is not a surface. Items go on surfaces (the light boxes).', 'warn');
-          else if (!st.selected && !st.pending && e.pointerType === 'touch') zoomView(st.view, 0.6, w); // a tap zooms in on a phone
-        }
-        mode = null;
-        start = null;
-        pinch = null;
-      } else if (pointers.size === 1) {
-        mode = null;
-      }
-    };
-    svg.addEventListener('pointerup', end);
-    svg.addEventListener('pointercancel', end);
-    svg.addEventListener('pointerleave', () => {
-      ghost(null);
-      if (st.hover !== null && !mode) {
-        st.hover = null;
-        for (const poly of polys.values()) poly.classList.remove('allowed');
-      }
-    });
-
-    svg.addEventListener('dblclick', (e) => {
-      if (!st.selected && !st.pending) zoomView(st.view, 0.5, toWorld(e));
-    });
-
-    svg.addEventListener('wheel', (e) => {
-      e.preventDefault();
-      zoomView(st.view, Math.exp(e.deltaY * 0.0015), toWorld(e));
-    }, { passive: false });
-
-    $('zoom-in').addEventListener('click', () => zoomView(st.view, 0.8, centre()));
-    $('zoom-out').addEventListener('click', () => zoomView(st.view, 1.25, centre()));
+    $('zoom-in').addEventListener('click', () => zoomAbout(st.view, 0.5, centre()));
+    $('zoom-out').addEventListener('click', () => zoomAbout(st.view, 2, centre()));
     $('zoom-fit').addEventListener('click', () => { st.view = Object.assign({}, st.home); applyView(); });
     $('rot-left').addEventListener('click', () => rotate(STEP));
     $('rot-right').addEventListener('click', () => rotate(-STEP));
@@ -660,6 +608,7 @@
       st.pending = null;
       await start();
     });
+    $('copy-code').addEventListener('click', copyCode);
     window.addEventListener('online', () => { backoff = 1000; flush(); });
 
     document.addEventListener('keydown', (e) => {
@@ -674,10 +623,10 @@
             applyView();
             e.preventDefault();
           } else if (e.key === '+' || e.key === '=') {
-            zoomView(st.view, 0.8, centre());
+            zoomAbout(st.view, 0.5, centre());
             e.preventDefault();
           } else if (e.key === '-') {
-            zoomView(st.view, 1.25, centre());
+            zoomAbout(st.view, 2, centre());
             e.preventDefault();
           }
         }
@@ -702,12 +651,42 @@
     return { x: st.view.x + st.view.w / 2, y: -(st.view.y + st.view.h / 2) };
   }
 
-  /** Scales the view by k about world point `about`. */
-  function zoomView(from, k, about) {
-    const w = Math.max(0.5, Math.min(from.w * k, st.home.w * 4));
+  /** Copies the completion code to the clipboard (or selects it where that is refused). */
+  async function copyCode() {
+    const code = $('completion-code').textContent;
+    const said = $('copy-said');
+    try {
+      await navigator.clipboard.writeText(code);
+      said.textContent = 'Copied.';
+    } catch (_) {
+      const r = document.createRange();
+      r.selectNodeContents($('completion-code'));
+      const sel = window.getSelection();
+      sel.removeAllRanges();
+      sel.addRange(r);
+      said.textContent = 'Selected: copy it with your device’s copy command.';
+    }
+  }
+
+  /** Zoom limits: from half a metre across to four homes. */
+  function clampWidth(w) {
+    return Math.max(0.5, Math.min(w, st.home.w * 4));
+  }
+
+  /** Scales the view by k about world point `about`, which stays where it is on the screen
+   *  (the wheel, the buttons and keys about the centre). */
+  function zoomAbout(from, k, about) {
+    const w = clampWidth(from.w * k);
     const kk = w / from.w;
     const ax = about.x, ay = -about.y;
-    st.view = { x: ax - (ax - from.x) * kk, y: ay - (ay - from.y) * kk, w: from.w * kk, h: from.h * kk };
+    st.view = { x: ax - (ax - from.x) * kk, y: ay - (ay - from.y) * kk, w, h: from.h * kk };
+    applyView();
+  }
+
+  /** Scales the view by k and brings world point `about` to the centre of the map (a tap
+   *  or a double click on it). */
+  function zoomCentre(k, about) {
+    st.view = viewAt(svg, st.view, clampWidth(st.view.w * k), about, screenCentre(svg));
     applyView();
   }
 

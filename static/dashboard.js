@@ -1,5 +1,7 @@
 // /dashboard: tasks with their counts and template state; environments with snapshot counts.
-'use strict';
+import { mountTokenBox } from '/static/auth.js';
+
+mountTokenBox('token-box', 'An admin token shows what only an admin may read.');
 
 (async () => {
   const { apiAll, apiOptional, has, escapeHtml: h, colour } = SPAT;
@@ -27,9 +29,10 @@
           <td>${state}</td>
           <td><a href="/crowd?task=${t.id}">Demonstrate<span class="visually-hidden"> ${h(t.name)}</span></a></td></tr>`;
       });
-      $('tasks').innerHTML = `<table class="data" id="tasks-table"><caption class="visually-hidden">Tasks</caption>
+      $('tasks').innerHTML = '';
+      $('tasks').appendChild(SPAT.scrollBox(`<table class="data" id="tasks-table"><caption class="visually-hidden">Tasks</caption>
         <thead><tr><th scope="col">Task</th><th scope="col">Items</th><th scope="col" class="num">Sessions</th><th scope="col" class="num">Completed</th><th scope="col" class="num">Placements</th><th scope="col">Template</th><th scope="col">Crowd</th></tr></thead>
-        <tbody>${rows.join('')}</tbody></table>`;
+        <tbody>${rows.join('')}</tbody></table>`, 'Tasks'));
       $('tasks-chart').appendChild(Charts.figure(Charts.bars(tasks.map((t, i) => ({ label: t.name, value: t.placements, colour: colour(i) })), {
         id: 'placements-per-task', label: 'Placements per task', yLabel: 'placements (count)', xLabel: 'task',
       }), 'Crowd placements stored per task (all sessions, demo and crowd).'));
@@ -44,9 +47,10 @@
         return `<tr><td><a href="/dashboard/environment?id=${env.id}">${h(env.name)}</a></td>
           <td class="num">${env.surfaces.length}</td><td class="num">${env.items.length}</td><td class="num">${e.snapshots}</td></tr>`;
       });
-      $('envs').innerHTML = `<table class="data" id="envs-table"><caption class="visually-hidden">Environments</caption>
+      $('envs').innerHTML = '';
+      $('envs').appendChild(SPAT.scrollBox(`<table class="data" id="envs-table"><caption class="visually-hidden">Environments</caption>
         <thead><tr><th scope="col">Environment</th><th scope="col" class="num">Surfaces</th><th scope="col" class="num">Items</th><th scope="col" class="num">Snapshots</th></tr></thead>
-        <tbody>${rows.join('')}</tbody></table>`;
+        <tbody>${rows.join('')}</tbody></table>`, 'Environments'));
       $('envs-chart').appendChild(Charts.figure(Charts.bars(envs.map((e, i) => ({ label: (e.environment || e).name, value: e.snapshots, colour: colour(i + 4) })), {
         id: 'snapshots-per-environment', label: 'Snapshots per environment', yLabel: 'snapshots (count)', xLabel: 'environment', width: 420,
       }), 'Observation snapshots stored per environment.'));

@@ -1,7 +1,10 @@
 // /dashboard/environment?id=: for each item, the surfaces ranked by P now (bars), the
 // persistence curves P(t) per surface (thesis Fig. 7.1), the baselines' answers beside
 // TPM's, the observation timeline and the last snapshots.
-'use strict';
+import { mountTokenBox } from '/static/auth.js';
+
+mountTokenBox('token-box', 'Environment data may be readable only with a token.');
+document.addEventListener('spat:token', () => location.reload());
 
 (async () => {
   const { api, apiAll, has, colour, escapeHtml: h, fmtTime } = SPAT;
@@ -22,7 +25,9 @@
     snaps.sort((a, b) => a.observed_at - b.observed_at);
   } catch (e) {
     const f = $('fatal');
-    f.textContent = 'Cannot load the environment: ' + e.message;
+    f.textContent = e.status === 401 || e.status === 403
+      ? `Reading this environment needs a token the server accepts (${e.message}): enter it in “Admin token” above.`
+      : 'Cannot load the environment: ' + e.message;
     f.hidden = false;
     return;
   }
@@ -42,15 +47,23 @@
   const toLocal = (ms) => { const d = new Date(ms - new Date(ms).getTimezoneOffset() * 60e3); return d.toISOString().slice(0, 16); };
   atInput.value = toLocal(last || Date.now());
   const hasSearch = await has('/api/v1/environments/{id}/search');
+  let picked = false; // the user chose an item: keep it
+  const tpmAt = new Map(); // item → TPM's ranked surfaces at the chosen time
+  const finiteMu = (mu) => mu !== null && mu !== undefined && Number.isFinite(Number(mu)) && Number(mu) > 0;
+  sel.addEventListener('change', () => { picked = true; detail(); });
   atInput.addEventListener('change', update);
   renderSnapshots();
   update();
 
-  sel.addEventListener('change', () => detail());
-
   async function update() {
     const at = atTime();
     await rankings(at);
+    if (!picked) {
+      // Open on an item whose persistence curve says something (thesis Fig. 7.1): one with
+      // a finite μ on some surface, not one never seen leaving anywhere (a flat P = 1).
+      const telling = env.items.find((it) => (tpmAt.get(it) || []).some((s) => finiteMu(s.mu) && s.seen !== null && s.seen !== undefined));
+      if (telling) sel.value = telling;
+    }
     await detail();
   }
 
@@ -82,6 +95,7 @@
         try {
           const { data } = await api(`/api/v1/environments/${id}/search?item=${encodeURIComponent(item)}&at=${at}&strategy=tpm`);
           const l = listOf(data);
+          tpmAt.set(item, l);
           card.appendChild(Charts.figure(Charts.hbars(l.map((s, i) => ({ label: s.surface, value: s.p, colour: i === 0 ? colour(2) : colour(5), title: `${s.surface}: P = ${s.p.toFixed(3)}` })), {
             id: `tpm-ranking-${item}`, label: `P(${item} on each surface) by TPM`, xLabel: `P(${item} is there)`, xMax: 1, valueFormat: (v) => v.toFixed(2), width: 420,
           }), l[0] && l[0].p > 0 ? `Look first at ${l[0].surface}.` : `${item} was never seen: no suggestion from TPM.`));
@@ -149,8 +163,7 @@
       if (!Array.isArray(a)) return `<tr><th scope="row">${h(label)}</th><td colspan="2">${h(a.error)}</td></tr>`;
       return `<tr><th scope="row">${h(label)}</th><td>${a[0] ? h(a[0].surface) : '—'}</td><td>${a.slice(0, 4).map((x) => `${h(x.surface)}${s === 'tpm' || s === 'tp_random' ? ` (P ${x.p.toFixed(2)})` : ''}`).join(' › ')}</td></tr>`;
     });
-    const t = document.createElement('div');
-    t.innerHTML = `<table class="data" id="strategies"><caption>Each strategy's answer for ${h(item)}</caption><thead><tr><th scope="col">Strategy</th><th scope="col">Look first at</th><th scope="col">Ranking, best first</th></tr></thead><tbody>${rows.join('')}</tbody></table>`;
+    const t = SPAT.scrollBox(`<table class="data" id="strategies"><caption>Each strategy's answer for ${h(item)}</caption><thead><tr><th scope="col">Strategy</th><th scope="col">Look first at</th><th scope="col">Ranking, best first</th></tr></thead><tbody>${rows.join('')}</tbody></table>`, 'Answers of the strategies');
     box.appendChild(t);
     renderCurves(item, at, Array.isArray(tpm) ? tpm : []);
   }
@@ -174,8 +187,16 @@
         const p = t < s.seen ? 1 : Number.isFinite(mu) ? Math.exp(-(t - Number(s.seen)) / mu) : 1;
         pts.push({ x: (t - at) / HOUR, y: p });
       }
-      return { label: `${s.surface}${Number.isFinite(mu) ? ` (μ ${(mu / HOUR).toFixed(1)} h)` : ' (μ = ∞)'}`, colour: colour(i), dash: i % 2 ? '6 3' : null, points: pts };
+      return { label: `${s.surface}${Number.isFinite(mu) ? ` (μ ${(mu / HOUR).toFixed(1)} h)` : ' (μ = ∞, never seen leaving)'}`, colour: colour(i), dash: i % 2 ? '6 3' : null, points: pts };
     });
+    // Why a curve is flat or a cliff: μ = ∞ when the item was never seen leaving the surface
+    // (no removal observed yet), μ = 0 when every stay ended before the next look.
+    const flat = withMu.filter((s) => s.mu === null || s.mu === 'inf' || s.mu === 'Infinity' || !Number.isFinite(Number(s.mu)));
+    const cliff = withMu.filter((s) => Number(s.mu) === 0);
+    const notes = [];
+    if (flat.length) notes.push(`Flat at P = 1 on ${flat.map((s) => h(s.surface)).join(', ')}: ${h(item)} was never seen leaving ${flat.length === 1 ? 'it' : 'them'}, so μ = ∞ until a removal is observed (Eq. 7.3).`);
+    if (cliff.length) notes.push(`P drops at once on ${cliff.map((s) => h(s.surface)).join(', ')}: μ = 0, every stay seen there ended before the next observation.`);
+    if (notes.length) box.insertAdjacentHTML('afterbegin', `<p class="flat-note" id="flat-note">${notes.join(' ')}</p>`);
     box.appendChild(Charts.figure(Charts.lines(series, {
       id: 'persistence-curves', label: `Persistence curves of ${item}`, xLabel: 'hours after the chosen time', yLabel: `P(${item} still there)`, yMin: 0, yMax: 1, xMin: 0, width: 640, height: 320,
     }), 'P(t) = exp(−(t − t_last seen)/μ) per surface (thesis Eq. 7.3, Fig. 7.1).'));
@@ -208,6 +229,7 @@
       box.innerHTML = '<p class="notice">No snapshots yet. A robot posts them to POST /api/v1/environments/{id}/snapshots.</p>';
       return;
     }
-    box.innerHTML = `<table class="data" id="snapshot-table"><caption class="visually-hidden">Last snapshots</caption><thead><tr><th scope="col">Observed</th><th scope="col">Surface</th><th scope="col">Items seen</th><th scope="col">Kind</th></tr></thead><tbody>${lastN.map((s) => `<tr><td>${h(fmtTime(s.observed_at))}</td><td>${h(s.surface)}</td><td>${h(s.items.join(', ') || '—')}</td><td>${h(s.kind)}${s.out_of_order ? ' (out of order)' : ''}</td></tr>`).join('')}</tbody></table>`;
+    box.innerHTML = '';
+    box.appendChild(SPAT.scrollBox(`<table class="data" id="snapshot-table"><caption class="visually-hidden">Last snapshots</caption><thead><tr><th scope="col">Observed</th><th scope="col">Surface</th><th scope="col">Items seen</th><th scope="col">Kind</th></tr></thead><tbody>${lastN.map((s) => `<tr><td>${h(fmtTime(s.observed_at))}</td><td>${h(s.surface)}</td><td>${h(s.items.join(', ') || '—')}</td><td>${h(s.kind)}${s.out_of_order ? ' (out of order)' : ''}</td></tr>`).join('')}</tbody></table>`, 'Last snapshots'));
   }
 })();

@@ -1,8 +1,10 @@
 // /dashboard/task?id=: every placement of a task drawn in one configuration (Fig. 5.6), the
 // template (Fig. 5.9) with its models ranked (π, ψ, Φ, K, n, valid), the optimal and greedy
 // plans with α and δ, and each dataset D(item | reference) as a scatter plot with its
-// clusters' 2-σ ellipses and the chosen mean (Fig. 5.4).
-'use strict';
+// clusters' 2-σ ellipses and the chosen mean (Fig. 5.4). An admin retrains from here.
+import { mountTokenBox, token } from '/static/auth.js';
+
+mountTokenBox('token-box', 'An admin token lets you retrain this task (Train now).');
 
 (async () => {
   const { api, apiAll, apiOptional, has, el, flatten, bounds, drawLayout, drawItem, compose, colour, escapeHtml: h } = SPAT;
@@ -131,8 +133,7 @@
     // Where the crowd put things: counts per surface and item.
     const surfaces = [...new Set(placements.map((p) => p.surface))].sort();
     const rows = surfaces.map((s) => `<tr><th scope="row">${h(s)}</th>${itemNames.map((i) => `<td class="num">${placements.filter((p) => p.surface === s && p.item === i).length}</td>`).join('')}</tr>`);
-    const t = document.createElement('div');
-    t.innerHTML = `<table class="data" id="surface-counts"><caption>Placements per surface and item</caption><thead><tr><th scope="col">Surface</th>${itemNames.map((i) => `<th scope="col" class="num">${h(i)}</th>`).join('')}</tr></thead><tbody>${rows.join('')}</tbody></table>`;
+    const t = SPAT.scrollBox(`<table class="data" id="surface-counts"><caption>Placements per surface and item</caption><thead><tr><th scope="col">Surface</th>${itemNames.map((i) => `<th scope="col" class="num">${h(i)}</th>`).join('')}</tr></thead><tbody>${rows.join('')}</tbody></table>`, 'Placements per surface and item');
     box.appendChild(t);
   }
 
@@ -141,6 +142,67 @@
   let template = hasTemplate ? await apiOptional(`/api/v1/tasks/${id}/template`).catch(() => null) : null;
   const T = () => (template && template.template && typeof template.template === 'object' && !Array.isArray(template.template) ? template.template : template) || {};
   renderTemplate();
+  trainControl();
+
+  /** "Train now" for an admin (POST /api/v1/tasks/{id}/train with the tab's token): shows
+   *  the job's state by polling GET /api/v1/jobs/{id} until the new version is live. */
+  function trainControl() {
+    const box = $('train');
+    box.innerHTML = `<button type="button" id="train-now">Train now</button>
+      <progress id="train-progress" max="3" value="0" hidden aria-label="Retrain progress"></progress>
+      <span id="train-state" role="status" aria-live="polite"></span>`;
+    const btn = $('train-now'), bar = $('train-progress'), say = (t) => { $('train-state').textContent = t; };
+    const sync = () => {
+      btn.disabled = !token();
+      if (!token()) say('Enter an admin token above to retrain.');
+      else if (/^Enter an admin token/.test($('train-state').textContent)) say('');
+    };
+    document.addEventListener('spat:token', sync);
+    sync();
+    btn.addEventListener('click', async () => {
+      const before = template && template.version !== undefined ? Number(template.version) : 0;
+      btn.disabled = true;
+      bar.hidden = false;
+      bar.value = 0;
+      try {
+        let job = (await api(`/api/v1/tasks/${id}/train`, { method: 'POST' })).data;
+        const step = { pending: 1, running: 2, succeeded: 3, failed: 3 };
+        for (;;) {
+          bar.value = step[job.state] || 0;
+          say(`Job ${job.id}: ${job.state}${job.attempts ? `, attempt ${job.attempts} of ${job.max_attempts}` : ''}${job.progress ? ` — ${job.progress}` : ''}${job.last_error ? ` (last error: ${job.last_error})` : ''}`);
+          if (job.state === 'succeeded' || job.state === 'failed') break;
+          await new Promise((r) => setTimeout(r, 400));
+          job = (await api(`/api/v1/jobs/${job.id}`)).data;
+        }
+        if (job.state === 'failed') return;
+        const r = job.result || {};
+        if (r.up_to_date) {
+          say(`Job ${job.id} succeeded: already up to date, version ${r.version} covers every placement.`);
+          return;
+        }
+        // Wait until the template endpoint serves the version the job made.
+        for (let i = 0; i < 50; i++) {
+          const t = await apiOptional(`/api/v1/tasks/${id}/template`).catch(() => null);
+          if (t && Number(t.version) > before) {
+            template = t;
+            datasets = hasDatasets && !T().datasets ? await apiOptional(`/api/v1/tasks/${id}/template/datasets`).catch(() => null) : null;
+            renderTemplate();
+            renderDatasets();
+            renderPlans();
+            say(`Job ${job.id} succeeded: version ${t.version} is live (was ${before || 'none'}), trained on ${t.placements} placements.`);
+            return;
+          }
+          await new Promise((res) => setTimeout(res, 300));
+        }
+        say(`Job ${job.id} succeeded, but the new version is not served yet.`);
+      } catch (e) {
+        say(e.status === 401 || e.status === 403 ? `The server refused the token (${e.message}).` : `Training failed: ${e.message}`);
+      } finally {
+        bar.hidden = true;
+        btn.disabled = !token();
+      }
+    });
+  }
 
   // The endpoint may wrap the trained template ({version, ..., template: {models, datasets}}).
   function models() {
@@ -180,8 +242,7 @@
     const rows = ms.map((m) => `<tr class="${m.valid ? 'valid' : ''}"><td>${h(m.item)}</td><td>${h(refLabel(m))}</td>
       <td class="num">${num(M.pi(m))}</td><td class="num">${num(M.psi(m))}</td><td class="num">${num(M.phi(m))}</td><td class="num">${M.k(m) ?? '—'}</td><td class="num">${M.n(m) ?? '—'}</td>
       <td>${m.valid ? '<span class="badge good">valid</span>' : 'no'}</td></tr>`);
-    const t = document.createElement('div');
-    t.innerHTML = `<table class="data" id="models-table"><caption>Models of the template, sorted by Φ then π</caption><thead><tr><th scope="col">Item</th><th scope="col">Reference</th><th scope="col" class="num">π</th><th scope="col" class="num">ψ</th><th scope="col" class="num">Φ</th><th scope="col" class="num">K</th><th scope="col" class="num">n</th><th scope="col">Valid</th></tr></thead><tbody>${rows.join('')}</tbody></table>`;
+    const t = SPAT.scrollBox(`<table class="data" id="models-table"><caption>Models of the template, sorted by Φ then π</caption><thead><tr><th scope="col">Item</th><th scope="col">Reference</th><th scope="col" class="num">π</th><th scope="col" class="num">ψ</th><th scope="col" class="num">Φ</th><th scope="col" class="num">K</th><th scope="col" class="num">n</th><th scope="col">Valid</th></tr></thead><tbody>${rows.join('')}</tbody></table>`, 'Models of the template');
     box.appendChild(t);
     drawTemplateFigures(box, ms);
   }
@@ -350,7 +411,7 @@
 
   // ---- datasets -----------------------------------------------------------------------
   const hasDatasets = await has('/api/v1/tasks/{id}/template/datasets');
-  const datasets = hasDatasets && template && !T().datasets ? await apiOptional(`/api/v1/tasks/${id}/template/datasets`).catch(() => null) : null;
+  let datasets = hasDatasets && template && !T().datasets ? await apiOptional(`/api/v1/tasks/${id}/template/datasets`).catch(() => null) : null;
   renderDatasets();
 
   function renderDatasets() {

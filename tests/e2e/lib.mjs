@@ -151,13 +151,33 @@ export async function checkA11y(page, what) {
   if (!(await page.evaluate(() => typeof window.axe !== 'undefined'))) await page.evaluate(AXE_SOURCE);
   const result = await page.evaluate(async () => {
     // eslint-disable-next-line no-undef
-    const r = await axe.run(document, { resultTypes: ['violations'] });
+    // target-size (WCAG 2.2, 2.5.8: targets of at least 24 × 24 px) is off by default.
+    const r = await axe.run(document, { resultTypes: ['violations'], rules: { 'target-size': { enabled: true } } });
     return r.violations.map((v) => ({ id: v.id, impact: v.impact, help: v.help, nodes: v.nodes.slice(0, 3).map((n) => n.target.join(' ')) }));
   });
   const bad = result.filter((v) => v.impact === 'serious' || v.impact === 'critical');
   const minor = result.filter((v) => !bad.includes(v));
   if (minor.length) console.log(`  axe (${what}): minor/moderate: ${minor.map((v) => v.id).join(', ')}`);
   assert(bad.length === 0, `no serious accessibility violations on ${what}, got:\n${JSON.stringify(bad, null, 2)}`);
+}
+
+/** Every visible link, button, field and summary is at least 24 × 24 CSS px (WCAG 2.2,
+ *  2.5.8), inline links in running text included. */
+export async function checkTargets(page, what) {
+  const small = await page.evaluate(() => {
+    const out = [];
+    for (const e of document.querySelectorAll('a[href], button, select, input:not([type="hidden"]), summary, textarea')) {
+      if (e.closest('.visually-hidden, [hidden]')) continue;
+      const cs = getComputedStyle(e);
+      if (cs.display === 'none' || cs.visibility === 'hidden') continue;
+      for (const r of e.getClientRects()) {
+        if (r.width === 0 && r.height === 0) continue;
+        if (r.height < 24 - 0.01 || r.width < 24 - 0.01) out.push(`${e.tagName.toLowerCase()}${e.id ? '#' + e.id : ''} "${(e.textContent || e.value || '').trim().slice(0, 30)}" ${r.width.toFixed(1)}×${r.height.toFixed(1)}`);
+      }
+    }
+    return out;
+  });
+  assert(small.length === 0, `every target on ${what} is at least 24 × 24 px, too small:\n  ${small.join('\n  ')}`);
 }
 
 export async function shot(page, name, opts = {}) {
