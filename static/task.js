@@ -176,14 +176,15 @@ mountTokenBox('token-box', 'An admin token lets you retrain this task (Train now
         }
         if (job.state === 'failed') return;
         const r = job.result || {};
-        if (r.up_to_date) {
-          say(`Job ${job.id} succeeded: already up to date, version ${r.version} covers every placement.`);
+        const made = Number(r.version) || before + 1;
+        if (r.up_to_date && made <= before) {
+          say(`Job ${job.id} succeeded: already up to date, version ${made} covers every placement.`);
           return;
         }
-        // Wait until the template endpoint serves the version the job made.
+        // Wait until the template endpoint serves the version the job made (or found).
         for (let i = 0; i < 50; i++) {
           const t = await apiOptional(`/api/v1/tasks/${id}/template`).catch(() => null);
-          if (t && Number(t.version) > before) {
+          if (t && Number(t.version) >= made) {
             template = t;
             datasets = hasDatasets && !T().datasets ? await apiOptional(`/api/v1/tasks/${id}/template/datasets`).catch(() => null) : null;
             renderTemplate();
