@@ -26,6 +26,29 @@ export function screenCentre(svg) {
   return { x: r.left + r.width / 2, y: r.top + r.height / 2 };
 }
 
+/** Zooming for the page's state `st` ({view, home}); `svg()` gives the map element. */
+export function makeZoom(svg, st, applyView) {
+  /** Zoom limits: from half a metre across to four homes. */
+  const clampWidth = (w) => Math.max(0.5, Math.min(w, st.home.w * 4));
+  const centre = () => ({ x: st.view.x + st.view.w / 2, y: -(st.view.y + st.view.h / 2) });
+  /** Scales the view by k about world point `about`, which stays where it is on the screen
+   *  (the wheel; the buttons and keys about the centre). */
+  function zoomAbout(from, k, about) {
+    const w = clampWidth(from.w * k);
+    const kk = w / from.w;
+    const ax = about.x, ay = -about.y;
+    st.view = { x: ax - (ax - from.x) * kk, y: ay - (ay - from.y) * kk, w, h: from.h * kk };
+    applyView();
+  }
+  /** Scales the view by k and brings world point `about` to the centre of the map (a tap
+   *  or a double click on it). */
+  function zoomCentre(k, about) {
+    st.view = viewAt(svg(), st.view, clampWidth(st.view.w * k), about, screenCentre(svg()));
+    applyView();
+  }
+  return { centre, clampWidth, zoomAbout, zoomCentre };
+}
+
 // ---- labels ---------------------------------------------------------------------------
 const PAD = 2; // px kept free around a label
 
@@ -347,4 +370,45 @@ export function bindMap(m) {
   m.tray.addEventListener('click', (e) => {
     if (performance.now() < suppressClickUntil) { e.stopPropagation(); e.preventDefault(); }
   }, true);
+}
+
+// ---- keys ---------------------------------------------------------------------------------
+/** Keys: on the focused map the arrows pan and + / − zoom; with an item put on a surface
+ *  the arrows move it (Shift: ×5), Q / E turn it, Enter confirms and Escape cancels. */
+export function bindKeys(m) {
+  const { st } = m;
+  document.addEventListener('keydown', (e) => {
+    if (!st.pending) {
+      if (e.key === 'Escape' && st.selected) { st.selected = null; m.render(); }
+      if (e.target === m.svg) {
+        // The focused map pans with the arrow keys and zooms with + and −.
+        const v = st.view, dx = v.w * 0.1, dy = v.h * 0.1;
+        const pan = { ArrowLeft: [-dx, 0], ArrowRight: [dx, 0], ArrowUp: [0, -dy], ArrowDown: [0, dy] }[e.key];
+        if (pan) {
+          st.view = Object.assign({}, v, { x: v.x + pan[0], y: v.y + pan[1] });
+          m.applyView();
+          e.preventDefault();
+        } else if (e.key === '+' || e.key === '=') {
+          m.zoomAbout(st.view, 0.5, m.centre());
+          e.preventDefault();
+        } else if (e.key === '-') {
+          m.zoomAbout(st.view, 2, m.centre());
+          e.preventDefault();
+        }
+      }
+      return;
+    }
+    const tag = e.target && e.target.tagName;
+    if (tag === 'SELECT' || tag === 'INPUT' || tag === 'TEXTAREA') return;
+    const big = e.shiftKey ? 5 : 1;
+    const handled = {
+      q: () => m.rotate(m.step), Q: () => m.rotate(m.step), '[': () => m.rotate(m.step),
+      e: () => m.rotate(-m.step), E: () => m.rotate(-m.step), ']': () => m.rotate(-m.step),
+      ArrowLeft: () => m.nudge(-m.nudgeStep * big, 0), ArrowRight: () => m.nudge(m.nudgeStep * big, 0),
+      ArrowUp: () => m.nudge(0, m.nudgeStep * big), ArrowDown: () => m.nudge(0, -m.nudgeStep * big),
+      Escape: m.cancel,
+      Enter: () => { if (tag !== 'BUTTON') m.confirm(); else return false; },
+    }[e.key];
+    if (handled && handled() !== false) e.preventDefault();
+  });
 }

@@ -1,7 +1,7 @@
 // The crowd page (thesis §5.3.1, Fig. 4.2b, 5.1): one user places the items of a task in
 // the world configuration the server assigned. Shows only this user's own placements.
 // The map's view maths, label layout and gestures live in crowd-map.js.
-import { bindMap, layoutLabels, screenCentre, trackInput, viewAt } from '/static/crowd-map.js';
+import { bindKeys, bindMap, layoutLabels, makeZoom, trackInput } from '/static/crowd-map.js';
 
 (() => {
   const { api, apiAll, ApiError, el, flatten, bounds, drawLayout, drawItem, relative, compose, wrap, colour } = SPAT;
@@ -611,44 +611,7 @@ import { bindMap, layoutLabels, screenCentre, trackInput, viewAt } from '/static
     $('copy-code').addEventListener('click', copyCode);
     window.addEventListener('online', () => { backoff = 1000; flush(); });
 
-    document.addEventListener('keydown', (e) => {
-      if (!st.pending) {
-        if (e.key === 'Escape' && st.selected) { st.selected = null; render(); }
-        if (e.target === svg) {
-          // The focused map pans with the arrow keys and zooms with + and −.
-          const v = st.view, dx = v.w * 0.1, dy = v.h * 0.1;
-          const pan = { ArrowLeft: [-dx, 0], ArrowRight: [dx, 0], ArrowUp: [0, -dy], ArrowDown: [0, dy] }[e.key];
-          if (pan) {
-            st.view = Object.assign({}, v, { x: v.x + pan[0], y: v.y + pan[1] });
-            applyView();
-            e.preventDefault();
-          } else if (e.key === '+' || e.key === '=') {
-            zoomAbout(st.view, 0.5, centre());
-            e.preventDefault();
-          } else if (e.key === '-') {
-            zoomAbout(st.view, 2, centre());
-            e.preventDefault();
-          }
-        }
-        return;
-      }
-      const tag = e.target && e.target.tagName;
-      if (tag === 'SELECT' || tag === 'INPUT' || tag === 'TEXTAREA') return;
-      const big = e.shiftKey ? 5 : 1;
-      const handled = {
-        q: () => rotate(STEP), Q: () => rotate(STEP), '[': () => rotate(STEP),
-        e: () => rotate(-STEP), E: () => rotate(-STEP), ']': () => rotate(-STEP),
-        ArrowLeft: () => nudge(-NUDGE * big, 0), ArrowRight: () => nudge(NUDGE * big, 0),
-        ArrowUp: () => nudge(0, NUDGE * big), ArrowDown: () => nudge(0, -NUDGE * big),
-        Escape: cancel,
-        Enter: () => { if (tag !== 'BUTTON') confirm(); else return false; },
-      }[e.key];
-      if (handled && handled() !== false) e.preventDefault();
-    });
-  }
-
-  function centre() {
-    return { x: st.view.x + st.view.w / 2, y: -(st.view.y + st.view.h / 2) };
+    bindKeys({ svg, st, render, applyView, zoomAbout, centre, rotate, nudge, cancel, confirm, step: STEP, nudgeStep: NUDGE });
   }
 
   /** Copies the completion code to the clipboard (or selects it where that is refused). */
@@ -668,27 +631,8 @@ import { bindMap, layoutLabels, screenCentre, trackInput, viewAt } from '/static
     }
   }
 
-  /** Zoom limits: from half a metre across to four homes. */
-  function clampWidth(w) {
-    return Math.max(0.5, Math.min(w, st.home.w * 4));
-  }
-
-  /** Scales the view by k about world point `about`, which stays where it is on the screen
-   *  (the wheel, the buttons and keys about the centre). */
-  function zoomAbout(from, k, about) {
-    const w = clampWidth(from.w * k);
-    const kk = w / from.w;
-    const ax = about.x, ay = -about.y;
-    st.view = { x: ax - (ax - from.x) * kk, y: ay - (ay - from.y) * kk, w, h: from.h * kk };
-    applyView();
-  }
-
-  /** Scales the view by k and brings world point `about` to the centre of the map (a tap
-   *  or a double click on it). */
-  function zoomCentre(k, about) {
-    st.view = viewAt(svg, st.view, clampWidth(st.view.w * k), about, screenCentre(svg));
-    applyView();
-  }
+  // Zooming and the view's centre (crowd-map.js).
+  const { centre, clampWidth, zoomAbout, zoomCentre } = makeZoom(() => svg, st, () => applyView());
 
   main().catch((e) => fatal('Unexpected error: ' + e.message));
 })();

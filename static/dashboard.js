@@ -2,6 +2,7 @@
 import { mountTokenBox } from '/static/auth.js';
 
 mountTokenBox('token-box', 'An admin token shows what only an admin may read.');
+document.addEventListener('spat:token', () => location.reload());
 
 (async () => {
   const { apiAll, apiOptional, has, escapeHtml: h, colour } = SPAT;
@@ -32,7 +33,7 @@ mountTokenBox('token-box', 'An admin token shows what only an admin may read.');
       $('tasks').innerHTML = '';
       $('tasks').appendChild(SPAT.scrollBox(`<table class="data" id="tasks-table"><caption class="visually-hidden">Tasks</caption>
         <thead><tr><th scope="col">Task</th><th scope="col">Items</th><th scope="col" class="num">Sessions</th><th scope="col" class="num">Completed</th><th scope="col" class="num">Placements</th><th scope="col">Template</th><th scope="col">Crowd</th></tr></thead>
-        <tbody>${rows.join('')}</tbody></table>`, 'Tasks'));
+        <tbody>${rows.join('')}</tbody></table>`, 'Tasks table'));
       $('tasks-chart').appendChild(Charts.figure(Charts.bars(tasks.map((t, i) => ({ label: t.name, value: t.placements, colour: colour(i) })), {
         id: 'placements-per-task', label: 'Placements per task', yLabel: 'placements (count)', xLabel: 'task',
       }), 'Crowd placements stored per task (all sessions, demo and crowd).'));
@@ -50,14 +51,16 @@ mountTokenBox('token-box', 'An admin token shows what only an admin may read.');
       $('envs').innerHTML = '';
       $('envs').appendChild(SPAT.scrollBox(`<table class="data" id="envs-table"><caption class="visually-hidden">Environments</caption>
         <thead><tr><th scope="col">Environment</th><th scope="col" class="num">Surfaces</th><th scope="col" class="num">Items</th><th scope="col" class="num">Snapshots</th></tr></thead>
-        <tbody>${rows.join('')}</tbody></table>`, 'Environments'));
+        <tbody>${rows.join('')}</tbody></table>`, 'Environments table'));
       $('envs-chart').appendChild(Charts.figure(Charts.bars(envs.map((e, i) => ({ label: (e.environment || e).name, value: e.snapshots, colour: colour(i + 4) })), {
         id: 'snapshots-per-environment', label: 'Snapshots per environment', yLabel: 'snapshots (count)', xLabel: 'environment', width: 420,
       }), 'Observation snapshots stored per environment.'));
     }
   } catch (e) {
     const f = $('fatal');
-    f.textContent = 'Cannot load the dashboard: ' + e.message;
+    f.textContent = e.status === 401 || e.status === 403
+      ? `This needs a token the server accepts (${e.message}): enter it in “Admin token” above.`
+      : 'Cannot load the dashboard: ' + e.message;
     f.hidden = false;
   }
 

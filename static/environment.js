@@ -230,6 +230,6 @@ document.addEventListener('spat:token', () => location.reload());
       return;
     }
     box.innerHTML = '';
-    box.appendChild(SPAT.scrollBox(`<table class="data" id="snapshot-table"><caption class="visually-hidden">Last snapshots</caption><thead><tr><th scope="col">Observed</th><th scope="col">Surface</th><th scope="col">Items seen</th><th scope="col">Kind</th></tr></thead><tbody>${lastN.map((s) => `<tr><td>${h(fmtTime(s.observed_at))}</td><td>${h(s.surface)}</td><td>${h(s.items.join(', ') || '—')}</td><td>${h(s.kind)}${s.out_of_order ? ' (out of order)' : ''}</td></tr>`).join('')}</tbody></table>`, 'Last snapshots'));
+    box.appendChild(SPAT.scrollBox(`<table class="data" id="snapshot-table"><caption class="visually-hidden">Last snapshots</caption><thead><tr><th scope="col">Observed</th><th scope="col">Surface</th><th scope="col">Items seen</th><th scope="col">Kind</th></tr></thead><tbody>${lastN.map((s) => `<tr><td>${h(fmtTime(s.observed_at))}</td><td>${h(s.surface)}</td><td>${h(s.items.join(', ') || '—')}</td><td>${h(s.kind)}${s.out_of_order ? ' (out of order)' : ''}</td></tr>`).join('')}</tbody></table>`, 'Last snapshots table'));
   }
 })();

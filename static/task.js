@@ -47,7 +47,9 @@ mountTokenBox('token-box', 'An admin token lets you retrain this task (Train now
     footprints = new Map((await apiAll('/api/v1/items').catch(() => [])).map((i) => [i.name, i.footprint]));
   } catch (e) {
     const f = $('fatal');
-    f.textContent = 'Cannot load the task: ' + e.message;
+    f.textContent = e.status === 401 || e.status === 403
+      ? `Reading this task needs a token the server accepts (${e.message}): enter it in “Admin token” above.`
+      : 'Cannot load the task: ' + e.message;
     f.hidden = false;
     return;
   }

@@ -115,7 +115,7 @@ async function run(browser, server, vp) {
   const step = async (what, name) => {
     await checkA11y(page, `crowd ${vp.name}: ${what}`);
     await checkTargets(page, `crowd ${vp.name}: ${what}`);
-    await shot(page, `crowd-${vp.name}-${name}`);
+    await shot(page, `crowd-${vp.name}-${name}`, { docs: `crowd-${vp.name}-${name}.png` });
   };
 
   await page.goto(server.base + '/crowd?task=table');
@@ -191,7 +191,7 @@ async function run(browser, server, vp) {
   assertEq(await page.getAttribute('polygon.surface.allowed', 'data-surface'), SURFACE, `${vp.name}: the green surface is the one under the finger`);
   assert(await page.locator('.drag-chip').count() === 1, `${vp.name}: the dragged item's chip follows the finger`);
   if (!phone) assertEq(await page.locator('#ghost').count(), 1, 'desktop: a preview of the item follows the mouse');
-  await shot(page, `crowd-${vp.name}-3-dragging`);
+  await shot(page, `crowd-${vp.name}-3-dragging`, { docs: `crowd-${vp.name}-3-dragging.png` });
   await up();
   await page.waitForSelector('#pending:not([hidden])');
   assertEq(await page.locator('.drag-chip').count(), 0, `${vp.name}: the chip is gone after the drop`);
@@ -250,7 +250,7 @@ async function run(browser, server, vp) {
     await page.mouse.click(forkAt.x, forkAt.y);
   }
   await page.waitForSelector('#pending:not([hidden])');
-  await shot(page, `crowd-${vp.name}-6-carried`);
+  await shot(page, `crowd-${vp.name}-6-carried`, { docs: `crowd-${vp.name}-6-carried.png` });
   await page.waitForTimeout(300);
   await press('#confirm');
   await page.waitForFunction(() => document.querySelectorAll('#placed-list li.saved').length === 2);

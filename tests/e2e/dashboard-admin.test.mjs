@@ -65,7 +65,7 @@ export default async function dashboardAdmin() {
       assert(tpm.surfaces.some((s) => s.mu !== null && s.mu > 0 && s.last_seen !== null), `${vp.name}: the default item ${item} has a finite μ somewhere`);
       const legend = await page.locator('svg[data-chart="persistence-curves"] .legend text').allTextContents();
       assert(legend.some((t) => /μ \d/.test(t)), `${vp.name}: the curves' legend gives a finite μ (${legend.join(' | ')})`);
-      await shot(page, `dashboard-environment-${vp.name}`, { fullPage: true, docs: vp.name === 'desktop' ? 'dashboard-environment.png' : undefined });
+      await shot(page, `dashboard-environment-${vp.name}`, { fullPage: true, docs: `dashboard-environment-${vp.name}.png` });
       // An item seen but never seen leaving: μ = ∞, and the page says so.
       let flatItem = null;
       for (const it of env.items) {
@@ -101,7 +101,7 @@ export default async function dashboardAdmin() {
       sent.length = 0;
       await page.click('#train-now');
       await page.waitForFunction(() => /Job \d+: (pending|running|succeeded)/.test(document.getElementById('train-state').textContent) || /is live/.test(document.getElementById('train-state').textContent));
-      await shot(page, `dashboard-train-${vp.name}-running`);
+      await shot(page, `dashboard-train-${vp.name}-running`, { docs: `dashboard-train-${vp.name}-running.png` });
       await page.waitForFunction(() => /is live/.test(document.getElementById('train-state').textContent), null, { timeout: 60000 });
       const said = await page.textContent('#train-state');
       const after = (await http(server.base, `/api/v1/tasks/${table.id}/template`)).data.version;
@@ -113,7 +113,7 @@ export default async function dashboardAdmin() {
       assert(!page.url().includes(ADMIN), `${vp.name}: the token is never in the address`);
       await checkA11y(page, `task page after training (${vp.name})`);
       await checkTargets(page, `task page after training (${vp.name})`);
-      await shot(page, `dashboard-train-${vp.name}-done`, { docs: vp.name === 'desktop' ? 'dashboard-train.png' : undefined });
+      await shot(page, `dashboard-train-${vp.name}-done`, { docs: `dashboard-train-${vp.name}-done.png` });
       // Another dashboard page of the same tab sends it too, without asking again.
       sent.length = 0;
       await page.goto(`${server.base}/dashboard`);
@@ -128,7 +128,8 @@ export default async function dashboardAdmin() {
       await other.close();
       // Forget: gone from the tab.
       await page.click('.token-box summary');
-      await page.click('.token-forget');
+      // (/dashboard reloads with what the tab may now read.)
+      await Promise.all([page.waitForEvent('load'), page.click('.token-forget')]);
       assertEq(await page.evaluate(() => sessionStorage.getItem('spat.admin.token')), null, `${vp.name}: Forget removes the token`);
       con.check(`the dashboards (${vp.name})`);
       await context.close();
