@@ -331,7 +331,9 @@ export function bindMap(m) {
 
   // Drag an item from the tray onto the map (mouse, pen or finger).
   let drag = null;
-  let suppressClickUntil = 0;
+  let suppressClick = false; // the click that ends a drag (if the browser sends one)
+  // A new press starts a new gesture: its click is a real one.
+  document.addEventListener('pointerdown', () => { suppressClick = false; }, true);
   m.tray.addEventListener('pointerdown', (e) => {
     const b = e.target.closest('.item-btn');
     if (!b || b.disabled || e.button > 0) return;
@@ -357,7 +359,7 @@ export function bindMap(m) {
     drag = null;
     if (!d.chip) return;
     d.chip.remove();
-    suppressClickUntil = performance.now() + 500;
+    suppressClick = true;
     if (e.type === 'pointerup' && overMap(e)) drop(surfaceAt(e), d.item);
     else {
       preview(e, null, false);
@@ -368,7 +370,7 @@ export function bindMap(m) {
   document.addEventListener('pointercancel', dragEnd);
   // The click that ends a drag on the item's own button must not toggle the choice off.
   m.tray.addEventListener('click', (e) => {
-    if (performance.now() < suppressClickUntil) { e.stopPropagation(); e.preventDefault(); }
+    if (suppressClick) { suppressClick = false; e.stopPropagation(); e.preventDefault(); }
   }, true);
 }
 

@@ -235,8 +235,22 @@ async function run(browser, server, vp) {
   const forkAt = await onSurface(page, layout, SURFACE, forkLocal);
   if (phone) {
     await page.tap('.item-btn[data-item="Fork"]');
-    const floor = { x: forkAt.x, y: forkAt.y - Math.max(60, t1.height) };
-    assertEq(await page.evaluate(({ x, y }) => document.elementFromPoint(x, y).getAttribute('data-surface'), floor), null, 'the hold starts on the floor');
+    // The hold starts on the bare floor near the table (wherever this configuration has some).
+    const floor = await page.evaluate(({ x, y }) => {
+      const box = document.getElementById('map').getBoundingClientRect();
+      const tools = document.querySelector('.map-tools').getBoundingClientRect();
+      for (let r = 50; r <= 200; r += 10) {
+        for (let k = 0; k < 24; k++) {
+          const p = { x: x + r * Math.cos((k * Math.PI) / 12), y: y + r * Math.sin((k * Math.PI) / 12) };
+          if (p.x < box.left + 5 || p.x > box.right - 5 || p.y < box.top + 5 || p.y > Math.min(box.bottom, window.innerHeight) - 5) continue;
+          if (p.x >= tools.left && p.x <= tools.right && p.y >= tools.top && p.y <= tools.bottom) continue;
+          const e = document.elementFromPoint(p.x, p.y);
+          if (e && (e.id === 'map' || (e.classList && e.classList.contains('room')))) return p;
+        }
+      }
+      return null;
+    }, forkAt);
+    assert(floor, 'there is bare floor near the table to start the hold on');
     await touch('touchStart', [[floor.x, floor.y]]);
     await page.waitForTimeout(500);
     for (let i = 1; i <= 8; i++) await touch('touchMove', [[floor.x + ((forkAt.x - floor.x) * i) / 8, floor.y + ((forkAt.y - floor.y) * i) / 8]]);
@@ -245,8 +259,10 @@ async function run(browser, server, vp) {
     await touch('touchEnd', []);
   } else {
     await press('.item-btn[data-item="Fork"]');
+    assertEq(await page.getAttribute('.item-btn[data-item="Fork"]', 'aria-pressed'), 'true', 'desktop: a click on the tray chooses the item (right after a drag too)');
     await page.mouse.move(forkAt.x, forkAt.y);
-    assertEq(await page.getAttribute('polygon.surface.allowed', 'data-surface'), SURFACE, 'desktop: hovering the table turns it green');
+    await page.waitForSelector(`polygon.surface.allowed[data-surface="${SURFACE}"]`, { timeout: 2000 });
+    assertEq(await page.locator('polygon.surface.allowed').count(), 1, 'desktop: hovering the table turns it green');
     await page.mouse.click(forkAt.x, forkAt.y);
   }
   await page.waitForSelector('#pending:not([hidden])');
