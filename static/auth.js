@@ -36,7 +36,7 @@ export function mountTokenBox(host, purpose) {
       <summary>Admin token <span class="token-state"></span></summary>
       <form class="controls token-form" autocomplete="off">
         <label for="admin-token">Token</label>
-        <input id="admin-token" name="token" type="password" autocomplete="off" spellcheck="false" size="24">
+        <input id="admin-token" type="password" autocomplete="off" spellcheck="false" size="24">
         <button type="submit">Use for this tab</button>
         <button type="button" class="token-forget">Forget</button>
       </form>

@@ -131,6 +131,27 @@ export default async function dashboardAdmin() {
       // (/dashboard reloads with what the tab may now read.)
       await Promise.all([page.waitForEvent('load'), page.click('.token-forget')]);
       assertEq(await page.evaluate(() => sessionStorage.getItem('spat.admin.token')), null, `${vp.name}: Forget removes the token`);
+      // Environment data behind a token (as a later server version will have it, simulated
+      // here by answering 401 to calls without the admin token): the page says what is
+      // needed, the box lists what was refused, and with the token the page shows the data.
+      await page.route('**/api/v1/environments/**', (route) => {
+        const auth = route.request().headers().authorization;
+        if (auth === 'Bearer ' + ADMIN) return route.continue();
+        return route.fulfill({ status: 401, contentType: 'application/problem+json', body: JSON.stringify({ type: 'about:blank', title: 'Unauthorized', status: 401, detail: 'a bearer token is required' }) });
+      });
+      con.allow(/status of 401/);
+      await page.goto(`${server.base}/dashboard/environment?id=${env.id}`);
+      await page.waitForSelector('#fatal:not([hidden])');
+      assert(/needs a token/.test(await page.textContent('#fatal')), `${vp.name}: the environment page says it needs a token`);
+      assert((await page.textContent('.token-denied')).includes(`/api/v1/environments/${env.id}`), `${vp.name}: the token box lists what was refused`);
+      await checkA11y(page, `environment page without a token (${vp.name})`);
+      await shot(page, `dashboard-environment-${vp.name}-locked`, { docs: `dashboard-environment-${vp.name}-locked.png` });
+      await page.fill('#admin-token', ADMIN);
+      await Promise.all([page.waitForEvent('load'), page.click('.token-form button[type="submit"]')]);
+      await page.waitForSelector('svg[data-chart="persistence-curves"]');
+      assertEq(await page.locator('#fatal:not([hidden])').count(), 0, `${vp.name}: with the token the environment shows`);
+      await page.unroute('**/api/v1/environments/**');
+      await page.evaluate(() => sessionStorage.clear());
       con.check(`the dashboards (${vp.name})`);
       await context.close();
     }
