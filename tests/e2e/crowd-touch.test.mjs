@@ -118,6 +118,31 @@ async function run(browser, server, vp) {
     await shot(page, `crowd-${vp.name}-${name}`, { docs: `crowd-${vp.name}-${name}.png` });
   };
 
+  // 0. Every configuration of the world at Fit: the session the server starts is shown
+  // with each configuration in turn (the answer rewritten in the browser), and the labels
+  // are checked for overlaps and clipping.
+  const table = (await http(server.base, '/api/v1/tasks?limit=500')).data.items.find((t) => t.name === 'table');
+  const configs = (await http(server.base, `/api/v1/worlds/${table.world_id}/configurations`)).data;
+  const cfgList = Array.isArray(configs) ? configs : configs.items;
+  let minShown = Infinity, hiddenTotal = 0;
+  for (const cfg of cfgList) {
+    await page.route('**/api/v1/tasks/*/sessions', async (route) => {
+      const res = await route.fetch();
+      const body = await res.json();
+      body.configuration = cfg;
+      await route.fulfill({ response: res, json: body });
+    });
+    await page.goto(server.base + '/crowd?task=table');
+    await page.waitForSelector('#session:not([hidden]) polygon[data-surface]');
+    const r = await checkLabels(page, `${vp.name} at Fit in ${cfg.name}`);
+    minShown = Math.min(minShown, r.visible);
+    hiddenTotal += r.hidden;
+    assert(r.visible >= r.hidden, `${vp.name} ${cfg.name}: at least half the labels are shown at Fit (${r.visible} shown, ${r.hidden} hidden)`);
+    await page.unroute('**/api/v1/tasks/*/sessions');
+    await page.evaluate(() => localStorage.clear());
+  }
+  console.log(`  ${vp.name}: ${cfgList.length} configurations at Fit, no label overlaps or clipping; at least ${minShown} labels shown in each, ${hiddenTotal} hidden in all`);
+
   await page.goto(server.base + '/crowd?task=table');
   await page.waitForSelector('#session:not([hidden]) polygon[data-surface]');
   await page.waitForSelector('.item-btn');
