@@ -123,6 +123,32 @@ export function layoutLabels(svg, entries, obstacles = []) {
   return hidden;
 }
 
+/** Each label drawn by SPAT.drawLayout into `stat`, with the shape it names. */
+export function labelsOf(stat, flat, polys) {
+  const roomPolys = [...stat.querySelectorAll('polygon.room')];
+  const withFootprint = flat.rooms.filter((r) => r.footprint);
+  const poiPolys = stat.querySelectorAll('polygon.poi');
+  const area = (f) => f.width * f.depth;
+  return [
+    ...[...stat.querySelectorAll('text.room-label')].map((t, i) => ({ text: t, shape: flat.rooms[i].footprint ? roomPolys[withFootprint.indexOf(flat.rooms[i])] : null, kind: 'room', priority: 5 })),
+    // Bigger surfaces first: the small ones have more room around them to move to.
+    ...[...stat.querySelectorAll('text.surface-label')].map((t, i) => ({ text: t, shape: polys.get(flat.surfaces[i].name), kind: 'surface', name: flat.surfaces[i].name, base: 3 + 1 / (1 + area(flat.surfaces[i].footprint)) })),
+    ...[...stat.querySelectorAll('text.poi-label')].map((t, i) => ({ text: t, shape: poiPolys[i], kind: 'poi', priority: 6 })),
+  ];
+}
+
+/** Lays out the crowd map's labels: the pending item's name first, then the surface it is
+ *  on (or the one under the pointer), placed items, the other surfaces, rooms, POIs. The
+ *  `overlays` (map tools, the confirm panel) are kept clear while shown. */
+export function layoutMap(svg, st, dyn, overlays) {
+  const entries = st.labels.slice();
+  for (const t of dyn.querySelectorAll('text.item-label')) entries.push({ text: t, shape: t.previousSibling, kind: 'item', priority: t.dataset.pending ? 0 : 2 });
+  for (const e of entries) {
+    if (e.kind === 'surface') e.priority = st.pending && st.pending.surface === e.name ? 1 : st.hover === e.name ? 1.5 : e.base;
+  }
+  return layoutLabels(svg, entries, overlays.filter((o) => o && !o.hidden).map((o) => o.getBoundingClientRect()));
+}
+
 // ---- which input is in use -----------------------------------------------------------
 /** Tracks the input in use ('pointer' | 'touch' | 'keyboard') on <body data-input> and
  *  calls `changed(mode)` when it changes; the help text shows the matching steps. */

@@ -1,7 +1,7 @@
 // The crowd page (thesis §5.3.1, Fig. 4.2b, 5.1): one user places the items of a task in
 // the world configuration the server assigned. Shows only this user's own placements.
 // The map's view maths, label layout and gestures live in crowd-map.js.
-import { bindKeys, bindMap, layoutLabels, makeZoom, trackInput } from '/static/crowd-map.js';
+import { bindKeys, bindMap, labelsOf, layoutMap, makeZoom, trackInput } from '/static/crowd-map.js';
 
 (() => {
   const { api, apiAll, ApiError, el, flatten, bounds, drawLayout, drawItem, relative, compose, wrap, colour } = SPAT;
@@ -189,15 +189,7 @@ import { bindKeys, bindMap, layoutLabels, makeZoom, trackInput } from '/static/c
     const stat = el('g', { class: 'layout' });
     svg.appendChild(stat);
     polys = drawLayout(stat, st.flat);
-    // Each label with the shape it names, for the label layout.
-    const roomPolys = [...stat.querySelectorAll('polygon.room')];
-    const withFootprint = st.flat.rooms.filter((r) => r.footprint);
-    const area = (f) => f.width * f.depth;
-    st.labels = [
-      ...[...stat.querySelectorAll('text.room-label')].map((t, i) => ({ text: t, shape: st.flat.rooms[i].footprint ? roomPolys[withFootprint.indexOf(st.flat.rooms[i])] : null, kind: 'room', priority: 5 })),
-      ...[...stat.querySelectorAll('text.surface-label')].map((t, i) => ({ text: t, shape: polys.get(st.flat.surfaces[i].name), kind: 'surface', name: st.flat.surfaces[i].name, base: 3 + 1 / (1 + area(st.flat.surfaces[i].footprint)) })),
-      ...[...stat.querySelectorAll('text.poi-label')].map((t, i) => ({ text: t, shape: stat.querySelectorAll('polygon.poi')[i], kind: 'poi', priority: 6 })),
-    ];
+    st.labels = labelsOf(stat, st.flat, polys);
     dyn = el('g', { class: 'dynamic' });
     svg.appendChild(dyn);
 
@@ -294,18 +286,9 @@ import { bindKeys, bindMap, layoutLabels, makeZoom, trackInput } from '/static/c
     for (const [n, poly] of polys) poly.classList.toggle('allowed', !!(n === name && (st.selected || st.pending)));
   }
 
-  /** Labels: none overlaps another or is cut off by the map's edge or its tools; the
-   *  pending item's and the target surface's names go first, POI names last. */
+  /** Labels: none overlaps another or is cut off by the map's edge or its tools. */
   function relayout() {
-    if (!svg || !st.labels) return;
-    const entries = st.labels.slice();
-    for (const t of dyn.querySelectorAll('text.item-label')) entries.push({ text: t, shape: t.previousSibling, kind: 'item', priority: t.dataset.pending ? 0 : 2 });
-    for (const e of entries) {
-      if (e.kind === 'surface') e.priority = st.pending && st.pending.surface === e.name ? 1 : st.hover === e.name ? 1.5 : e.base;
-    }
-    const tools = document.querySelector('.map-tools');
-    const pend = $('pending');
-    layoutLabels(svg, entries, [tools && tools.getBoundingClientRect(), pend && !pend.hidden ? pend.getBoundingClientRect() : null]);
+    if (svg && st.labels) layoutMap(svg, st, dyn, [document.querySelector('.map-tools'), $('pending')]);
   }
 
   /** A faint preview of the chosen item under the mouse, where a click would put it. */
