@@ -225,8 +225,13 @@ import { bindKeys, bindMap, labelsOf, layoutMap, makeZoom, trackInput } from '/s
     const k = r.width > 0 && r.height > 0 ? Math.max(v.w / r.width, v.h / r.height) : 0.01;
     svg.style.setProperty('--k', String(k));
     svg.classList.toggle('near', k < 0.016);
-    placePendingPanel();
-    relayout();
+    const handleChanged = st.pending && st.k !== k;
+    st.k = k;
+    if (handleChanged) render(); // the turn handle keeps its screen size
+    else {
+      placePendingPanel();
+      relayout();
+    }
   }
 
   function itemIndex(name) {
@@ -264,10 +269,14 @@ import { bindKeys, bindMap, labelsOf, layoutMap, makeZoom, trackInput } from '/s
       lab.dataset.pending = '1';
       dyn.appendChild(lab);
       const fp = st.footprints.get(st.pending.item) || { width: 0.12, depth: 0.12 };
-      const r = Math.max(fp.width, fp.depth) / 2 + 0.12;
+      // The turn handle stays a finger-sized target (≥ 24 px across, WCAG 2.5.8) at every
+      // zoom, clear of the item.
+      const k = st.k || 0.01;
+      const hr = Math.max(0.06, 13 * k);
+      const r = Math.max(fp.width, fp.depth) / 2 + Math.max(0.12, hr + 12 * k);
       const hx = wp.x + r * Math.cos(wp.theta), hy = wp.y + r * Math.sin(wp.theta);
       dyn.appendChild(el('line', { class: 'rot-arm', x1: wp.x, y1: -wp.y, x2: hx, y2: -hy }));
-      dyn.appendChild(el('circle', { class: 'rot-handle', id: 'rot-handle', cx: hx, cy: -hy, r: 0.06 }, el('title', {}, 'Drag to turn')));
+      dyn.appendChild(el('circle', { class: 'rot-handle', id: 'rot-handle', cx: hx, cy: -hy, r: hr }, el('title', {}, 'Drag to turn')));
     }
     placePendingPanel();
     // Surface highlighting: green under the pointer or finger (thesis §5.3.1).
@@ -286,9 +295,10 @@ import { bindKeys, bindMap, labelsOf, layoutMap, makeZoom, trackInput } from '/s
     for (const [n, poly] of polys) poly.classList.toggle('allowed', !!(n === name && (st.selected || st.pending)));
   }
 
-  /** Labels: none overlaps another or is cut off by the map's edge or its tools. */
+  /** Labels: none overlaps another or is cut off by the map's edge, its tools or the turn
+   *  handle. */
   function relayout() {
-    if (svg && st.labels) layoutMap(svg, st, dyn, [document.querySelector('.map-tools'), $('pending')]);
+    if (svg && st.labels) layoutMap(svg, st, dyn, [document.querySelector('.map-tools'), $('pending'), document.getElementById('rot-handle')]);
   }
 
   /** A faint preview of the chosen item under the mouse, where a click would put it. */

@@ -291,6 +291,20 @@ async function run(browser, server, vp) {
     await page.mouse.click(forkAt.x, forkAt.y);
   }
   await page.waitForSelector('#pending:not([hidden])');
+  // The turn handle is a target of at least 24 px at this zoom; on the phone a finger drags
+  // it a quarter turn, to straight above the item on the screen (world +90°).
+  const hb = await page.locator('#rot-handle').boundingBox();
+  assert(hb.width >= 24 && hb.height >= 24, `${vp.name}: the turn handle is at least 24 px (${hb.width.toFixed(0)} × ${hb.height.toFixed(0)})`);
+  if (phone) {
+    const h0 = { x: hb.x + hb.width / 2, y: hb.y + hb.height / 2 };
+    const a0 = Math.atan2(h0.y - forkAt.y, h0.x - forkAt.x), rr = Math.hypot(h0.x - forkAt.x, h0.y - forkAt.y);
+    const a1 = -Math.PI / 2;
+    const da = Math.atan2(Math.sin(a1 - a0), Math.cos(a1 - a0));
+    await touch('touchStart', [[h0.x, h0.y]]);
+    for (let i = 1; i <= 8; i++) await touch('touchMove', [[forkAt.x + rr * Math.cos(a0 + (da * i) / 8), forkAt.y + rr * Math.sin(a0 + (da * i) / 8)]]);
+    await touch('touchEnd', []);
+    await page.waitForTimeout(100);
+  }
   await shot(page, `crowd-${vp.name}-6-carried`, { docs: `crowd-${vp.name}-6-carried.png` });
   await page.waitForTimeout(300);
   await press('#confirm');
@@ -332,6 +346,7 @@ async function run(browser, server, vp) {
   near(got[1].pose.x, forkLocal.x, 0.02, `${vp.name}: Fork x where released`);
   near(got[1].pose.y, forkLocal.y, 0.02, `${vp.name}: Fork y where released`);
   const th = surfaceWorld(layout, SURFACE).pose.theta;
+  if (phone) near(Math.abs(wrap(got[1].pose.theta - (Math.PI / 2 - th))), 0, 0.1, 'phone: Fork turned to world +90° by a finger on the handle');
   near(got[2].pose.x, -0.02 * Math.cos(th), 0.002, `${vp.name}: Spoon one key step left of the centre`);
   near(got[3].pose.x, 0.02 * Math.cos(th), 0.002, `${vp.name}: Cup one key step right of the centre`);
   // The view in the API frame matches the page's (relative() is the inverse of compose()).
