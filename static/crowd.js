@@ -1,12 +1,20 @@
 // The crowd page (thesis §5.3.1, Fig. 4.2b, 5.1): one user places the items of a task in
 // the world configuration the server assigned. Shows only this user's own placements.
-'use strict';
+// The map's view maths, label layout and gestures live in crowd-map.js.
+import { bindKeys, bindMap, labelsOf, layoutMap, makeZoom, trackInput } from '/static/crowd-map.js';
 
 (() => {
   const { api, apiAll, ApiError, el, flatten, bounds, drawLayout, drawItem, relative, compose, wrap, colour } = SPAT;
   const $ = (id) => document.getElementById(id);
   const STEP = Math.PI / 12; // 15° per key press
   const NUDGE = 0.02; // metres per arrow key (×5 with Shift)
+  // What to do next with an item chosen, in the words of the input in use.
+  const HOW = {
+    pointer: 'point at a surface (it turns green) and click, or drag the item from the list onto it.',
+    touch: 'tap a surface, or drag the item from the list onto one: the surface under your finger turns green.',
+    keyboard: 'pick a surface in the list and press Put it there.',
+  };
+  const inputMode = trackInput(() => {});
 
   const st = {
     taskId: null,
@@ -181,6 +189,7 @@
     const stat = el('g', { class: 'layout' });
     svg.appendChild(stat);
     polys = drawLayout(stat, st.flat);
+    st.labels = labelsOf(stat, st.flat, polys);
     dyn = el('g', { class: 'dynamic' });
     svg.appendChild(dyn);
 
@@ -216,7 +225,13 @@
     const k = r.width > 0 && r.height > 0 ? Math.max(v.w / r.width, v.h / r.height) : 0.01;
     svg.style.setProperty('--k', String(k));
     svg.classList.toggle('near', k < 0.016);
-    placePendingPanel();
+    const handleChanged = st.pending && st.k !== k;
+    st.k = k;
+    if (handleChanged) render(); // the turn handle keeps its screen size
+    else {
+      placePendingPanel();
+      relayout();
+    }
   }
 
   function itemIndex(name) {
@@ -250,21 +265,40 @@
       const g = drawItem(st.pending.item, wp, st.footprints.get(st.pending.item), 'pending', `${st.pending.item} (not confirmed)`);
       g.style.setProperty('--c', colour(itemIndex(st.pending.item)));
       dyn.appendChild(g);
-      dyn.appendChild(itemLabel(st.pending.item, wp));
+      const lab = itemLabel(st.pending.item, wp);
+      lab.dataset.pending = '1';
+      dyn.appendChild(lab);
       const fp = st.footprints.get(st.pending.item) || { width: 0.12, depth: 0.12 };
-      const r = Math.max(fp.width, fp.depth) / 2 + 0.12;
+      // The turn handle stays a finger-sized target (≥ 24 px across, WCAG 2.5.8) at every
+      // zoom, clear of the item.
+      const k = st.k || 0.01;
+      const hr = Math.max(0.06, 13 * k);
+      const r = Math.max(fp.width, fp.depth) / 2 + Math.max(0.12, hr + 12 * k);
       const hx = wp.x + r * Math.cos(wp.theta), hy = wp.y + r * Math.sin(wp.theta);
       dyn.appendChild(el('line', { class: 'rot-arm', x1: wp.x, y1: -wp.y, x2: hx, y2: -hy }));
-      dyn.appendChild(el('circle', { class: 'rot-handle', id: 'rot-handle', cx: hx, cy: -hy, r: 0.06 }, el('title', {}, 'Drag to turn')));
+      dyn.appendChild(el('circle', { class: 'rot-handle', id: 'rot-handle', cx: hx, cy: -hy, r: hr }, el('title', {}, 'Drag to turn')));
     }
     placePendingPanel();
-    // Surface highlighting.
+    // Surface highlighting: green under the pointer or finger (thesis §5.3.1).
     for (const [name, poly] of polys) {
       poly.classList.toggle('allowed', !!(st.hover === name && (st.selected || st.pending)));
-      poly.classList.toggle('droppable', !!(st.selected || st.pending));
       poly.classList.toggle('target', !!(st.pending && st.pending.surface === name));
     }
     renderPanel();
+    relayout();
+  }
+
+  /** The surface under the pointer (or null): it turns green while an item is chosen. */
+  function setHover(name) {
+    if (name === st.hover) return;
+    st.hover = name;
+    for (const [n, poly] of polys) poly.classList.toggle('allowed', !!(n === name && (st.selected || st.pending)));
+  }
+
+  /** Labels: none overlaps another or is cut off by the map's edge, its tools or the turn
+   *  handle. */
+  function relayout() {
+    if (svg && st.labels) layoutMap(svg, st, dyn, [document.querySelector('.map-tools'), $('pending'), document.getElementById('rot-handle')]);
   }
 
   /** A faint preview of the chosen item under the mouse, where a click would put it. */
@@ -346,6 +380,7 @@
     const done = $('done');
     done.hidden = !st.completion;
     if (st.completion) $('completion-code').textContent = st.completion.completion_code;
+    $('copy-code').hidden = !st.completion;
   }
 
   // ---- interaction -------------------------------------------------------------------
@@ -354,7 +389,7 @@
     if (st.pending) st.pending = null; // switching items drops the unconfirmed one
     st.selected = st.selected === name ? null : name;
     render();
-    if (st.selected) setStatus(`${name} chosen: click or tap a surface, or pick one in the list.`);
+    if (st.selected) setStatus(`${name} chosen: ${HOW[inputMode()] || HOW.pointer}`);
   }
 
   function toWorld(evt) {
@@ -542,107 +577,13 @@
   function bindInput() {
     if (bound) return;
     bound = true;
-    const pointers = new Map();
-    let mode = null; // 'click' | 'pan' | 'rotate' | 'move' | 'pinch'
-    let start = null;
-    let pinch = null;
-
-    svg.addEventListener('pointerdown', (e) => {
-      svg.setPointerCapture(e.pointerId);
-      pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
-      if (pointers.size === 2) {
-        const [a, b] = [...pointers.values()];
-        pinch = { d: Math.hypot(a.x - b.x, a.y - b.y), view: Object.assign({}, st.view), mid: toWorld({ clientX: (a.x + b.x) / 2, clientY: (a.y + b.y) / 2 }) };
-        mode = 'pinch';
-        return;
-      }
-      start = { x: e.clientX, y: e.clientY, view: Object.assign({}, st.view), scale: svg.getScreenCTM().a };
-      if (e.target.id === 'rot-handle') mode = 'rotate';
-      else if (st.pending && e.target.closest && e.target.closest('.item.pending')) mode = 'move';
-      else mode = 'click';
-      if (mode !== 'click') e.preventDefault();
+    bindMap({
+      svg, st, hit, toWorld, placeAt, render, setStatus, ghost, setHover, applyView, zoomAbout, zoomCentre, clampWidth, compose, relative, wrap, clampPending,
+      surfacePose: (name) => surfaceOf(name).pose, colourOf: (item) => colour(itemIndex(item)), tray: $('item-buttons'),
     });
 
-    svg.addEventListener('pointermove', (e) => {
-      if (pointers.has(e.pointerId)) pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
-      const w = toWorld(e);
-      if (mode === 'pinch' && pointers.size === 2) {
-        const [a, b] = [...pointers.values()];
-        const d = Math.hypot(a.x - b.x, a.y - b.y);
-        if (pinch.d > 0 && d > 0) zoomView(pinch.view, pinch.d / d, pinch.mid);
-        return;
-      }
-      if (mode === 'rotate' && st.pending) {
-        const s = surfaceOf(st.pending.surface);
-        const wp = compose(s.pose, st.pending.pose);
-        st.pending.pose.theta = wrap(Math.atan2(w.y - wp.y, w.x - wp.x) - s.pose.theta);
-        render();
-        return;
-      }
-      if (mode === 'move' && st.pending) {
-        const s = surfaceOf(st.pending.surface);
-        const local = relative(s.pose, { x: w.x, y: w.y, theta: 0 });
-        st.pending.pose.x = local.x;
-        st.pending.pose.y = local.y;
-        clampPending();
-        render();
-        return;
-      }
-      if (mode === 'click' && start && Math.hypot(e.clientX - start.x, e.clientY - start.y) > 6) mode = 'pan';
-      if (mode === 'pan') {
-        const k = 1 / start.scale;
-        st.view = Object.assign({}, start.view, { x: start.view.x - (e.clientX - start.x) * k, y: start.view.y - (e.clientY - start.y) * k });
-        applyView();
-        return;
-      }
-      const h = hit(w);
-      const name = h ? h.surface.name : null;
-      if (name !== st.hover) {
-        st.hover = name;
-        for (const [n, poly] of polys) poly.classList.toggle('allowed', !!(n === name && (st.selected || st.pending)));
-      }
-      ghost(h && st.selected && !st.pending && e.pointerType === 'mouse' ? { item: st.selected, pose: { x: w.x, y: w.y, theta: h.surface.pose.theta } } : null);
-    });
-
-    const end = (e) => {
-      const wasClick = mode === 'click' && pointers.size === 1;
-      pointers.delete(e.pointerId);
-      if (pointers.size === 0) {
-        if (wasClick && e.type === 'pointerup') {
-          const w = toWorld(e);
-          const h = hit(w);
-          if (h && (st.selected || st.pending)) placeAt(h.surface.name, h.local);
-          else if (st.selected && !h) setStatus('That is not a surface. Items go on surfaces (the light boxes).', 'warn');
-          else if (!st.selected && !st.pending && e.pointerType === 'touch') zoomView(st.view, 0.6, w); // a tap zooms in on a phone
-        }
-        mode = null;
-        start = null;
-        pinch = null;
-      } else if (pointers.size === 1) {
-        mode = null;
-      }
-    };
-    svg.addEventListener('pointerup', end);
-    svg.addEventListener('pointercancel', end);
-    svg.addEventListener('pointerleave', () => {
-      ghost(null);
-      if (st.hover !== null && !mode) {
-        st.hover = null;
-        for (const poly of polys.values()) poly.classList.remove('allowed');
-      }
-    });
-
-    svg.addEventListener('dblclick', (e) => {
-      if (!st.selected && !st.pending) zoomView(st.view, 0.5, toWorld(e));
-    });
-
-    svg.addEventListener('wheel', (e) => {
-      e.preventDefault();
-      zoomView(st.view, Math.exp(e.deltaY * 0.0015), toWorld(e));
-    }, { passive: false });
-
-    $('zoom-in').addEventListener('click', () => zoomView(st.view, 0.8, centre()));
-    $('zoom-out').addEventListener('click', () => zoomView(st.view, 1.25, centre()));
+    $('zoom-in').addEventListener('click', () => zoomAbout(st.view, 0.5, centre()));
+    $('zoom-out').addEventListener('click', () => zoomAbout(st.view, 2, centre()));
     $('zoom-fit').addEventListener('click', () => { st.view = Object.assign({}, st.home); applyView(); });
     $('rot-left').addEventListener('click', () => rotate(STEP));
     $('rot-right').addEventListener('click', () => rotate(-STEP));
@@ -660,56 +601,31 @@
       st.pending = null;
       await start();
     });
+    $('copy-code').addEventListener('click', copyCode);
     window.addEventListener('online', () => { backoff = 1000; flush(); });
 
-    document.addEventListener('keydown', (e) => {
-      if (!st.pending) {
-        if (e.key === 'Escape' && st.selected) { st.selected = null; render(); }
-        if (e.target === svg) {
-          // The focused map pans with the arrow keys and zooms with + and −.
-          const v = st.view, dx = v.w * 0.1, dy = v.h * 0.1;
-          const pan = { ArrowLeft: [-dx, 0], ArrowRight: [dx, 0], ArrowUp: [0, -dy], ArrowDown: [0, dy] }[e.key];
-          if (pan) {
-            st.view = Object.assign({}, v, { x: v.x + pan[0], y: v.y + pan[1] });
-            applyView();
-            e.preventDefault();
-          } else if (e.key === '+' || e.key === '=') {
-            zoomView(st.view, 0.8, centre());
-            e.preventDefault();
-          } else if (e.key === '-') {
-            zoomView(st.view, 1.25, centre());
-            e.preventDefault();
-          }
-        }
-        return;
-      }
-      const tag = e.target && e.target.tagName;
-      if (tag === 'SELECT' || tag === 'INPUT' || tag === 'TEXTAREA') return;
-      const big = e.shiftKey ? 5 : 1;
-      const handled = {
-        q: () => rotate(STEP), Q: () => rotate(STEP), '[': () => rotate(STEP),
-        e: () => rotate(-STEP), E: () => rotate(-STEP), ']': () => rotate(-STEP),
-        ArrowLeft: () => nudge(-NUDGE * big, 0), ArrowRight: () => nudge(NUDGE * big, 0),
-        ArrowUp: () => nudge(0, NUDGE * big), ArrowDown: () => nudge(0, -NUDGE * big),
-        Escape: cancel,
-        Enter: () => { if (tag !== 'BUTTON') confirm(); else return false; },
-      }[e.key];
-      if (handled && handled() !== false) e.preventDefault();
-    });
+    bindKeys({ svg, st, render, applyView, zoomAbout, centre, rotate, nudge, cancel, confirm, step: STEP, nudgeStep: NUDGE });
   }
 
-  function centre() {
-    return { x: st.view.x + st.view.w / 2, y: -(st.view.y + st.view.h / 2) };
+  /** Copies the completion code to the clipboard (or selects it where that is refused). */
+  async function copyCode() {
+    const code = $('completion-code').textContent;
+    const said = $('copy-said');
+    try {
+      await navigator.clipboard.writeText(code);
+      said.textContent = 'Copied.';
+    } catch (_) {
+      const r = document.createRange();
+      r.selectNodeContents($('completion-code'));
+      const sel = window.getSelection();
+      sel.removeAllRanges();
+      sel.addRange(r);
+      said.textContent = 'Selected: copy it with your device’s copy command.';
+    }
   }
 
-  /** Scales the view by k about world point `about`. */
-  function zoomView(from, k, about) {
-    const w = Math.max(0.5, Math.min(from.w * k, st.home.w * 4));
-    const kk = w / from.w;
-    const ax = about.x, ay = -about.y;
-    st.view = { x: ax - (ax - from.x) * kk, y: ay - (ay - from.y) * kk, w: from.w * kk, h: from.h * kk };
-    applyView();
-  }
+  // Zooming and the view's centre (crowd-map.js).
+  const { centre, clampWidth, zoomAbout, zoomCentre } = makeZoom(() => svg, st, () => applyView());
 
   main().catch((e) => fatal('Unexpected error: ' + e.message));
 })();
