@@ -39,6 +39,8 @@ const ASSETS: &[Asset] = &[
     asset!("/favicon.ico", SVG, "favicon.svg"),
     asset!("/static/common.js", JS, "common.js"),
     asset!("/static/charts.js", JS, "charts.js"),
+    asset!("/static/auth.js", JS, "auth.js"),
+    asset!("/static/crowd-map.js", JS, "crowd-map.js"),
     asset!("/static/crowd.js", JS, "crowd.js"),
     asset!("/static/dashboard.js", JS, "dashboard.js"),
     asset!("/static/task.js", JS, "task.js"),
