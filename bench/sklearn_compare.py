@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
-"""Side-by-side comparison of SPAT's dataset training with scikit-learn (issue 3).
+"""Side-by-side comparison of SPAT's dataset training with scikit-learn (targets in bench/RESULTS-learn.md).
 
 Both sides fit exactly the same points: the SplitMix64 + Box-Muller generator of
 src/bench/learn.rs (`bench_points`) is repeated here bit for bit (data seed 1, test seed 2).
-Both choose K by the thesis's Alg. 1 (SPEC §3): 10 folds, a fresh random partition per K,
+Both choose K by the thesis's Alg. 1 (thesis §2.4.3, as docs/thesis-map.md reads it): 10 folds, a fresh random partition per K,
 summed held-out log-likelihood from -inf, K grows while it rises, cap 10; then EM on all
 points. scikit-learn: GaussianMixture(covariance_type="full", reg_covar=1e-6, tol=1e-3,
 max_iter=100, init_params="k-means++", n_init=1) -- the same initialisation, stopping rule
-and ridge as ours -- on ONE thread (SPEC §9), via threadpoolctl and the environment.
+and ridge as ours -- on ONE thread (see bench/RESULTS-learn.md), via threadpoolctl and the environment.
 
 Our timings come from the release test `bench::learn::tests::json_figures`, run here as a
 subprocess right before scikit-learn, on the same machine. Prints medians, the ratio
@@ -25,7 +25,7 @@ import subprocess
 import sys
 import time
 
-# One thread for BLAS/OpenMP before numpy is imported (SPEC §9).
+# One thread for BLAS/OpenMP before numpy is imported (see bench/RESULTS-learn.md).
 for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[var] = "1"
 
@@ -96,7 +96,7 @@ def gmm(k, seed):
 
 
 def select_k(x, folds=10, k_max=10, seed=7):
-    """Alg. 1 as SPEC §3 reads it."""
+    """Alg. 1 as docs/thesis-map.md reads it."""
     n = len(x)
     folds = min(folds, n)
     cap = max(1, min(k_max, n - (n + folds - 1) // folds))

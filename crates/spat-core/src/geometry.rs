@@ -1,4 +1,4 @@
-//! 2-D rigid transforms (SPEC §1, thesis Eq. 4.2 with the rotation block in its standard form).
+//! 2-D rigid transforms (thesis §4.2.2, Eq. 4.2 with the rotation block in its standard form).
 //!
 //! A [`Pose`] `(x, y, θ)` stands for the homogeneous matrix
 //! `T = [[cos θ, −sin θ, x], [sin θ, cos θ, y], [0, 0, 1]]`. Angles are always wrapped to
@@ -82,7 +82,7 @@ impl Pose {
         (self.x + c * x - s * y, self.y + s * x + c * y)
     }
 
-    /// Euclidean distance over (x, y, θ) with the wrapped angular difference (SPEC §4).
+    /// Euclidean distance over (x, y, θ) with the wrapped angular difference (thesis Eq. 5.2).
     pub fn distance(&self, other: &Pose) -> f64 {
         let dx = self.x - other.x;
         let dy = self.y - other.y;

@@ -2,7 +2,7 @@
 //! algorithms, the storage layer and the API.
 //!
 //! A world configuration is one instance of a world's layout: rooms placed in the world
-//! frame, surfaces in their room's frame, POIs in their surface's frame (SPEC §1).
+//! frame, surfaces in their room's frame, POIs in their surface's frame (thesis §4.2).
 
 use crate::geometry::Pose;
 use serde::{Deserialize, Serialize};
@@ -27,7 +27,7 @@ impl Footprint {
 pub struct Poi {
     /// Unique within the configuration, e.g. `"Chair 2"`.
     pub name: String,
-    /// The POI type datasets are built over, e.g. `"Chair"` (SPEC §2).
+    /// The POI type datasets are built over, e.g. `"Chair"` (thesis Alg. 2 lines 11–15).
     #[serde(rename = "type")]
     pub poi_type: String,
     /// Pose in the surface frame.

@@ -9,8 +9,8 @@ use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 use spat_core::geometry::Pose;
-use spat_core::learn::gmm::std_normal;
 use spat_core::model::{Footprint, Layout, Placement, Room, Surface};
+use spat_core::rng::std_normal;
 use std::collections::BTreeMap;
 use utoipa::ToSchema;
 

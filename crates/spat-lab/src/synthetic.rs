@@ -9,8 +9,8 @@ use rand::rngs::Xoshiro256PlusPlus;
 use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use spat_core::geometry::Pose;
-use spat_core::learn::gmm::std_normal;
 use spat_core::model::{Footprint, Layout, Placement, Poi, Room, Surface};
+use spat_core::rng::std_normal;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 

@@ -1,4 +1,4 @@
-//! Tests of the learning pipeline against SPEC §4's golden vector and the thesis's tables.
+//! Tests of the learning pipeline against the golden π vector of `docs/thesis-map.md` and the thesis's tables.
 
 use proptest::prelude::*;
 use spat_core::geometry::{Pose, wrap_angle};

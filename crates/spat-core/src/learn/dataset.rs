@@ -1,5 +1,5 @@
 //! Reference-frame datasets D(item | reference) (thesis Alg. 2 and assumptions 1–5 of
-//! §5.3.2, SPEC §2).
+//! §5.3.2; `docs/thesis-map.md`).
 //!
 //! For each placement d of item i_d on surface s_d in session u:
 //! - D(i_d | surface s_d): the pose of i_d in the s_d frame;

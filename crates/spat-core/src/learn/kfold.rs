@@ -1,4 +1,4 @@
-//! K by n-fold cross-validation (thesis Alg. 1, SPEC §3).
+//! K by n-fold cross-validation (thesis §2.4.3, Alg. 1; `docs/thesis-map.md`).
 //!
 //! n = `folds` (leave-one-out below `folds` points); a fresh random partition for each K;
 //! the summed held-out log-likelihood L starts from −∞ (the listing's `L ← 0` is a typo);
@@ -6,7 +6,8 @@
 //! EM fails (a singular covariance) scores −∞ for that K, which stops the search.
 
 use super::gmm::{self, EmSettings, GmmError, Point};
-use super::params::{LearnParams, sub_seed};
+use super::params::LearnParams;
+use crate::rng::sub_seed;
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::seq::SliceRandom;

@@ -1,4 +1,4 @@
-//! Template learning (thesis Ch. 5–6, SPEC §2–5): pure code, no I/O, deterministic for a
+//! Template learning (thesis Ch. 5–6; readings in `docs/thesis-map.md`): pure code, no I/O, deterministic for a
 //! seed.
 //!
 //! [`train`] runs the whole pipeline: reference-frame datasets (Alg. 2, [`dataset`]), K by
@@ -41,8 +41,8 @@ pub use template::{
 
 use crate::geometry::Pose;
 use crate::model::{Layout, Placement};
+use crate::rng::{derive_seed, sub_seed};
 use gmm::Point;
-use params::derive_seed;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use thiserror::Error;
@@ -94,7 +94,7 @@ pub fn train_dataset_k(
         &points,
         selection.k,
         &kfold::em_settings(params),
-        params::sub_seed(seed, 0, 0),
+        sub_seed(seed, 0, 0),
     )
     .map_err(|e| e.to_string())?;
     let labels = fit.gmm.labels(&points);

@@ -1,4 +1,4 @@
-//! Every tunable of template learning in one place (SPEC §2–5), with the thesis defaults.
+//! Every tunable of template learning in one place (thesis Ch. 5–6), with the thesis defaults.
 //! Every result carries the [`LearnParams`] it was computed with.
 
 use serde::{Deserialize, Serialize};
@@ -84,31 +84,4 @@ impl LearnParams {
         }
         Ok(())
     }
-}
-
-/// SplitMix64 finaliser: a well-mixed 64-bit hash of `x`.
-pub fn splitmix64(mut x: u64) -> u64 {
-    x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    x ^ (x >> 31)
-}
-
-/// Stable seed for a dataset: FNV-1a of its key mixed with the task seed (SPEC §3). Does
-/// not depend on the platform, the Rust version or the order datasets are trained in.
-pub fn derive_seed(seed: u64, key: &str) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in key.as_bytes() {
-        h ^= u64::from(*b);
-        h = h.wrapping_mul(0x0000_0100_0000_01B3);
-    }
-    splitmix64(seed ^ splitmix64(h))
-}
-
-/// Seed of a sub-stream (a K value, a fold) of a dataset seed.
-pub fn sub_seed(seed: u64, a: u64, b: u64) -> u64 {
-    splitmix64(
-        splitmix64(seed ^ a.wrapping_mul(0xA24B_AED4_963E_E407))
-            ^ b.wrapping_mul(0x9FB2_1C65_1E98_DF25),
-    )
 }

@@ -1,4 +1,4 @@
-//! Execution order of a template (SPEC §5): greedy by π (thesis Alg. 3) and optimal by Φ
+//! Execution order of a template (thesis §5.5.1, §6.2.3): greedy by π (thesis Alg. 3) and optimal by Φ
 //! (Alg. 4 and the lowest-cost path of §6.2.3).
 //!
 //! Optimal: states are the sets S of items still to place; from S, placing item i with

@@ -1,4 +1,4 @@
-//! Ranking of a fitted dataset: π (thesis Eq. 5.2, SPEC §4), ψ (Eq. 6.3 as SPEC §5 reads
+//! Ranking of a fitted dataset: π (thesis Eq. 5.2), ψ (Eq. 6.3 as `docs/thesis-map.md` reads
 //! it) and Φ (Eq. 6.1).
 //!
 //! - Hard clusters: each point goes to its most responsible component.

@@ -1,4 +1,4 @@
-//! Models and templates (thesis Eq. 5.1, 5.2, 6.1; SPEC §4–5).
+//! Models and templates (thesis Eq. 5.1, 5.2, 6.1; `docs/thesis-map.md`).
 //!
 //! A template is the list of all models of a task, sorted by Φ then π; a model is valid
 //! when π ≤ δ. The Eq. 5.1 query returns, for an item and the objects present, the valid
@@ -31,7 +31,7 @@ pub struct Model {
     pub reference: Reference,
     /// Eq. 5.2 (smaller is better).
     pub pi: f64,
-    /// Likelihood-weighted share of points placed before the reference (SPEC §5).
+    /// Likelihood-weighted share of points placed before the reference (thesis Eq. 6.3 as `docs/thesis-map.md` reads it).
     pub psi: f64,
     /// α·π/δ + (1 − α)·ψ.
     pub phi: f64,

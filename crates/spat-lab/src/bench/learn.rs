@@ -1,4 +1,4 @@
-//! `spat bench learn`: medians of template learning on this machine (issue 3's targets).
+//! `spat bench learn`: medians of template learning on this machine (targets in `bench/RESULTS-learn.md`).
 //!
 //! - one dataset of 1 000 / 10 000 / 100 000 points, K by 10-fold CV (Alg. 1) then EM on
 //!   all points, with the held-out log-likelihood per point on 10 000 fresh points;
@@ -15,40 +15,18 @@ use crate::synthetic;
 use serde::{Deserialize, Serialize};
 use spat_core::learn::gmm::{self, Point};
 use spat_core::learn::kfold::{em_settings, select_k};
-use spat_core::learn::params::sub_seed;
 use spat_core::learn::{
     LearnParams, PlanOptions, optimal_cost_dijkstra, optimal_plan, train_with_threads,
 };
 use spat_core::model::Layout;
+use spat_core::rng::sub_seed;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::time::Instant;
 
-/// The portable generator of `bench/sklearn_compare.py`.
-pub struct SplitMix(u64);
-
-impl SplitMix {
-    pub fn new(seed: u64) -> SplitMix {
-        SplitMix(seed)
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1) with 53 bits.
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-    /// Box–Muller, the cosine branch only.
-    pub fn normal(&mut self) -> f64 {
-        let u1 = 1.0 - self.uniform();
-        let u2 = self.uniform();
-        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-    }
-}
+/// The portable generator of `bench/sklearn_compare.py` (SplitMix64, 53-bit uniforms,
+/// the cosine branch of Box–Muller): the shared one of [`spat_core::rng`].
+pub use spat_core::rng::SplitMix64 as SplitMix;
 
 /// (weight, mean, standard deviations) of the benchmark mixture; θ stays far from ±π, so
 /// circular and linear θ coincide and scikit-learn fits the same model.

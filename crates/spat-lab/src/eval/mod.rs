@@ -1,4 +1,5 @@
-//! Thesis experiments re-run from the command line (`spat eval <name>`).
+//! Thesis experiments re-run from the command line (`spat eval <name>`): [`run`] dispatches
+//! every experiment by name, so the CLI calls one function.
 
 pub mod search_eval;
 pub mod templates;
@@ -12,4 +13,20 @@ pub struct EvalOptions {
     pub seeds: usize,
     /// Print JSON instead of tables.
     pub json: bool,
+}
+
+/// Every experiment [`run`] knows, in the order the CLI lists them.
+pub const EXPERIMENTS: [&str; 5] = ["tower", "pyramid", "household", "apartment", "mobility"];
+
+/// Runs the experiment `name` and returns its printed report (tables, or JSON with
+/// `opts.json`).
+pub fn run(name: &str, opts: &EvalOptions) -> anyhow::Result<String> {
+    match name {
+        "tower" | "pyramid" | "household" => templates::run(name, opts),
+        "apartment" | "mobility" => search_eval::run(name, opts),
+        other => anyhow::bail!(
+            "unknown experiment {other:?}: choose one of {}",
+            EXPERIMENTS.join(", ")
+        ),
+    }
 }
