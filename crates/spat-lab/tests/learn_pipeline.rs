@@ -50,7 +50,7 @@ fn golden_vector() {
     let pts = golden();
     let ds = dataset_of(&pts, &[false; 10], Reference::surface("table"));
     // EM with K = 2 finds the two clusters of five points.
-    let (m, f) = train_dataset_k(&ds, &LearnParams::default(), Some(2)).unwrap();
+    let (m, f) = train_dataset_k(&ds, &LearnParams::default().check().unwrap(), Some(2)).unwrap();
     assert_eq!(
         f.labels[..5]
             .iter()
@@ -79,7 +79,7 @@ fn golden_vector() {
     // Alg. 1 with full covariances prefers K = 1 here: with leave-one-out, a 4-point
     // training cluster in 3-D has a near-flat covariance that the held-out fifth point
     // falls far outside of. Then the one cluster is the whole dataset.
-    let (m1, f1) = train_dataset(&ds, &LearnParams::default()).unwrap();
+    let (m1, f1) = train_dataset(&ds, &LearnParams::default().check().unwrap()).unwrap();
     assert_eq!(m1.k, 1, "{:?}", f1.selection);
 }
 
@@ -87,7 +87,7 @@ fn golden_vector() {
 fn pi_invariant_under_rigid_motion() {
     let base = golden();
     let ds = dataset_of(&base, &[false; 10], Reference::surface("t"));
-    let (m0, _) = train_dataset_k(&ds, &LearnParams::default(), Some(2)).unwrap();
+    let (m0, _) = train_dataset_k(&ds, &LearnParams::default().check().unwrap(), Some(2)).unwrap();
     for motion in [
         Pose::new(3.0, -2.0, 0.7),
         Pose::new(-10.0, 4.0, -2.9),
@@ -101,7 +101,8 @@ fn pi_invariant_under_rigid_motion() {
             })
             .collect();
         let ds = dataset_of(&moved, &[false; 10], Reference::surface("t"));
-        let (m1, _) = train_dataset_k(&ds, &LearnParams::default(), Some(2)).unwrap();
+        let (m1, _) =
+            train_dataset_k(&ds, &LearnParams::default().check().unwrap(), Some(2)).unwrap();
         assert!((m0.pi - m1.pi).abs() < 1e-6, "{} vs {}", m0.pi, m1.pi);
         let expect = motion.compose(&m0.mean);
         assert!(expect.distance(&m1.mean) < 1e-6);
@@ -152,7 +153,7 @@ fn psi_zero_for_surfaces_and_pois_and_phi_relation() {
     // ψ is a weighted mean of flags: all-before data gives 1.
     let pts = golden();
     let ds = dataset_of(&pts, &[true; 10], Reference::item("plate"));
-    let (m, _) = train_dataset(&ds, &LearnParams::default()).unwrap();
+    let (m, _) = train_dataset(&ds, &LearnParams::default().check().unwrap()).unwrap();
     assert!((m.psi - 1.0).abs() < 1e-12);
 }
 
@@ -527,24 +528,24 @@ fn degenerate_datasets_are_reported() {
         &[false; 12],
         Reference::surface("s"),
     );
-    let (m, _) = train_dataset(&ds, &LearnParams::default()).unwrap();
+    let (m, _) = train_dataset(&ds, &LearnParams::default().check().unwrap()).unwrap();
     assert!(m.pi.abs() < 1e-12 && m.log_likelihood.is_finite());
     // One point: no cluster of 2 points, an error string, not a panic.
     let ds = dataset_of(&[[0.1, 0.2, 0.3]], &[false], Reference::surface("s"));
-    assert!(train_dataset(&ds, &LearnParams::default()).is_err());
+    assert!(train_dataset(&ds, &LearnParams::default().check().unwrap()).is_err());
     // Two points, collinear points: finite results.
     let ds = dataset_of(
         &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]],
         &[false; 2],
         Reference::surface("s"),
     );
-    let (m, _) = train_dataset(&ds, &LearnParams::default()).unwrap();
+    let (m, _) = train_dataset(&ds, &LearnParams::default().check().unwrap()).unwrap();
     assert!(m.pi.is_finite());
     let line: Vec<Point> = (0..20)
         .map(|i| [i as f64 * 0.1, 2.0 * i as f64 * 0.1, 0.5])
         .collect();
     let ds = dataset_of(&line, &[false; 20], Reference::surface("s"));
-    let (m, _) = train_dataset(&ds, &LearnParams::default()).unwrap();
+    let (m, _) = train_dataset(&ds, &LearnParams::default().check().unwrap()).unwrap();
     assert!(m.pi.is_finite() && m.mean.is_finite());
     assert!(matches!(
         train(&[], &BTreeMap::new(), &LearnParams::default()),
@@ -632,4 +633,153 @@ fn wrapped_theta_in_datasets() {
     let p = Pose::new(0.0, 0.0, PI - 0.01);
     let q = Pose::new(0.0, 0.0, -PI + 0.01);
     assert!((wrap_angle(p.theta - q.theta)).abs() < 0.03);
+}
+
+/// Placement-like points: two clusters and 20 % noise on a 1 m table.
+fn crowd_points(n: usize, seed: u64) -> Vec<Point> {
+    let mut g = spat_core::rng::SplitMix64::new(seed);
+    (0..n)
+        .map(|i| match i % 5 {
+            0 => [
+                g.range_f64(-0.5, 0.5),
+                g.range_f64(-0.5, 0.5),
+                g.range_f64(-PI, PI),
+            ],
+            1 | 2 => [
+                0.2 + 0.02 * g.normal(),
+                -0.1 + 0.02 * g.normal(),
+                wrap_angle(3.1 + 0.05 * g.normal()),
+            ],
+            _ => [
+                -0.25 + 0.03 * g.normal(),
+                0.2 + 0.01 * g.normal(),
+                0.4 + 0.1 * g.normal(),
+            ],
+        })
+        .collect()
+}
+
+fn moved(points: &[Point], motion: &Pose) -> Vec<Point> {
+    points
+        .iter()
+        .map(|p| {
+            let q = motion.compose(&Pose::new(p[0], p[1], p[2]));
+            [q.x, q.y, q.theta]
+        })
+        .collect()
+}
+
+/// Equal up to a relative 1e-9 (a tie).
+fn rel_close(a: f64, b: f64) -> bool {
+    spat_core::learn::ties::ties(a, b)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    /// Datasets that differ only by a rigid transform and by name (an item relative to a
+    /// surface and to a POI at a fixed offset on it) get the same K, π and ψ, for every
+    /// K method.
+    #[test]
+    fn equivalent_datasets_get_equal_answers(
+        n in 30usize..150,
+        seed in any::<u64>(),
+        x in -3.0f64..3.0,
+        y in -3.0f64..3.0,
+        t in -PI..PI,
+        method in 0usize..KMethod::ALL.len(),
+    ) {
+        let pts = crowd_points(n, seed);
+        let flags: Vec<bool> = (0..n).map(|i| i % 3 == 0).collect();
+        let params = LearnParams { k_method: KMethod::ALL[method], seed, ..Default::default() }
+            .check()
+            .unwrap();
+        let a = dataset_of(&pts, &flags, Reference::surface("Sink Unit"));
+        let b = dataset_of(&moved(&pts, &Pose::new(x, y, t)), &flags, Reference::poi("Sink"));
+        let (ma, fa) = train_dataset(&a, &params).unwrap();
+        let (mb, fb) = train_dataset(&b, &params).unwrap();
+        prop_assert_eq!(fa.selection.k, fb.selection.k);
+        prop_assert!(rel_close(ma.pi, mb.pi), "π {} vs {}", ma.pi, mb.pi);
+        prop_assert!((ma.psi - mb.psi).abs() < 1e-9, "ψ {} vs {}", ma.psi, mb.psi);
+        prop_assert_eq!(fa.labels, fb.labels);
+    }
+}
+
+/// A world whose one surface carries one POI at a fixed offset: D(item | surface) and
+/// D(item | POI) hold the same points up to a rigid transform, so their models tie, and
+/// the tie order (surface < POI < item) decides in the template, in the query and in
+/// both plans.
+#[test]
+fn ties_follow_the_documented_order() {
+    use spat_core::model::{Footprint, Layout, Placement, Poi, Room, Surface};
+    let fp = Footprint {
+        width: 2.0,
+        depth: 2.0,
+    };
+    let layout = Layout {
+        rooms: vec![Room {
+            name: "Kitchen".into(),
+            position: Pose::new(0.0, 0.0, 0.0),
+            footprint: None,
+            surface: vec![Surface {
+                name: "Sink Unit".into(),
+                position: Pose::new(1.0, 2.0, 0.3),
+                footprint: fp,
+                poi: vec![Poi {
+                    name: "Sink Tub".into(),
+                    poi_type: "Sink".into(),
+                    position: Pose::new(0.3, -0.2, 1.2),
+                    footprint: Footprint {
+                        width: 0.4,
+                        depth: 0.4,
+                    },
+                }],
+            }],
+        }],
+    };
+    let layouts: BTreeMap<i64, Layout> = [(0, layout)].into_iter().collect();
+    for seed in 0..4u64 {
+        let pts = crowd_points(120, seed);
+        let placements: Vec<Placement> = pts
+            .iter()
+            .enumerate()
+            .map(|(i, p)| Placement {
+                session: i as i64,
+                configuration: 0,
+                item: "Dirty Plate".into(),
+                surface: "Sink Unit".into(),
+                pose: Pose::new(p[0] * 1.5, p[1] * 1.5, p[2]),
+                seq: 0,
+            })
+            .collect();
+        for method in KMethod::ALL {
+            let params = LearnParams {
+                k_method: method,
+                seed,
+                ..Default::default()
+            };
+            let t = train(&placements, &layouts, &params).unwrap();
+            let s = t
+                .model("Dirty Plate", &Reference::surface("Sink Unit"))
+                .unwrap();
+            let p = t.model("Dirty Plate", &Reference::poi("Sink")).unwrap();
+            assert!(
+                rel_close(s.pi, p.pi),
+                "{method:?} seed {seed}: π {} vs {}",
+                s.pi,
+                p.pi
+            );
+            assert_eq!(s.k, p.k);
+            let order: Vec<RefKind> = t.models.iter().map(|m| m.reference.kind).collect();
+            assert_eq!(order, vec![RefKind::Surface, RefKind::Poi], "{method:?}");
+            let hyps = t.hypotheses("Dirty Plate", None);
+            if s.valid {
+                assert_eq!(hyps[0].reference.kind, RefKind::Surface);
+            }
+            for plan in [t.plans.greedy.as_ref(), t.plans.optimal.as_ref()] {
+                let plan = plan.expect("a plan");
+                assert_eq!(plan.steps[0].reference, Reference::surface("Sink Unit"));
+            }
+        }
+    }
 }

@@ -6,6 +6,7 @@
 //! EM fails (a singular covariance) scores −∞ for that K, which stops the search.
 
 use super::gmm::{self, EmSettings, GmmError, Point};
+use super::kselect::KMethod;
 use super::params::LearnParams;
 use crate::rng::sub_seed;
 use rand::SeedableRng;
@@ -14,23 +15,30 @@ use rand::seq::SliceRandom;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-/// Held-out log-likelihood of one K.
+/// The score of one K: held-out log-likelihood (cross-validating methods) or BIC.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct KScore {
     pub k: usize,
-    /// Summed held-out log-likelihood over all folds (`null` when a fold failed).
+    /// Summed held-out log-likelihood over all folds (`null` when a fold failed or the
+    /// method does not cross-validate).
     pub heldout_log_likelihood: Option<f64>,
+    /// BIC of the fit on all points (BIC methods only; smaller is better).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bic: Option<f64>,
 }
 
-/// The K chosen by Alg. 1 and the scores that chose it.
+/// The K chosen for a dataset, by which method, and the scores that chose it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct KSelection {
     pub k: usize,
-    /// Folds used (n, or the number of points for leave-one-out).
+    /// Folds used (n, or the number of points for leave-one-out; 0 without CV).
     pub folds: usize,
     /// Largest K that could be tried (`k_max`, the smallest training fold).
     pub cap: usize,
     pub scores: Vec<KScore>,
+    /// The method that chose K.
+    #[serde(default)]
+    pub method: KMethod,
 }
 
 /// EM settings of a parameter set.
@@ -52,6 +60,7 @@ pub fn select_k(points: &[Point], params: &LearnParams, seed: u64) -> Result<KSe
             folds: 0,
             cap: 1,
             scores: vec![],
+            method: KMethod::ThesisCv,
         });
     }
     let folds = params.folds.min(n);
@@ -97,6 +106,7 @@ pub fn select_k(points: &[Point], params: &LearnParams, seed: u64) -> Result<KSe
         scores.push(KScore {
             k,
             heldout_log_likelihood: if l.is_finite() { Some(l) } else { None },
+            bic: None,
         });
         if l > best_l {
             best_l = l;
@@ -110,5 +120,6 @@ pub fn select_k(points: &[Point], params: &LearnParams, seed: u64) -> Result<KSe
         folds,
         cap,
         scores,
+        method: KMethod::ThesisCv,
     })
 }

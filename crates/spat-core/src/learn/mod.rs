@@ -2,9 +2,11 @@
 //! seed.
 //!
 //! [`train`] runs the whole pipeline: reference-frame datasets (Alg. 2, [`dataset`]), K by
-//! cross-validation (Alg. 1, [`kfold`]), EM (§2.4, [`gmm`]), π/ψ/Φ ([`ranking`]), the
-//! sorted template with validity ([`template`]) and both execution orders ([`plan`]).
+//! the method of [`LearnParams::k_method`] ([`kselect`]: the noise-aware default, or the
+//! thesis's cross-validation, Alg. 1, [`kfold`]), EM (§2.4, [`gmm`]), π/ψ/Φ ([`ranking`]),
+//! the sorted template with validity ([`template`]) and both execution orders ([`plan`]).
 //! Inputs are sorted canonically first, so the result does not depend on their order.
+//! Values equal up to a relative 1e-9 tie and follow the documented tie order ([`ties`]).
 //!
 //! What the serving layer calls:
 //! - [`train`]`(placements, layouts, params) -> TrainedTemplate` (JSON-serialisable: params,
@@ -21,15 +23,18 @@
 pub mod dataset;
 pub mod gmm;
 pub mod kfold;
+pub mod kselect;
 pub mod params;
 pub mod plan;
 pub mod ranking;
 pub mod template;
+pub mod ties;
 
 pub use dataset::{DataPoint, Dataset, DatasetSet, RefKind, Reference, build_datasets};
 pub use gmm::{Component, FitReport, GmmError};
 pub use kfold::KSelection;
-pub use params::LearnParams;
+pub use kselect::{KMethod, select_and_fit};
+pub use params::{LearnParams, ParamError, ValidParams};
 pub use plan::{
     Plan, PlanError, PlanKind, PlanOptions, PlanStep, greedy_plan, optimal_cost_dijkstra,
     optimal_plan,
@@ -43,6 +48,7 @@ use crate::geometry::Pose;
 use crate::model::{Layout, Placement};
 use crate::rng::{derive_seed, sub_seed};
 use gmm::Point;
+use kselect::background_log_density;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use thiserror::Error;
@@ -63,15 +69,25 @@ pub enum LearnError {
     NoPlacements,
 }
 
-/// Trains one dataset: K by Alg. 1, EM on all points, π/ψ/Φ of the best cluster.
-pub fn train_dataset(ds: &Dataset, params: &LearnParams) -> Result<(Model, FittedDataset), String> {
+/// Seed of a dataset's K choice and EM: from the task seed and the number of points only,
+/// never the dataset's name, so datasets that hold the same points up to a rigid
+/// transform (an item relative to a surface and to a POI at a fixed offset on it) get
+/// the same partitions and starts, hence the same fit and π (`docs/thesis-map.md`).
+pub fn dataset_seed(task_seed: u64, n: usize) -> u64 {
+    sub_seed(derive_seed(task_seed, "dataset"), n as u64, 0)
+}
+
+/// Trains one dataset: K by [`LearnParams::k_method`], EM on all points, π/ψ/Φ of the
+/// best cluster.
+pub fn train_dataset(ds: &Dataset, params: &ValidParams) -> Result<(Model, FittedDataset), String> {
     train_dataset_k(ds, params, None)
 }
 
-/// [`train_dataset`] with K fixed instead of chosen by Alg. 1 (`None`: Alg. 1).
+/// [`train_dataset`] with K fixed instead of chosen (`None`: chosen by the K method; a
+/// fixed K still uses the method's mixture, with or without background).
 pub fn train_dataset_k(
     ds: &Dataset,
-    params: &LearnParams,
+    params: &ValidParams,
     k: Option<usize>,
 ) -> Result<(Model, FittedDataset), String> {
     let points: Vec<Point> = ds
@@ -80,23 +96,32 @@ pub fn train_dataset_k(
         .map(|p| [p.pose.x, p.pose.y, p.pose.theta])
         .collect();
     let before: Vec<bool> = ds.points.iter().map(|p| p.before).collect();
-    let seed = derive_seed(params.seed, &ds.key);
-    let selection = match k {
-        None => kfold::select_k(&points, params, seed).map_err(|e| e.to_string())?,
-        Some(k) => KSelection {
-            k,
-            folds: 0,
-            cap: k,
-            scores: vec![],
-        },
+    let seed = dataset_seed(params.seed, points.len());
+    let (selection, fit) = match k {
+        None => kselect::select_and_fit(&points, params, seed).map_err(|e| e.to_string())?,
+        Some(k) => {
+            let background = params
+                .k_method
+                .has_background()
+                .then(|| background_log_density(&points));
+            let fit = gmm::fit_with_background(
+                &points,
+                k,
+                &kfold::em_settings(params),
+                sub_seed(seed, 0, 0),
+                background,
+            )
+            .map_err(|e| e.to_string())?;
+            let selection = KSelection {
+                k,
+                folds: 0,
+                cap: k,
+                scores: vec![],
+                method: params.k_method,
+            };
+            (selection, fit)
+        }
     };
-    let fit = gmm::fit(
-        &points,
-        selection.k,
-        &kfold::em_settings(params),
-        sub_seed(seed, 0, 0),
-    )
-    .map_err(|e| e.to_string())?;
     let labels = fit.gmm.labels(&points);
     let ranked = ranking::rank(&points, &labels, selection.k)
         .ok_or_else(|| "no cluster has 2 or more points".to_string())?;
@@ -125,6 +150,7 @@ pub fn train_dataset_k(
         dataset: ds.clone(),
         labels,
         components: fit.gmm.components.clone(),
+        background: fit.gmm.background,
         cluster_pis: ranked.cluster_pis,
         selection,
         fit: fit.report,
@@ -151,7 +177,11 @@ pub fn train_with_threads(
     params: &LearnParams,
     threads: usize,
 ) -> Result<TrainedTemplate, LearnError> {
-    params.validate().map_err(LearnError::InvalidParams)?;
+    let params = params
+        .clone()
+        .check()
+        .map_err(|e| LearnError::InvalidParams(e.0))?;
+    let params = &params;
     if placements.is_empty() {
         return Err(LearnError::NoPlacements);
     }
@@ -182,7 +212,7 @@ pub fn train_with_threads(
     template::sort_models(&mut models);
     let plans = template::default_plans(&models, &items);
     Ok(TrainedTemplate {
-        params: params.clone(),
+        params: params.params().clone(),
         items,
         total_placements: set.total_placements,
         min_points: set.min_points,

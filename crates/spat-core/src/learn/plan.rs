@@ -7,12 +7,13 @@
 //! ∅, computed by an exact dynamic programme over u32 bitmasks (`C(∅) = 0`,
 //! `C(S) = min_{i∈S} Φ*(i, S) + C(S∖{i})`); [`optimal_cost_dijkstra`] runs Dijkstra on the
 //! explicit petgraph graph of Alg. 4 and must agree. Valid models are used first; if they
-//! cannot place every item, all models are used and the plan says so. Ties within 1e-9 are
-//! broken deterministically: surface < POI < item, then reference name, then item name.
+//! cannot place every item, all models are used and the plan says so. Ties (values equal
+//! up to a relative 1e-9, [`super::ties`]) are broken deterministically: surface < POI < item, then reference name, then item name.
 //! A caller may pin one model per item; the plan then uses exactly that model.
 
 use super::dataset::{RefKind, Reference};
 use super::template::Model;
+use super::ties::{less, tie_classes, ties};
 use petgraph::algo::dijkstra;
 use petgraph::graph::{DiGraph, NodeIndex};
 use serde::{Deserialize, Serialize};
@@ -24,7 +25,6 @@ use utoipa::ToSchema;
 pub const MAX_OPTIMAL_ITEMS: usize = 24;
 /// Largest item count of the explicit Dijkstra graph.
 pub const MAX_DIJKSTRA_ITEMS: usize = 16;
-const EPS: f64 = 1e-9;
 
 /// Planner errors.
 #[derive(Debug, Clone, PartialEq, Error, Serialize, Deserialize, ToSchema)]
@@ -159,11 +159,14 @@ fn candidates(
         });
     }
     for cs in &mut out {
-        cs.sort_by(|a, b| {
-            a.rank
-                .total_cmp(&b.rank)
+        let ranks: Vec<f64> = cs.iter().map(|c| c.rank).collect();
+        let class = tie_classes(&ranks);
+        let mut keyed: Vec<(usize, Cand)> = class.into_iter().zip(cs.drain(..)).collect();
+        keyed.sort_by(|(ca, a), (cb, b)| {
+            ca.cmp(cb)
                 .then_with(|| tie_key(models, a).cmp(&tie_key(models, b)))
         });
+        cs.extend(keyed.into_iter().map(|(_, c)| c));
     }
     Ok(out)
 }
@@ -222,9 +225,8 @@ fn greedy_run(models: &[Model], cands: &[Vec<Cand>], todo: &[usize]) -> Option<V
                 let better = match best {
                     None => true,
                     Some(b) => {
-                        c.rank < b.rank - EPS
-                            || ((c.rank - b.rank).abs() <= EPS
-                                && tie_key(models, c) < tie_key(models, b))
+                        less(c.rank, b.rank)
+                            || (ties(c.rank, b.rank) && tie_key(models, c) < tie_key(models, b))
                     }
                 };
                 if better {
@@ -368,9 +370,9 @@ fn dp_run(models: &[Model], cands: &[Vec<Cand>], todo: &[usize]) -> Option<Vec<C
                 continue;
             };
             let total = c.rank + cr;
-            let better = if best_c == u32::MAX || total < best - EPS {
+            let better = if best_c == u32::MAX || less(total, best) {
                 true
-            } else if total <= best + EPS {
+            } else if ties(total, best) {
                 tie_key(models, &pool[c.src]) < tie_key(models, &pool[best_c as usize])
             } else {
                 false

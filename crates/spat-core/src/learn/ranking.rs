@@ -64,10 +64,14 @@ pub struct Ranked {
 }
 
 /// Chooses the cluster with the smallest π_c. `None` when no cluster has 2 points.
+/// Labels ≥ `k` (points a background component explains) belong to no cluster, but
+/// count in |dataset|.
 pub fn rank(points: &[Point], labels: &[usize], k: usize) -> Option<Ranked> {
     let mut members: Vec<Vec<Point>> = vec![Vec::new(); k];
     for (p, &l) in points.iter().zip(labels) {
-        members[l].push(*p);
+        if let Some(m) = members.get_mut(l) {
+            m.push(*p);
+        }
     }
     let cluster_pis: Vec<Option<f64>> = members
         .iter()

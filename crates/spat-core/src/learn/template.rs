@@ -9,11 +9,12 @@
 
 use super::LearnError;
 use super::dataset::{Dataset, RefKind, Reference};
-use super::gmm::{Component, FitReport, sample_gaussian};
+use super::gmm::{Background, Component, FitReport, sample_gaussian};
 use super::kfold::KSelection;
 use super::params::LearnParams;
 use super::plan::{Plan, PlanError, PlanOptions, greedy_plan, optimal_plan};
 use super::ranking::phi;
+use super::ties::tie_classes;
 use crate::geometry::Pose;
 use crate::model::Layout;
 use rand::SeedableRng;
@@ -39,7 +40,7 @@ pub struct Model {
     pub valid: bool,
     /// Points of the dataset.
     pub n: usize,
-    /// Components chosen by Alg. 1.
+    /// Gaussian components, as chosen by the K method of the parameters.
     pub k: usize,
     /// Total log-likelihood of the dataset under the final mixture.
     pub log_likelihood: f64,
@@ -66,9 +67,13 @@ impl Model {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct FittedDataset {
     pub dataset: Dataset,
-    /// Hard cluster of each point (same order as `dataset.points`).
+    /// Hard cluster of each point (same order as `dataset.points`); `components.len()`
+    /// for points the background explains best.
     pub labels: Vec<usize>,
     pub components: Vec<Component>,
+    /// The uniform background component of a noise-aware K method.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub background: Option<Background>,
     /// π_c of each component (`null` below 2 points).
     pub cluster_pis: Vec<Option<f64>>,
     pub selection: KSelection,
@@ -203,18 +208,18 @@ impl TrainedTemplate {
     /// Valid models of `item`, best (smallest π) first, optionally only those whose
     /// reference is in `present` (multi-hypothesis answer).
     pub fn hypotheses(&self, item: &str, present: Option<&BTreeSet<Reference>>) -> Vec<&Model> {
-        let mut v: Vec<&Model> = self
+        let v: Vec<&Model> = self
             .models
             .iter()
             .filter(|m| {
                 m.item == item && m.valid && present.is_none_or(|p| p.contains(&m.reference))
             })
             .collect();
-        v.sort_by(|a, b| {
-            a.pi.total_cmp(&b.pi)
-                .then_with(|| a.reference.cmp(&b.reference))
-        });
-        v
+        let pis: Vec<f64> = v.iter().map(|m| m.pi).collect();
+        let class = tie_classes(&pis);
+        let mut ranked: Vec<(usize, &Model)> = class.into_iter().zip(v).collect();
+        ranked.sort_by(|(ca, a), (cb, b)| ca.cmp(cb).then_with(|| a.reference.cmp(&b.reference)));
+        ranked.into_iter().map(|(_, m)| m).collect()
     }
 
     /// Eq. 5.1: the valid model of `item` with the smallest π whose reference is present.
@@ -279,14 +284,27 @@ impl TrainedTemplate {
     }
 }
 
-/// Template order: Φ, then π, then key.
+/// Template order: Φ, then π (values equal up to a relative 1e-9 tie), then the tie
+/// order: reference kind (surface < POI < item), reference name, item name.
 pub fn sort_models(models: &mut [Model]) {
-    models.sort_by(|a, b| {
-        a.phi
-            .total_cmp(&b.phi)
-            .then(a.pi.total_cmp(&b.pi))
-            .then_with(|| a.key.cmp(&b.key))
+    let phis: Vec<f64> = models.iter().map(|m| m.phi).collect();
+    let pis: Vec<f64> = models.iter().map(|m| m.pi).collect();
+    let (phi_class, pi_class) = (tie_classes(&phis), tie_classes(&pis));
+    let mut keyed: Vec<(usize, usize, Model)> = models
+        .iter()
+        .cloned()
+        .enumerate()
+        .map(|(i, m)| (phi_class[i], pi_class[i], m))
+        .collect();
+    keyed.sort_by(|a, b| {
+        (a.0, a.1)
+            .cmp(&(b.0, b.1))
+            .then_with(|| a.2.reference.cmp(&b.2.reference))
+            .then_with(|| a.2.item.cmp(&b.2.item))
     });
+    for (slot, (_, _, m)) in models.iter_mut().zip(keyed) {
+        *slot = m;
+    }
 }
 
 /// Both plans with default options.

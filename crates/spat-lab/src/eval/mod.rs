@@ -1,6 +1,7 @@
 //! Thesis experiments re-run from the command line (`spat eval <name>`): [`run`] dispatches
 //! every experiment by name, so the CLI calls one function.
 
+pub mod kselect;
 pub mod search_eval;
 pub mod templates;
 
@@ -16,7 +17,16 @@ pub struct EvalOptions {
 }
 
 /// Every experiment [`run`] knows, in the order the CLI lists them.
-pub const EXPERIMENTS: [&str; 5] = ["tower", "pyramid", "household", "apartment", "mobility"];
+pub const EXPERIMENTS: [&str; 8] = [
+    "tower",
+    "pyramid",
+    "household",
+    "apartment",
+    "mobility",
+    "kselect-small",
+    "kselect",
+    "kselect-full",
+];
 
 /// Runs the experiment `name` and returns its printed report (tables, or JSON with
 /// `opts.json`).
@@ -24,6 +34,9 @@ pub fn run(name: &str, opts: &EvalOptions) -> anyhow::Result<String> {
     match name {
         "tower" | "pyramid" | "household" => templates::run(name, opts),
         "apartment" | "mobility" => search_eval::run(name, opts),
+        "kselect-small" => kselect::run(kselect::GridSize::Small, opts),
+        "kselect" => kselect::run(kselect::GridSize::Default, opts),
+        "kselect-full" => kselect::run(kselect::GridSize::Full, opts),
         other => anyhow::bail!(
             "unknown experiment {other:?}: choose one of {}",
             EXPERIMENTS.join(", ")

@@ -2,8 +2,8 @@
 //! E/M passes until the mean per-point log-likelihood settles.
 
 use super::{
-    Compiled, Component, EmSettings, FitReport, Gmm, GmmError, GmmFit, Point, check_points, diff,
-    dist2,
+    Background, Compiled, Component, EmSettings, FitReport, Gmm, GmmError, GmmFit, Point,
+    check_points, diff, dist2,
 };
 use crate::geometry::wrap_angle;
 use rand::rngs::Xoshiro256PlusPlus;
@@ -160,6 +160,59 @@ fn pass(
     total
 }
 
+/// [`pass`] with a uniform background term `lbg = log w₀ + log density`: also returns the
+/// background's summed responsibility.
+fn pass_background(
+    points: &[Point],
+    compiled: &[Compiled],
+    lbg: f64,
+    stats: &mut [Stats],
+    ls: &mut [f64],
+    ds: &mut [Point],
+) -> (f64, f64) {
+    for s in stats.iter_mut() {
+        *s = Stats::default();
+    }
+    let mut total = 0.0;
+    let mut r0 = 0.0;
+    for p in points {
+        let mut m = lbg;
+        for ((c, l), d) in compiled.iter().zip(ls.iter_mut()).zip(ds.iter_mut()) {
+            let (lp, dd) = c.log_prob(p);
+            *l = lp;
+            *d = dd;
+            if lp > m {
+                m = lp;
+            }
+        }
+        let b = if lbg - m > -36.0 {
+            (lbg - m).exp()
+        } else {
+            0.0
+        };
+        let mut s = b;
+        for l in ls.iter_mut() {
+            let d = *l - m;
+            *l = if d > -36.0 { d.exp() } else { 0.0 };
+            s += *l;
+        }
+        total += m + s.ln();
+        let inv = 1.0 / s;
+        r0 += b * inv;
+        for ((st, l), d) in stats.iter_mut().zip(ls.iter()).zip(ds.iter()) {
+            if *l > 0.0 {
+                st.add(l * inv, d);
+            }
+        }
+    }
+    (total, r0)
+}
+
+/// Background weight at the start of a noise-aware EM run.
+const BACKGROUND_START: f64 = 0.1;
+/// Smallest background weight (keeps its logarithm finite).
+const BACKGROUND_FLOOR: f64 = 1e-12;
+
 fn compile(components: &[Component]) -> Result<Vec<Compiled>, GmmError> {
     components
         .iter()
@@ -174,6 +227,19 @@ pub fn fit(
     k: usize,
     settings: &EmSettings,
     seed: u64,
+) -> Result<GmmFit, GmmError> {
+    fit_with_background(points, k, settings, seed, None)
+}
+
+/// [`fit`] with, when `background` is the log of a constant density, a uniform background
+/// component beside the `k` Gaussians (its weight is learned, starting from 0.1). `None`
+/// is exactly [`fit`].
+pub fn fit_with_background(
+    points: &[Point],
+    k: usize,
+    settings: &EmSettings,
+    seed: u64,
+    background: Option<f64>,
 ) -> Result<GmmFit, GmmError> {
     check_points(points, k)?;
     let n = points.len();
@@ -197,6 +263,12 @@ pub fn fit(
         stats[best].add(1.0, &diff(p, &centers[best]));
     }
     let mut components = m_step(&stats, &centers, n, settings.reg_covar);
+    let mut w0 = BACKGROUND_START;
+    if background.is_some() {
+        for c in &mut components {
+            c.weight *= 1.0 - w0;
+        }
+    }
     let mut compiled = compile(&components)?;
     let mut ls = vec![0.0; k];
     let mut ds = vec![[0.0; 3]; k];
@@ -206,7 +278,21 @@ pub fn fit(
     let mut prev = f64::NEG_INFINITY;
     for it in 1..=settings.max_iter {
         iterations = it;
-        let ll = pass(points, &compiled, &mut stats, &mut ls, &mut ds) / n as f64;
+        let ll = match background {
+            None => pass(points, &compiled, &mut stats, &mut ls, &mut ds),
+            Some(ld) => {
+                let (total, r0) = pass_background(
+                    points,
+                    &compiled,
+                    w0.ln() + ld,
+                    &mut stats,
+                    &mut ls,
+                    &mut ds,
+                );
+                w0 = (r0 / n as f64).max(BACKGROUND_FLOOR);
+                total
+            }
+        } / n as f64;
         history.push(ll);
         let means: Vec<Point> = components.iter().map(|c| c.mean).collect();
         components = m_step(&stats, &means, n, settings.reg_covar);
@@ -219,6 +305,10 @@ pub fn fit(
     }
     let gmm = Gmm {
         components,
+        background: background.map(|log_density| Background {
+            weight: w0,
+            log_density,
+        }),
         compiled,
     };
     let log_likelihood = gmm.score(points);

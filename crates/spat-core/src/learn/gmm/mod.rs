@@ -29,7 +29,7 @@ mod em;
 #[cfg(test)]
 mod tests;
 
-pub use em::{fit, kmeans_pp};
+pub use em::{fit, fit_with_background, kmeans_pp};
 
 /// One point `(x, y, θ)`.
 pub type Point = [f64; 3];
@@ -90,10 +90,28 @@ pub struct FitReport {
     pub history: Vec<f64>,
 }
 
-/// A fitted mixture, with the factors needed to evaluate it quickly.
+/// A uniform background component of a noise-aware mixture: weight and the log of its
+/// constant density (`docs/thesis-map.md`, K methods).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Background {
+    pub weight: f64,
+    pub log_density: f64,
+}
+
+impl Background {
+    /// `log w + log density`, the background's term of the mixture.
+    #[inline(always)]
+    fn log_term(&self) -> f64 {
+        self.weight.ln() + self.log_density
+    }
+}
+
+/// A fitted mixture, with the factors needed to evaluate it quickly. With a
+/// [`Background`], the Gaussian weights and the background weight sum to 1.
 #[derive(Debug, Clone)]
 pub struct Gmm {
     pub components: Vec<Component>,
+    pub background: Option<Background>,
     compiled: Vec<Compiled>,
 }
 
@@ -189,6 +207,7 @@ impl Gmm {
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Gmm {
             components,
+            background: None,
             compiled,
         })
     }
@@ -213,10 +232,18 @@ impl Gmm {
             *l = c.log_prob(x).0;
             m = m.max(*l);
         }
+        let bg = self.background.map(|b| b.log_term());
+        if let Some(b) = bg {
+            m = m.max(b);
+        }
         if !m.is_finite() {
             return m;
         }
-        m + ls.iter().map(|l| (l - m).exp()).sum::<f64>().ln()
+        let mut s = ls.iter().map(|l| (l - m).exp()).sum::<f64>();
+        if let Some(b) = bg {
+            s += (b - m).exp();
+        }
+        m + s.ln()
     }
 
     /// Summed log-likelihood of `points`.
@@ -230,8 +257,10 @@ impl Gmm {
         c.log_prob(x).0 - self.components[k].weight.ln()
     }
 
-    /// Hard cluster of every point: the most responsible component (ties: lowest index).
+    /// Hard cluster of every point: the most responsible component (ties: lowest index);
+    /// `k()` (one past the last Gaussian) for points the background explains best.
     pub fn labels(&self, points: &[Point]) -> Vec<usize> {
+        let bg = self.background.map(|b| b.log_term());
         points
             .iter()
             .map(|p| {
@@ -244,7 +273,10 @@ impl Gmm {
                         best = k;
                     }
                 }
-                best
+                match bg {
+                    Some(b) if b > bl => self.compiled.len(),
+                    _ => best,
+                }
             })
             .collect()
     }

@@ -1,9 +1,9 @@
 //! The block-world experiments: tower (thesis §6.3.1, Tables 6.1–6.2) and pyramid
 //! (§6.3.2, Appendix Tables 1–4).
 
-use super::{Experiment, Part, Row, fmt_plan, fmt_ref, iref, params, plan_steps, sref, table};
+use super::{Experiment, Part, Row, fmt_plan, fmt_ref, iref, plan_steps, sref, table, train_pair};
 use crate::blocks::{self, PyramidCondition, TOWER_BLOCKS, WORLD};
-use spat_core::learn::{Plan, Reference, train};
+use spat_core::learn::{Plan, Reference};
 use std::fmt::Write;
 
 const TOWER_PI: [(&str, &str, f64, f64); 25] = [
@@ -40,7 +40,7 @@ fn block(n: &str) -> &'static str {
 
 pub(super) fn tower(seed: u64) -> anyhow::Result<Experiment> {
     let ps = blocks::tower(25, seed);
-    let t = train(&ps, &blocks::world_layouts(), &params(seed))?;
+    let (t, alg1) = train_pair(&ps, &blocks::world_layouts(), seed)?;
     let rows = |phi: bool| -> Vec<Row> {
         TOWER_PI
             .iter()
@@ -104,7 +104,7 @@ pub(super) fn tower(seed: u64) -> anyhow::Result<Experiment> {
     Ok(Experiment {
         experiment: "tower".into(),
         seed,
-        parts: vec![Part::new("tower".into(), ps.len(), expected, t, out)],
+        parts: vec![Part::new("tower".into(), ps.len(), expected, t, out).beside(alg1)],
     })
 }
 
@@ -338,7 +338,7 @@ pub(super) fn pyramid(seed: u64) -> anyhow::Result<Experiment> {
     let mut parts = Vec::new();
     for (ci, cond) in PyramidCondition::ALL.iter().enumerate() {
         let ps = blocks::pyramid(*cond, 25, seed.wrapping_mul(4).wrapping_add(ci as u64));
-        let t = train(&ps, &blocks::world_layouts(), &params(seed))?;
+        let (t, alg1) = train_pair(&ps, &blocks::world_layouts(), seed)?;
         let rows: Vec<Row> = PYRAMID_TABLES[ci]
             .iter()
             .map(|(a, b, v)| (pblock(a), pref_of(b), *v))
@@ -380,13 +380,16 @@ pub(super) fn pyramid(seed: u64) -> anyhow::Result<Experiment> {
             "  rows placed bottom to top: {}",
             if expected { "yes" } else { "no" }
         );
-        parts.push(Part::new(
-            format!("pyramid: {}", cond.title()),
-            ps.len(),
-            expected,
-            t,
-            out,
-        ));
+        parts.push(
+            Part::new(
+                format!("pyramid: {}", cond.title()),
+                ps.len(),
+                expected,
+                t,
+                out,
+            )
+            .beside(alg1),
+        );
     }
     Ok(Experiment {
         experiment: "pyramid".into(),

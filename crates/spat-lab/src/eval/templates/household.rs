@@ -2,10 +2,10 @@
 //! 5.1–5.3, Appendix Table 5): magazines, dishes, table setting, napkin.
 
 use super::{
-    Experiment, Part, Row, fmt_plan, fmt_ref, iref, params, plans_text, pref, sref, table,
+    Experiment, Part, Row, fmt_plan, fmt_ref, iref, plans_text, pref, sref, table, train_pair,
 };
 use crate::demo;
-use spat_core::learn::{Plan, RefKind, train};
+use spat_core::learn::{Plan, RefKind};
 use spat_core::model::Layout;
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -30,7 +30,7 @@ pub(super) fn household(seed: u64) -> anyhow::Result<Experiment> {
         ("Magazines", pref("Chair"), 2.7769),
     ];
     let ps = demo::generate(&world, "magazines", 516, noise, seed)?;
-    let t = train(&ps, &layouts, &params(seed))?;
+    let (t, alg1) = train_pair(&ps, &layouts, seed)?;
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -54,13 +54,7 @@ pub(super) fn household(seed: u64) -> anyhow::Result<Experiment> {
     let ok = ["Nightstand", "Coffee Table"]
         .iter()
         .all(|s| t.model("Magazines", &sref(s)).is_some_and(|m| m.valid));
-    parts.push(Part::new(
-        "household: magazines".into(),
-        ps.len(),
-        ok,
-        t,
-        out,
-    ));
+    parts.push(Part::new("household: magazines".into(), ps.len(), ok, t, out).beside(alg1));
 
     // §5.4.2: 1744 placements, 4 items.
     let table_5_2: Vec<Row> = vec![
@@ -74,7 +68,7 @@ pub(super) fn household(seed: u64) -> anyhow::Result<Experiment> {
         ("Dirty Mug", iref("Dirty Fork"), 1.0329),
     ];
     let ps = demo::generate(&world, "dishes", 436, noise, seed)?;
-    let t = train(&ps, &layouts, &params(seed))?;
+    let (t, alg1) = train_pair(&ps, &layouts, seed)?;
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -97,7 +91,7 @@ pub(super) fn household(seed: u64) -> anyhow::Result<Experiment> {
                 || s.reference.kind == RefKind::Item
         })
     });
-    parts.push(Part::new("household: dishes".into(), ps.len(), ok, t, out));
+    parts.push(Part::new("household: dishes".into(), ps.len(), ok, t, out).beside(alg1));
 
     // §5.4.3: 678 placements, 4 items.
     let table_5_3: Vec<Row> = vec![
@@ -117,7 +111,7 @@ pub(super) fn household(seed: u64) -> anyhow::Result<Experiment> {
         ("Plate", pref("Chair"), 1.0084),
     ];
     let ps = demo::generate(&world, "table", 170, noise, seed)?;
-    let t = train(&ps, &layouts, &params(seed))?;
+    let (t, alg1) = train_pair(&ps, &layouts, seed)?;
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -150,13 +144,7 @@ pub(super) fn household(seed: u64) -> anyhow::Result<Experiment> {
         "  plate's best surface/POI reference: {}",
         plate_fixed.unwrap_or_else(|| "none".into())
     );
-    parts.push(Part::new(
-        "household: table setting".into(),
-        ps.len(),
-        ok,
-        t,
-        out,
-    ));
+    parts.push(Part::new("household: table setting".into(), ps.len(), ok, t, out).beside(alg1));
 
     // §6.3.3: 900 placements, 5 items.
     let table_a5: Vec<Row> = vec![
@@ -192,7 +180,7 @@ pub(super) fn household(seed: u64) -> anyhow::Result<Experiment> {
         ("Fork", iref("Spoon"), 0.3721),
     ];
     let ps = demo::generate(&world, "napkin", 180, noise, seed)?;
-    let t = train(&ps, &layouts, &params(seed))?;
+    let (t, alg1) = train_pair(&ps, &layouts, seed)?;
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -220,7 +208,7 @@ pub(super) fn household(seed: u64) -> anyhow::Result<Experiment> {
         "  plate|chair first, napkin before fork and spoon: {}",
         if ok { "yes" } else { "no" }
     );
-    parts.push(Part::new("household: napkin".into(), ps.len(), ok, t, out));
+    parts.push(Part::new("household: napkin".into(), ps.len(), ok, t, out).beside(alg1));
 
     Ok(Experiment {
         experiment: "household".into(),

@@ -12,7 +12,11 @@
 
 use super::EvalOptions;
 use serde::Serialize;
-use spat_core::learn::{LearnParams, Model, Plan, Plans, RefKind, Reference, TrainedTemplate};
+use spat_core::learn::{
+    KMethod, LearnParams, Model, Plan, Plans, RefKind, Reference, TrainedTemplate, train,
+};
+use spat_core::model::{Layout, Placement};
+use std::collections::BTreeMap;
 use std::fmt::Write;
 
 mod blocks;
@@ -92,6 +96,9 @@ pub struct Part {
     /// Every model, sorted by Φ then π.
     pub models: Vec<Model>,
     pub plans: Plans,
+    /// Every model and both plans with K by the thesis's Alg. 1, for comparison.
+    pub alg1_models: Vec<Model>,
+    pub alg1_plans: Option<Plans>,
     #[serde(skip)]
     pub template: TrainedTemplate,
     #[serde(skip)]
@@ -113,8 +120,18 @@ impl Part {
             models: template.models.clone(),
             plans: template.plans.clone(),
             template,
+            alg1_models: vec![],
+            alg1_plans: None,
             text,
         }
+    }
+
+    /// Adds the same task trained with Alg. 1, and the side-by-side comparison.
+    fn beside(mut self, alg1: TrainedTemplate) -> Part {
+        side_by_side(&mut self.text, &self.template, &alg1);
+        self.alg1_models = alg1.models;
+        self.alg1_plans = Some(alg1.plans);
+        self
     }
 }
 
@@ -274,6 +291,90 @@ fn params(seed: u64) -> LearnParams {
     LearnParams {
         seed,
         ..Default::default()
+    }
+}
+
+/// Trains with the default parameters (K by the noise-aware default) and, for the side
+/// by side comparison, with the thesis's Alg. 1.
+fn train_pair(
+    ps: &[Placement],
+    layouts: &BTreeMap<i64, Layout>,
+    seed: u64,
+) -> anyhow::Result<(TrainedTemplate, TrainedTemplate)> {
+    let t = train(ps, layouts, &params(seed))?;
+    let alg1 = train(
+        ps,
+        layouts,
+        &LearnParams {
+            k_method: KMethod::ThesisCv,
+            ..params(seed)
+        },
+    )?;
+    Ok((t, alg1))
+}
+
+/// One line per plan: `item|reference` steps and the cost.
+fn plan_line(p: Option<&Plan>) -> String {
+    match p {
+        None => "(no plan)".into(),
+        Some(p) => format!(
+            "{}  (cost {:.4}{})",
+            p.steps
+                .iter()
+                .map(|s| format!("{}|{}", s.item, fmt_ref(&s.reference)))
+                .collect::<Vec<_>>()
+                .join(" → "),
+            p.cost,
+            if p.used_all_models {
+                ", all models"
+            } else {
+                ""
+            }
+        ),
+    }
+}
+
+/// Valid hypotheses per item and both plans of two templates, side by side.
+fn side_by_side(out: &mut String, t: &TrainedTemplate, alg1: &TrainedTemplate) {
+    let name = |t: &TrainedTemplate| t.params.k_method.name();
+    let _ = writeln!(
+        out,
+        "Side by side — K by {} (default) | K by {} (thesis Alg. 1):",
+        name(t),
+        name(alg1)
+    );
+    for item in &t.items {
+        let hyps = |t: &TrainedTemplate| {
+            let v: Vec<String> = t
+                .hypotheses(item, None)
+                .iter()
+                .map(|m| format!("{} π {:.3} K {}", fmt_ref(&m.reference), m.pi, m.k))
+                .collect();
+            if v.is_empty() {
+                "none valid".to_string()
+            } else {
+                v.join(", ")
+            }
+        };
+        let _ = writeln!(out, "  {item} valid hypotheses:");
+        let _ = writeln!(out, "    {:<10} {}", name(t), hyps(t));
+        let _ = writeln!(out, "    {:<10} {}", name(alg1), hyps(alg1));
+    }
+    for (what, a, b) in [
+        (
+            "greedy",
+            t.plans.greedy.as_ref(),
+            alg1.plans.greedy.as_ref(),
+        ),
+        (
+            "optimal",
+            t.plans.optimal.as_ref(),
+            alg1.plans.optimal.as_ref(),
+        ),
+    ] {
+        let _ = writeln!(out, "  {what} plan:");
+        let _ = writeln!(out, "    {:<10} {}", name(t), plan_line(a));
+        let _ = writeln!(out, "    {:<10} {}", name(alg1), plan_line(b));
     }
 }
 

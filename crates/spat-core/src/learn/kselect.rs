@@ -1,0 +1,393 @@
+//! The number of components K: the thesis's Alg. 1 ([`KMethod::ThesisCv`], in
+//! [`super::kfold`]) and noise-aware alternatives chosen by measurement
+//! (`spat eval kselect`, `bench/RESULTS-kselect.md`; the departure is documented in
+//! `docs/thesis-map.md`).
+//!
+//! Crowd datasets carry 10–30 % placements that belong to no cluster. Alg. 1 explains
+//! them with extra Gaussians, because extra Gaussians do fit uniform noise better. The
+//! noise-aware methods add a uniform *background* component to the mixture (constant
+//! density over the dataset's region: the convex hull of (x, y) times the full circle of
+//! θ), so the Gaussians only have to explain the clusters people made:
+//! - [`KMethod::NoiseBic`]: EM with background for K = 1, 2, …; the K of smallest BIC
+//!   (`−2·log L + p·ln n`, p = 10K − 1 + 1 free parameters); the search stops two K past
+//!   the best. No cross-validation, so it is also about an order of magnitude faster.
+//! - [`KMethod::NoiseCv`]: the same mixtures scored by n-fold cross-validation on one
+//!   partition, with the paired one-standard-error rule (the smallest K whose held-out
+//!   log-likelihood is within one standard error of the best K's).
+//! - [`KMethod::Bic`] and [`KMethod::CvOneSe`]: the same two rules without background, for
+//!   comparison.
+
+use super::gmm::{self, EmSettings, GmmError, GmmFit, Point};
+use super::kfold::{self, KScore, KSelection, em_settings};
+use super::params::ValidParams;
+use crate::rng::sub_seed;
+use rand::SeedableRng;
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::seq::SliceRandom;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+/// How K is chosen for a dataset.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Hash,
+    Default,
+    Serialize,
+    Deserialize,
+    ToSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum KMethod {
+    /// Thesis Alg. 1: K grows while the 10-fold held-out log-likelihood rises (a fresh
+    /// partition per K). Kept to reproduce the thesis.
+    ThesisCv,
+    /// Cross-validation on one partition, paired one-standard-error rule, no background.
+    CvOneSe,
+    /// Smallest BIC, no background.
+    Bic,
+    /// Gaussians plus a uniform background, smallest BIC (the default: see
+    /// `bench/RESULTS-kselect.md`).
+    #[default]
+    NoiseBic,
+    /// Gaussians plus a uniform background, cross-validation with the paired
+    /// one-standard-error rule.
+    NoiseCv,
+}
+
+impl KMethod {
+    /// Every method, in the order reports list them.
+    pub const ALL: [KMethod; 5] = [
+        KMethod::ThesisCv,
+        KMethod::CvOneSe,
+        KMethod::Bic,
+        KMethod::NoiseBic,
+        KMethod::NoiseCv,
+    ];
+
+    /// The serde name (`thesis_cv`, `noise_bic`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            KMethod::ThesisCv => "thesis_cv",
+            KMethod::CvOneSe => "cv_one_se",
+            KMethod::Bic => "bic",
+            KMethod::NoiseBic => "noise_bic",
+            KMethod::NoiseCv => "noise_cv",
+        }
+    }
+
+    /// True for the methods whose mixtures have a uniform background component.
+    pub fn has_background(self) -> bool {
+        matches!(self, KMethod::NoiseBic | KMethod::NoiseCv)
+    }
+}
+
+/// How many K past the best one the BIC and one-SE searches look before stopping.
+const PATIENCE: usize = 2;
+
+/// log of the background density of a dataset: `−log(area · 2π)`, the area being that of
+/// the convex hull of the (x, y) points (floored at 1 mm², so identical points stay
+/// finite). Invariant under rigid transforms of the points.
+pub fn background_log_density(points: &[Point]) -> f64 {
+    let area = hull_area(points).max(1e-6);
+    -(area * std::f64::consts::TAU).ln()
+}
+
+/// Area of the convex hull of the (x, y) coordinates (Andrew's monotone chain).
+pub fn hull_area(points: &[Point]) -> f64 {
+    let mut p: Vec<(f64, f64)> = points.iter().map(|q| (q[0], q[1])).collect();
+    p.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    p.dedup();
+    if p.len() < 3 {
+        return 0.0;
+    }
+    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
+    let mut hull: Vec<(f64, f64)> = Vec::with_capacity(2 * p.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &(f64, f64)>> = if pass == 0 {
+            Box::new(p.iter())
+        } else {
+            Box::new(p.iter().rev())
+        };
+        for &q in iter {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(q);
+        }
+        hull.pop();
+    }
+    let mut a = 0.0;
+    for i in 0..hull.len() {
+        let (x0, y0) = hull[i];
+        let (x1, y1) = hull[(i + 1) % hull.len()];
+        a += x0 * y1 - x1 * y0;
+    }
+    0.5 * a.abs()
+}
+
+/// Free parameters of a mixture of `k` full-covariance 3-D Gaussians (and a background).
+fn free_parameters(k: usize, background: bool) -> f64 {
+    (9 * k + k - 1 + usize::from(background)) as f64
+}
+
+/// EM with `inits` k-means++ starts (the best log-likelihood wins).
+fn fit_best(
+    points: &[Point],
+    k: usize,
+    settings: &EmSettings,
+    seed: u64,
+    background: Option<f64>,
+    inits: usize,
+) -> Result<GmmFit, GmmError> {
+    let mut best: Option<GmmFit> = None;
+    let mut last_err = None;
+    for i in 0..inits.max(1) {
+        let s = if i == 0 {
+            seed
+        } else {
+            sub_seed(seed, 0xE, i as u64)
+        };
+        match gmm::fit_with_background(points, k, settings, s, background) {
+            Ok(f) => {
+                if best
+                    .as_ref()
+                    .is_none_or(|b| f.report.log_likelihood > b.report.log_likelihood)
+                {
+                    best = Some(f);
+                }
+            }
+            Err(e) => last_err = Some(e),
+        }
+    }
+    best.ok_or_else(|| last_err.expect("at least one init"))
+}
+
+/// Largest K tried by the BIC search: `k_max`, and at least 4 points per component.
+fn bic_cap(n: usize, k_max: usize) -> usize {
+    k_max.min(n / 4).max(1)
+}
+
+/// Chooses K (and fits the final mixture on all points) by `method`.
+pub fn select_and_fit(
+    points: &[Point],
+    params: &ValidParams,
+    seed: u64,
+) -> Result<(KSelection, GmmFit), GmmError> {
+    let method = params.k_method;
+    let settings = em_settings(params);
+    let background = method
+        .has_background()
+        .then(|| background_log_density(points));
+    match method {
+        KMethod::ThesisCv => {
+            let sel = kfold::select_k(points, params, seed)?;
+            let fit = gmm::fit(points, sel.k, &settings, sub_seed(seed, 0, 0))?;
+            Ok((sel, fit))
+        }
+        KMethod::Bic | KMethod::NoiseBic => select_bic(points, params, seed, background),
+        KMethod::CvOneSe | KMethod::NoiseCv => {
+            let sel = select_cv_one_se(points, params, seed, background)?;
+            let fit = fit_best(
+                points,
+                sel.k,
+                &settings,
+                sub_seed(seed, 0, 0),
+                background,
+                params.em_inits,
+            )?;
+            Ok((sel, fit))
+        }
+    }
+}
+
+/// K of smallest BIC; the fit at that K is the final mixture.
+fn select_bic(
+    points: &[Point],
+    params: &ValidParams,
+    seed: u64,
+    background: Option<f64>,
+) -> Result<(KSelection, GmmFit), GmmError> {
+    gmm::check_points(points, 1)?;
+    let n = points.len();
+    let cap = bic_cap(n, params.k_max);
+    let settings = em_settings(params);
+    let ln_n = (n as f64).ln();
+    let mut best: Option<(f64, GmmFit)> = None;
+    let mut best_k = 1;
+    let mut scores = Vec::new();
+    for k in 1..=cap {
+        let fit = match fit_best(
+            points,
+            k,
+            &settings,
+            sub_seed(seed, k as u64, 0),
+            background,
+            params.em_inits,
+        ) {
+            Ok(f) => f,
+            Err(e) if k == 1 => return Err(e),
+            Err(_) => break,
+        };
+        let bic =
+            -2.0 * fit.report.log_likelihood + free_parameters(k, background.is_some()) * ln_n;
+        scores.push(KScore {
+            k,
+            heldout_log_likelihood: None,
+            bic: bic.is_finite().then_some(bic),
+        });
+        if bic.is_finite() && best.as_ref().is_none_or(|(b, _)| bic < *b) {
+            best = Some((bic, fit));
+            best_k = k;
+        }
+        if k >= best_k + PATIENCE {
+            break;
+        }
+    }
+    let (_, fit) = best.ok_or(GmmError::SingularCovariance { component: 0 })?;
+    Ok((
+        KSelection {
+            k: best_k,
+            folds: 0,
+            cap,
+            scores,
+            method: params.k_method,
+        },
+        fit,
+    ))
+}
+
+/// Held-out log-likelihood of each fold for `k` components on one partition
+/// (`None` when a fold's EM fails).
+fn fold_scores(
+    points: &[Point],
+    order: &[usize],
+    folds: usize,
+    k: usize,
+    settings: &EmSettings,
+    seed: u64,
+    background: Option<f64>,
+) -> Option<Vec<f64>> {
+    let mut train = Vec::with_capacity(points.len());
+    let mut val = Vec::with_capacity(points.len() / folds + 1);
+    let mut out = Vec::with_capacity(folds);
+    for f in 0..folds {
+        train.clear();
+        val.clear();
+        for (p, &i) in order.iter().enumerate() {
+            if p % folds == f {
+                val.push(points[i]);
+            } else {
+                train.push(points[i]);
+            }
+        }
+        let fit = gmm::fit_with_background(
+            &train,
+            k,
+            settings,
+            sub_seed(seed, k as u64, f as u64 + 1),
+            background,
+        )
+        .ok()?;
+        let s = fit.gmm.score(&val);
+        if !s.is_finite() {
+            return None;
+        }
+        out.push(s);
+    }
+    Some(out)
+}
+
+/// n-fold CV on one partition for K = 1, 2, … (two past the best), then the smallest K
+/// whose summed held-out log-likelihood is within one standard error (of the paired
+/// per-fold differences) of the best K's.
+fn select_cv_one_se(
+    points: &[Point],
+    params: &ValidParams,
+    seed: u64,
+    background: Option<f64>,
+) -> Result<KSelection, GmmError> {
+    gmm::check_points(points, 1)?;
+    let n = points.len();
+    if n < 2 {
+        return Ok(KSelection {
+            k: 1,
+            folds: 0,
+            cap: 1,
+            scores: vec![],
+            method: params.k_method,
+        });
+    }
+    let folds = params.folds.min(n);
+    let cap = params.k_max.min(n - n.div_ceil(folds)).max(1);
+    let settings = em_settings(params);
+    let mut order: Vec<usize> = (0..n).collect();
+    order.shuffle(&mut Xoshiro256PlusPlus::seed_from_u64(sub_seed(
+        seed, 0, 0xF,
+    )));
+    let mut curves: Vec<Vec<f64>> = Vec::new();
+    let mut scores = Vec::new();
+    let mut best_k = 0;
+    let mut best_total = f64::NEG_INFINITY;
+    for k in 1..=cap {
+        let Some(s) = fold_scores(points, &order, folds, k, &settings, seed, background) else {
+            scores.push(KScore {
+                k,
+                heldout_log_likelihood: None,
+                bic: None,
+            });
+            break;
+        };
+        let total: f64 = s.iter().sum();
+        scores.push(KScore {
+            k,
+            heldout_log_likelihood: Some(total),
+            bic: None,
+        });
+        curves.push(s);
+        if total > best_total {
+            best_total = total;
+            best_k = k;
+        }
+        if k >= best_k + PATIENCE {
+            break;
+        }
+    }
+    if best_k == 0 {
+        return Err(GmmError::SingularCovariance { component: 0 });
+    }
+    let best = &curves[best_k - 1];
+    let mut chosen = best_k;
+    for k in 1..best_k {
+        let d: Vec<f64> = best
+            .iter()
+            .zip(&curves[k - 1])
+            .map(|(b, c)| b - c)
+            .collect();
+        let f = d.len() as f64;
+        let mean = d.iter().sum::<f64>() / f;
+        let var = d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (f - 1.0).max(1.0);
+        // Summed difference and its standard error.
+        if mean * f <= (var * f).sqrt() {
+            chosen = k;
+            break;
+        }
+    }
+    Ok(KSelection {
+        k: chosen,
+        folds,
+        cap,
+        scores,
+        method: params.k_method,
+    })
+}
