@@ -79,8 +79,16 @@ fn golden_vector() {
     // Alg. 1 with full covariances prefers K = 1 here: with leave-one-out, a 4-point
     // training cluster in 3-D has a near-flat covariance that the held-out fifth point
     // falls far outside of. Then the one cluster is the whole dataset.
-    let (m1, f1) = train_dataset(&ds, &LearnParams::default().check().unwrap()).unwrap();
+    let thesis = LearnParams {
+        k_method: KMethod::ThesisCv,
+        ..Default::default()
+    };
+    let (m1, f1) = train_dataset(&ds, &thesis.check().unwrap()).unwrap();
     assert_eq!(m1.k, 1, "{:?}", f1.selection);
+    // The default (Gaussians + background, BIC) finds the two clusters and the golden π.
+    let (m2, f2) = train_dataset(&ds, &LearnParams::default().check().unwrap()).unwrap();
+    assert_eq!(m2.k, 2, "{:?}", f2.selection);
+    assert!((m2.pi - 2.083259).abs() < 1e-6, "π = {}", m2.pi);
 }
 
 #[test]
@@ -112,7 +120,7 @@ fn pi_invariant_under_rigid_motion() {
     let flags: Vec<bool> = (0..300).map(|i| i % 3 == 0).collect();
     let (m0, f0) = train_dataset(
         &dataset_of(&pts, &flags, Reference::item("x")),
-        &LearnParams::default(),
+        &LearnParams::default().check().unwrap(),
     )
     .unwrap();
     let motion = Pose::new(-1.5, 0.25, 1.1);
@@ -125,7 +133,7 @@ fn pi_invariant_under_rigid_motion() {
         .collect();
     let (m1, f1) = train_dataset(
         &dataset_of(&moved, &flags, Reference::item("x")),
-        &LearnParams::default(),
+        &LearnParams::default().check().unwrap(),
     )
     .unwrap();
     assert_eq!(f0.selection.k, f1.selection.k);

@@ -90,12 +90,21 @@ impl KMethod {
 /// How many K past the best one the BIC and one-SE searches look before stopping.
 const PATIENCE: usize = 2;
 
+/// Fewest points for which a background component is fitted.
+pub const MIN_BACKGROUND_POINTS: usize = 10;
+/// Smallest hull area (m²) for which a background component is fitted.
+pub const MIN_BACKGROUND_AREA: f64 = 1e-6;
+
 /// log of the background density of a dataset: `−log(area · 2π)`, the area being that of
-/// the convex hull of the (x, y) points (floored at 1 mm², so identical points stay
-/// finite). Invariant under rigid transforms of the points.
-pub fn background_log_density(points: &[Point]) -> f64 {
-    let area = hull_area(points).max(1e-6);
-    -(area * std::f64::consts::TAU).ln()
+/// the convex hull of the (x, y) points. Invariant under rigid transforms of the points.
+/// `None` (no background) below [`MIN_BACKGROUND_POINTS`] points or a hull area of
+/// [`MIN_BACKGROUND_AREA`]: a region that small is no evidence of uniform noise.
+pub fn background_log_density(points: &[Point]) -> Option<f64> {
+    if points.len() < MIN_BACKGROUND_POINTS {
+        return None;
+    }
+    let area = hull_area(points);
+    (area >= MIN_BACKGROUND_AREA).then(|| -(area * std::f64::consts::TAU).ln())
 }
 
 /// Area of the convex hull of the (x, y) coordinates (Andrew's monotone chain).
@@ -186,9 +195,11 @@ pub fn select_and_fit(
 ) -> Result<(KSelection, GmmFit), GmmError> {
     let method = params.k_method;
     let settings = em_settings(params);
-    let background = method
-        .has_background()
-        .then(|| background_log_density(points));
+    let background = if method.has_background() {
+        background_log_density(points)
+    } else {
+        None
+    };
     match method {
         KMethod::ThesisCv => {
             let sel = kfold::select_k(points, params, seed)?;

@@ -100,10 +100,11 @@ pub fn train_dataset_k(
     let (selection, fit) = match k {
         None => kselect::select_and_fit(&points, params, seed).map_err(|e| e.to_string())?,
         Some(k) => {
-            let background = params
-                .k_method
-                .has_background()
-                .then(|| background_log_density(&points));
+            let background = if params.k_method.has_background() {
+                background_log_density(&points)
+            } else {
+                None
+            };
             let fit = gmm::fit_with_background(
                 &points,
                 k,
@@ -122,9 +123,17 @@ pub fn train_dataset_k(
             (selection, fit)
         }
     };
-    let labels = fit.gmm.labels(&points);
-    let ranked = ranking::rank(&points, &labels, selection.k)
-        .ok_or_else(|| "no cluster has 2 or more points".to_string())?;
+    let mut labels = fit.gmm.labels(&points);
+    let mut ranked = ranking::rank(&points, &labels, selection.k);
+    if ranked.is_none() && fit.gmm.background.is_some() {
+        // The background explains all but single points: rank the Gaussians' own
+        // clusters instead, as a mixture without background would.
+        let mut gaussians = fit.gmm.clone();
+        gaussians.background = None;
+        labels = gaussians.labels(&points);
+        ranked = ranking::rank(&points, &labels, selection.k);
+    }
+    let ranked = ranked.ok_or_else(|| "no cluster has 2 or more points".to_string())?;
     let psi = ranking::psi(&fit.gmm, ranked.cluster, &points, &labels, &before);
     let c = &fit.gmm.components[ranked.cluster];
     let mut model = Model {

@@ -55,7 +55,7 @@ impl Default for LearnParams {
             folds: 10,
             k_max: 10,
             k_method: KMethod::default(),
-            em_inits: 1,
+            em_inits: 3,
             delta: 1.1,
             alpha: 0.5,
             seed: 0,

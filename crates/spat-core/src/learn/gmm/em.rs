@@ -208,6 +208,49 @@ fn pass_background(
     (total, r0)
 }
 
+/// Points sampled as neighbours by [`dense_half`].
+const DENSITY_SAMPLE: usize = 256;
+/// Neighbour rank whose distance measures density in [`dense_half`].
+const DENSITY_RANK: usize = 4;
+
+/// Indices of the points whose distance to their `DENSITY_RANK`-th nearest neighbour
+/// among a random sample is at most the median: the denser half (uniform noise is
+/// sparse, clusters are dense). O(n · 256).
+fn dense_half(points: &[Point], rng: &mut Xoshiro256PlusPlus) -> Vec<usize> {
+    let n = points.len();
+    if n <= 2 * DENSITY_RANK {
+        return (0..n).collect();
+    }
+    let sample: Vec<Point> = (0..DENSITY_SAMPLE.min(n))
+        .map(|_| points[rng.random_range(0..n)])
+        .collect();
+    let mut near = [f64::INFINITY; DENSITY_RANK + 1];
+    let radius: Vec<f64> = points
+        .iter()
+        .map(|p| {
+            near.fill(f64::INFINITY);
+            for q in &sample {
+                let d = dist2(p, q);
+                if d < near[DENSITY_RANK] {
+                    // Insertion into the sorted list of the smallest distances.
+                    let mut j = DENSITY_RANK;
+                    while j > 0 && near[j - 1] > d {
+                        near[j] = near[j - 1];
+                        j -= 1;
+                    }
+                    near[j] = d;
+                }
+            }
+            // Rank 0 is usually the point itself (distance 0) when it was sampled.
+            near[DENSITY_RANK]
+        })
+        .collect();
+    let mut sorted = radius.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[n / 2];
+    (0..n).filter(|&i| radius[i] <= median).collect()
+}
+
 /// Background weight at the start of a noise-aware EM run.
 const BACKGROUND_START: f64 = 0.1;
 /// Smallest background weight (keeps its logarithm finite).
@@ -244,10 +287,25 @@ pub fn fit_with_background(
     check_points(points, k)?;
     let n = points.len();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let centers: Vec<Point> = kmeans_pp(points, k, &mut rng)
-        .into_iter()
-        .map(|i| points[i])
-        .collect();
+    let centers: Vec<Point> = match background {
+        None => kmeans_pp(points, k, &mut rng)
+            .into_iter()
+            .map(|i| points[i])
+            .collect(),
+        Some(_) => {
+            // Seeds among the denser half of the points, so they do not land on noise.
+            let dense = dense_half(points, &mut rng);
+            let pool: Vec<Point> = if dense.len() >= k {
+                dense.iter().map(|&i| points[i]).collect()
+            } else {
+                points.to_vec()
+            };
+            kmeans_pp(&pool, k, &mut rng)
+                .into_iter()
+                .map(|i| pool[i])
+                .collect()
+        }
+    };
     // Hard assignment to the nearest seed gives the first parameters.
     let mut stats = vec![Stats::default(); k];
     for p in points {
