@@ -2,7 +2,16 @@
 """Side-by-side comparison of SPAT's dataset training with scikit-learn (targets in bench/RESULTS-learn.md).
 
 Both sides fit exactly the same points: the SplitMix64 + Box-Muller generator of
-src/bench/learn.rs (`bench_points`) is repeated here bit for bit (data seed 1, test seed 2).
+crates/spat-lab/src/bench/learn.rs (`bench_points_noisy`) is repeated here bit for bit
+(data seed 1, test seed 2); `--noise 0.3` replaces 30 % of the points (test points too)
+by uniform noise on [-1, 1]^2 x [-pi, pi).
+
+`--method thesis_cv` (default): both sides choose K by Alg. 1.
+`--method noise_bic`: ours is the noise-aware default (Gaussians + uniform background, K of
+smallest BIC, 3 k-means++ starts per K, stop two K past the best); scikit-learn has no
+background component, so its side runs the same search with GaussianMixture.bic
+(n_init=3, cap min(10, n/4), stop two K past the best) -- the same procedure and number of
+fits, the nearest equivalent it offers.
 Both choose K by the thesis's Alg. 1 (thesis §2.4.3, as docs/thesis-map.md reads it): 10 folds, a fresh random partition per K,
 summed held-out log-likelihood from -inf, K grows while it rises, cap 10; then EM on all
 points. scikit-learn: GaussianMixture(covariance_type="full", reg_covar=1e-6, tol=1e-3,
@@ -62,10 +71,16 @@ class SplitMix:
         return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
 
 
-def bench_points(n, seed):
+def bench_points(n, seed, noise=0.0):
     g = SplitMix(seed)
     out = np.empty((n, 3))
     for i in range(n):
+        if noise > 0.0 and g.uniform() < noise:
+            x = -1.0 + 2.0 * g.uniform()
+            y = -1.0 + 2.0 * g.uniform()
+            t = -math.pi + 2.0 * math.pi * g.uniform()
+            out[i] = (x, y, t)
+            continue
         u = g.uniform()
         acc = 0.0
         comp = MIXTURE[-1]
@@ -82,7 +97,7 @@ def bench_points(n, seed):
     return out
 
 
-def gmm(k, seed):
+def gmm(k, seed, n_init=1):
     return GaussianMixture(
         n_components=k,
         covariance_type="full",
@@ -90,7 +105,7 @@ def gmm(k, seed):
         tol=1e-3,
         max_iter=100,
         init_params="k-means++",
-        n_init=1,
+        n_init=n_init,
         random_state=seed,
     )
 
@@ -118,15 +133,35 @@ def select_k(x, folds=10, k_max=10, seed=7):
     return best_k, fits
 
 
-def sklearn_figures(sizes, runs, test):
+def select_bic(x, k_max=10, seed=7, inits=3, patience=2):
+    """K of smallest BIC over fits on all points (the procedure of our noise_bic)."""
+    n = len(x)
+    cap = max(1, min(k_max, n // 4))
+    best_bic, best_k, best_model, fits = math.inf, 1, None, 0
+    for k in range(1, cap + 1):
+        m = gmm(k, seed + 1000 * k, n_init=inits).fit(x)
+        fits += inits
+        b = m.bic(x)
+        if b < best_bic:
+            best_bic, best_k, best_model = b, k, m
+        if k >= best_k + patience:
+            break
+    return best_k, fits, best_model
+
+
+def sklearn_figures(sizes, runs, test, noise=0.0, method="thesis_cv"):
     figs = []
     for n in sizes:
-        x = bench_points(n, 1)
+        x = bench_points(n, 1, noise)
         times = []
         for _ in range(runs):
             t0 = time.perf_counter()
-            k, fits = select_k(x)
-            final = gmm(k, 7).fit(x)
+            if method == "noise_bic":
+                k, fits, final = select_bic(x)
+                fits -= 1  # reported as fits + 1 below
+            else:
+                k, fits = select_k(x)
+                final = gmm(k, 7).fit(x)
             times.append(time.perf_counter() - t0)
         figs.append(
             {
@@ -142,13 +177,14 @@ def sklearn_figures(sizes, runs, test):
     return figs
 
 
-def ours(sizes, runs, repo):
+def ours(sizes, runs, repo, noise=0.0, method="thesis_cv"):
     env = dict(os.environ)
     env["SPAT_BENCH_SIZES"] = ",".join(str(s) for s in sizes)
     env["SPAT_BENCH_RUNS"] = str(runs)
-    env.setdefault("CARGO_TARGET_DIR", "/work/targets/learn")
+    env["SPAT_BENCH_NOISE"] = str(noise)
+    env["SPAT_BENCH_METHOD"] = method
     cmd = [
-        "cargo", "test", "--release", "--no-default-features", "--lib",
+        "cargo", "test", "--release", "-p", "spat-lab", "--lib",
         "bench::learn::tests::json_figures", "--", "--ignored", "--nocapture",
     ]
     out = subprocess.run(cmd, cwd=repo, env=env, capture_output=True, text=True, check=True).stdout
@@ -163,6 +199,8 @@ def main():
     ap.add_argument("--sizes", default="1000,10000,100000")
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--ours-json", help="our figures from a previous run (JSON list)")
+    ap.add_argument("--noise", type=float, default=0.0, help="share of uniform noise points")
+    ap.add_argument("--method", default="thesis_cv", choices=["thesis_cv", "noise_bic"])
     args = ap.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
     repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -174,16 +212,18 @@ def main():
         with open(args.ours_json) as f:
             mine = json.load(f)
     else:
-        mine = ours(sizes, args.runs, repo)
-    test = bench_points(10_000, 2)
+        mine = ours(sizes, args.runs, repo, args.noise, args.method)
+    test = bench_points(10_000, 2, args.noise)
     with threadpool_limits(limits=1):
-        theirs = sklearn_figures(sizes, args.runs, test)
+        theirs = sklearn_figures(sizes, args.runs, test, args.noise, args.method)
 
     print(f"scikit-learn {sklearn.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
           f"one thread (OMP/OPENBLAS/MKL_NUM_THREADS=1 + threadpoolctl), {os.cpu_count()} CPUs, "
           f"load average {os.getloadavg()[0]:.2f}")
-    print("Same points both sides; K by Alg. 1 (10 folds, cap 10); full covariances, reg 1e-6, tol 1e-3, "
-          "max_iter 100, k-means++ init. Medians over", args.runs, "runs.")
+    how = ("K by Alg. 1 (10 folds, cap 10)" if args.method == "thesis_cv"
+           else "K by BIC, 3 starts per K (ours: with a uniform background component)")
+    print(f"Same points both sides ({100 * args.noise:.0f} % uniform noise); {how}; full covariances, "
+          "reg 1e-6, tol 1e-3, max_iter 100, k-means++ init. Medians over", args.runs, "runs.")
     hdr = f"{'points':>8} {'ours':>10} {'sklearn':>10} {'ours/sk':>8} {'speedup':>8} {'K':>5} {'fits':>9} {'LL/pt ours':>11} {'LL/pt sk':>9} {'ΔLL %':>7}"
     print(hdr)
     for a, b in zip(mine, theirs):

@@ -13,13 +13,12 @@
 use crate::demo;
 use crate::synthetic;
 use serde::{Deserialize, Serialize};
-use spat_core::learn::gmm::{self, Point};
-use spat_core::learn::kfold::{em_settings, select_k};
+use spat_core::learn::gmm::Point;
 use spat_core::learn::{
-    LearnParams, PlanOptions, optimal_cost_dijkstra, optimal_plan, train_with_threads,
+    KMethod, LearnParams, PlanOptions, optimal_cost_dijkstra, optimal_plan, select_and_fit,
+    train_with_threads,
 };
 use spat_core::model::Layout;
-use spat_core::rng::sub_seed;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::time::Instant;
@@ -38,9 +37,22 @@ pub const BENCH_MIXTURE: [(f64, [f64; 3], [f64; 3]); 3] = [
 
 /// `n` points of [`BENCH_MIXTURE`] from `seed`.
 pub fn bench_points(n: usize, seed: u64) -> Vec<Point> {
+    bench_points_noisy(n, seed, 0.0)
+}
+
+/// [`bench_points`] where each point is, with probability `noise`, uniform noise on
+/// [−1, 1]² × [−π, π) instead (one extra uniform draw per point when `noise > 0`; with
+/// `noise = 0` the stream is exactly [`bench_points`]'s).
+pub fn bench_points_noisy(n: usize, seed: u64, noise: f64) -> Vec<Point> {
     let mut g = SplitMix::new(seed);
     (0..n)
         .map(|_| {
+            if noise > 0.0 && g.uniform() < noise {
+                let x = g.range_f64(-1.0, 1.0);
+                let y = g.range_f64(-1.0, 1.0);
+                let t = g.range_f64(-std::f64::consts::PI, std::f64::consts::PI);
+                return [x, y, t];
+            }
             let u = g.uniform();
             let mut acc = 0.0;
             let mut c = &BENCH_MIXTURE[BENCH_MIXTURE.len() - 1];
@@ -86,26 +98,47 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-/// Trains one dataset of each size `runs` times (data seed 1, test seed 2).
+/// Trains one dataset of each size `runs` times (data seed 1, test seed 2) with Alg. 1.
 pub fn dataset_figures(sizes: &[usize], runs: &[usize]) -> Vec<DatasetFigure> {
-    let params = LearnParams::default();
-    let test = bench_points(10_000, 2);
+    dataset_figures_with(sizes, runs, 0.0, KMethod::ThesisCv)
+}
+
+/// [`dataset_figures`] on data with a share `noise` of uniform noise (test points too),
+/// K by `method` (with Alg. 1, exactly the thesis's selection and a final fit).
+pub fn dataset_figures_with(
+    sizes: &[usize],
+    runs: &[usize],
+    noise: f64,
+    method: KMethod,
+) -> Vec<DatasetFigure> {
+    let params = LearnParams {
+        k_method: method,
+        ..LearnParams::default()
+    }
+    .check()
+    .expect("default parameters are valid");
+    let test = bench_points_noisy(10_000, 2, noise);
     sizes
         .iter()
         .zip(runs)
         .map(|(&n, &r)| {
-            let pts = bench_points(n, 1);
+            let pts = bench_points_noisy(n, 1, noise);
             let mut times = Vec::new();
             let mut last = None;
             for _ in 0..r.max(1) {
                 let t0 = Instant::now();
-                let sel = select_k(&pts, &params, 7).expect("bench data is finite");
-                let fit =
-                    gmm::fit(&pts, sel.k, &em_settings(&params), sub_seed(7, 0, 0)).expect("fit");
+                let (sel, fit) = select_and_fit(&pts, &params, 7).expect("bench data is finite");
                 times.push(t0.elapsed().as_secs_f64());
                 last = Some((sel, fit));
             }
             let (sel, fit) = last.expect("one run");
+            let fits = match method {
+                KMethod::ThesisCv => sel.scores.len() * sel.folds + 1,
+                KMethod::Bic | KMethod::NoiseBic => sel.scores.len() * params.em_inits,
+                KMethod::CvOneSe | KMethod::NoiseCv => {
+                    sel.scores.len() * sel.folds + params.em_inits
+                }
+            };
             DatasetFigure {
                 n,
                 runs: times.len(),
@@ -113,7 +146,7 @@ pub fn dataset_figures(sizes: &[usize], runs: &[usize]) -> Vec<DatasetFigure> {
                 min_s: times.iter().copied().fold(f64::INFINITY, f64::min),
                 k: sel.k,
                 heldout_mean_ll: fit.gmm.score(&test) / test.len() as f64,
-                fits: sel.scores.len() * sel.folds + 1,
+                fits,
             }
         })
         .collect()
@@ -166,6 +199,38 @@ pub fn run(quick: bool) -> anyhow::Result<String> {
             f.fits,
             f.heldout_mean_ll
         )?;
+    }
+
+    // Noisy datasets: Alg. 1 against the noise-aware default.
+    let (nsizes, nruns): (Vec<usize>, Vec<usize>) = if quick {
+        (vec![10_000], vec![3])
+    } else {
+        (vec![10_000, 100_000], vec![5, 3])
+    };
+    writeln!(
+        out,
+        "\nOne dataset with 30 % uniform noise, 1 thread (held-out points noisy too):"
+    )?;
+    writeln!(
+        out,
+        "  {:>8} {:>10} {:>5} {:>10} {:>10} {:>3} {:>6} {:>14}",
+        "points", "K method", "runs", "median", "min", "K", "fits", "held-out LL/pt"
+    )?;
+    for method in [KMethod::ThesisCv, KMethod::NoiseBic] {
+        for f in dataset_figures_with(&nsizes, &nruns, 0.3, method) {
+            writeln!(
+                out,
+                "  {:>8} {:>10} {:>5} {:>9.1}ms {:>9.1}ms {:>3} {:>6} {:>14.4}",
+                f.n,
+                method.name(),
+                f.runs,
+                f.median_s * 1e3,
+                f.min_s * 1e3,
+                f.k,
+                f.fits,
+                f.heldout_mean_ll
+            )?;
+        }
     }
 
     // π of one cluster (exact, all pairs).
@@ -287,7 +352,15 @@ mod tests {
             .ok()
             .and_then(|s| s.parse().ok())
             .unwrap_or(3);
-        let figs = dataset_figures(&sizes, &vec![runs; sizes.len()]);
+        let noise: f64 = std::env::var("SPAT_BENCH_NOISE")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0.0);
+        let method: KMethod = std::env::var("SPAT_BENCH_METHOD")
+            .ok()
+            .and_then(|s| serde_json::from_value(serde_json::Value::String(s)).ok())
+            .unwrap_or(KMethod::ThesisCv);
+        let figs = dataset_figures_with(&sizes, &vec![runs; sizes.len()], noise, method);
         println!("SPAT_JSON {}", serde_json::to_string(&figs).unwrap());
     }
 
