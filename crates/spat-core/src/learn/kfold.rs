@@ -52,6 +52,17 @@ pub fn em_settings(p: &LearnParams) -> EmSettings {
 
 /// Runs Alg. 1 on `points` with the dataset seed `seed`.
 pub fn select_k(points: &[Point], params: &LearnParams, seed: u64) -> Result<KSelection, GmmError> {
+    select_k_threads(points, params, seed, 1)
+}
+
+/// [`select_k`] with the folds of each K spread over `threads` scoped threads. The
+/// result is identical for any thread count (fold scores are summed in fold order).
+pub fn select_k_threads(
+    points: &[Point],
+    params: &LearnParams,
+    seed: u64,
+    threads: usize,
+) -> Result<KSelection, GmmError> {
     gmm::check_points(points, 1)?;
     let n = points.len();
     if n < 2 {
@@ -71,18 +82,16 @@ pub fn select_k(points: &[Point], params: &LearnParams, seed: u64) -> Result<KSe
     let mut best_k = 1;
     let mut scores = Vec::new();
     let mut idx: Vec<usize> = (0..n).collect();
-    let mut train: Vec<Point> = Vec::with_capacity(n);
-    let mut val: Vec<Point> = Vec::with_capacity(largest_val);
+    let fold_ids: Vec<usize> = (0..folds).collect();
     for k in 1..=cap {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(sub_seed(seed, k as u64, 0));
         idx.sort_unstable();
         idx.shuffle(&mut rng);
-        let mut total = 0.0;
-        let mut failed = false;
-        for f in 0..folds {
-            // Fold f holds the positions p of the permutation with p ≡ f (mod folds).
-            train.clear();
-            val.clear();
+        let idx = &idx;
+        // Fold f holds the positions p of the permutation with p ≡ f (mod folds).
+        let fold_score = |&f: &usize| -> Option<f64> {
+            let mut train: Vec<Point> = Vec::with_capacity(n);
+            let mut val: Vec<Point> = Vec::with_capacity(largest_val);
             for (p, &i) in idx.iter().enumerate() {
                 if p % folds == f {
                     val.push(points[i]);
@@ -90,9 +99,31 @@ pub fn select_k(points: &[Point], params: &LearnParams, seed: u64) -> Result<KSe
                     train.push(points[i]);
                 }
             }
-            match gmm::fit(&train, k, &settings, sub_seed(seed, k as u64, f as u64 + 1)) {
-                Ok(fit) => total += fit.gmm.score(&val),
-                Err(_) => {
+            gmm::fit(&train, k, &settings, sub_seed(seed, k as u64, f as u64 + 1))
+                .ok()
+                .map(|fit| fit.gmm.score(&val))
+        };
+        let per_fold: Vec<Option<f64>> = if threads <= 1 {
+            // Stop at the first failed fold, as the sequential listing does.
+            let mut v = Vec::with_capacity(folds);
+            for f in &fold_ids {
+                let s = fold_score(f);
+                let failed = s.is_none();
+                v.push(s);
+                if failed {
+                    break;
+                }
+            }
+            v
+        } else {
+            super::run_parallel(&fold_ids, threads, fold_score)
+        };
+        let mut total = 0.0;
+        let mut failed = false;
+        for s in per_fold {
+            match s {
+                Some(s) => total += s,
+                None => {
                     failed = true;
                     break;
                 }

@@ -150,7 +150,8 @@ fn free_parameters(k: usize, background: bool) -> f64 {
     (9 * k + k - 1 + usize::from(background)) as f64
 }
 
-/// EM with `inits` k-means++ starts (the best log-likelihood wins).
+/// EM with `inits` k-means++ starts (the best log-likelihood wins; the first on equal
+/// ones), the starts spread over `threads` scoped threads (same result for any count).
 fn fit_best(
     points: &[Point],
     k: usize,
@@ -158,16 +159,26 @@ fn fit_best(
     seed: u64,
     background: Option<f64>,
     inits: usize,
+    threads: usize,
 ) -> Result<GmmFit, GmmError> {
-    let mut best: Option<GmmFit> = None;
-    let mut last_err = None;
-    for i in 0..inits.max(1) {
+    let starts: Vec<usize> = (0..inits.max(1)).collect();
+    let one = |&i: &usize| {
         let s = if i == 0 {
             seed
         } else {
             sub_seed(seed, 0xE, i as u64)
         };
-        match gmm::fit_with_background(points, k, settings, s, background) {
+        gmm::fit_with_background(points, k, settings, s, background)
+    };
+    let fits: Vec<Result<GmmFit, GmmError>> = if threads <= 1 {
+        starts.iter().map(one).collect()
+    } else {
+        super::run_parallel(&starts, threads, one)
+    };
+    let mut best: Option<GmmFit> = None;
+    let mut last_err = None;
+    for f in fits {
+        match f {
             Ok(f) => {
                 if best
                     .as_ref()
@@ -187,11 +198,22 @@ fn bic_cap(n: usize, k_max: usize) -> usize {
     k_max.min(n / 4).max(1)
 }
 
-/// Chooses K (and fits the final mixture on all points) by `method`.
+/// Chooses K (and fits the final mixture on all points) by `params.k_method`.
 pub fn select_and_fit(
     points: &[Point],
     params: &ValidParams,
     seed: u64,
+) -> Result<(KSelection, GmmFit), GmmError> {
+    select_and_fit_threads(points, params, seed, 1)
+}
+
+/// [`select_and_fit`] with the independent EM runs (Alg. 1's folds, the EM starts of the
+/// other methods) on `threads` scoped threads; the result is the same for any count.
+pub fn select_and_fit_threads(
+    points: &[Point],
+    params: &ValidParams,
+    seed: u64,
+    threads: usize,
 ) -> Result<(KSelection, GmmFit), GmmError> {
     let method = params.k_method;
     let settings = em_settings(params);
@@ -202,11 +224,11 @@ pub fn select_and_fit(
     };
     match method {
         KMethod::ThesisCv => {
-            let sel = kfold::select_k(points, params, seed)?;
+            let sel = kfold::select_k_threads(points, params, seed, threads)?;
             let fit = gmm::fit(points, sel.k, &settings, sub_seed(seed, 0, 0))?;
             Ok((sel, fit))
         }
-        KMethod::Bic | KMethod::NoiseBic => select_bic(points, params, seed, background),
+        KMethod::Bic | KMethod::NoiseBic => select_bic(points, params, seed, background, threads),
         KMethod::CvOneSe | KMethod::NoiseCv => {
             let sel = select_cv_one_se(points, params, seed, background)?;
             let fit = fit_best(
@@ -216,6 +238,7 @@ pub fn select_and_fit(
                 sub_seed(seed, 0, 0),
                 background,
                 params.em_inits,
+                threads,
             )?;
             Ok((sel, fit))
         }
@@ -228,6 +251,7 @@ fn select_bic(
     params: &ValidParams,
     seed: u64,
     background: Option<f64>,
+    threads: usize,
 ) -> Result<(KSelection, GmmFit), GmmError> {
     gmm::check_points(points, 1)?;
     let n = points.len();
@@ -245,6 +269,7 @@ fn select_bic(
             sub_seed(seed, k as u64, 0),
             background,
             params.em_inits,
+            threads,
         ) {
             Ok(f) => f,
             Err(e) if k == 1 => return Err(e),
@@ -401,4 +426,89 @@ fn select_cv_one_se(
         scores,
         method: params.k_method,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::learn::LearnParams;
+    use crate::rng::SplitMix64;
+
+    fn noisy(n: usize, seed: u64) -> Vec<Point> {
+        let mut g = SplitMix64::new(seed);
+        (0..n)
+            .map(|i| {
+                if i % 4 == 0 {
+                    [
+                        g.range_f64(-1.0, 1.0),
+                        g.range_f64(-1.0, 1.0),
+                        g.range_f64(-3.1, 3.1),
+                    ]
+                } else if i % 2 == 0 {
+                    [
+                        0.3 + 0.02 * g.normal(),
+                        0.1 + 0.02 * g.normal(),
+                        0.05 * g.normal(),
+                    ]
+                } else {
+                    [
+                        -0.4 + 0.03 * g.normal(),
+                        -0.2 + 0.02 * g.normal(),
+                        1.0 + 0.1 * g.normal(),
+                    ]
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn hull_area_and_background() {
+        let sq = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 2.0, 0.0],
+            [0.0, 2.0, 0.0],
+            [0.5, 1.0, 0.0],
+        ];
+        assert!((hull_area(&sq) - 2.0).abs() < 1e-12);
+        assert_eq!(hull_area(&sq[..2]), 0.0);
+        assert_eq!(background_log_density(&sq), None, "too few points");
+        let pts = noisy(200, 1);
+        let ld = background_log_density(&pts).unwrap();
+        let c = (0.7f64).cos();
+        let s = (0.7f64).sin();
+        let rotated: Vec<Point> = pts
+            .iter()
+            .map(|p| [c * p[0] - s * p[1] + 3.0, s * p[0] + c * p[1], p[2]])
+            .collect();
+        let lr = background_log_density(&rotated).unwrap();
+        assert!((ld - lr).abs() < 1e-9, "{ld} vs {lr}");
+        assert_eq!(background_log_density(&vec![[0.1, 0.2, 0.3]; 20]), None);
+    }
+
+    #[test]
+    fn threads_do_not_change_the_choice() {
+        let pts = noisy(600, 2);
+        for method in [KMethod::ThesisCv, KMethod::NoiseBic, KMethod::NoiseCv] {
+            let p = LearnParams {
+                k_method: method,
+                ..Default::default()
+            }
+            .check()
+            .unwrap();
+            let (a, fa) = select_and_fit_threads(&pts, &p, 9, 1).unwrap();
+            let (b, fb) = select_and_fit_threads(&pts, &p, 9, 2).unwrap();
+            assert_eq!(a, b, "{method:?}");
+            assert_eq!(
+                fa.report.log_likelihood.to_bits(),
+                fb.report.log_likelihood.to_bits()
+            );
+        }
+        // The noise-aware default finds the two clusters under 25 % noise.
+        let p = LearnParams::default().check().unwrap();
+        let (sel, fit) = select_and_fit(&pts, &p, 9).unwrap();
+        assert_eq!(sel.k, 2, "{sel:?}");
+        let w0 = fit.gmm.background.unwrap().weight;
+        assert!((w0 - 0.25).abs() < 0.06, "background weight {w0}");
+    }
 }

@@ -33,7 +33,7 @@ pub mod ties;
 pub use dataset::{DataPoint, Dataset, DatasetSet, RefKind, Reference, build_datasets};
 pub use gmm::{Component, FitReport, GmmError};
 pub use kfold::KSelection;
-pub use kselect::{KMethod, select_and_fit};
+pub use kselect::{KMethod, select_and_fit, select_and_fit_threads};
 pub use params::{LearnParams, ParamError, ValidParams};
 pub use plan::{
     Plan, PlanError, PlanKind, PlanOptions, PlanStep, greedy_plan, optimal_cost_dijkstra,
@@ -235,7 +235,7 @@ pub fn train_with_threads(
 
 /// Maps `f` over `inputs` on `threads` scoped threads (work shared by an atomic counter),
 /// returning results in input order.
-fn run_parallel<T: Sync, R: Send>(
+pub(crate) fn run_parallel<T: Sync, R: Send>(
     inputs: &[T],
     threads: usize,
     f: impl Fn(&T) -> R + Sync,

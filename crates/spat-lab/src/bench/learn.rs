@@ -15,7 +15,7 @@ use crate::synthetic;
 use serde::{Deserialize, Serialize};
 use spat_core::learn::gmm::Point;
 use spat_core::learn::{
-    KMethod, LearnParams, PlanOptions, optimal_cost_dijkstra, optimal_plan, select_and_fit,
+    KMethod, LearnParams, PlanOptions, optimal_cost_dijkstra, optimal_plan, select_and_fit_threads,
     train_with_threads,
 };
 use spat_core::model::Layout;
@@ -100,16 +100,18 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// Trains one dataset of each size `runs` times (data seed 1, test seed 2) with Alg. 1.
 pub fn dataset_figures(sizes: &[usize], runs: &[usize]) -> Vec<DatasetFigure> {
-    dataset_figures_with(sizes, runs, 0.0, KMethod::ThesisCv)
+    dataset_figures_with(sizes, runs, 0.0, KMethod::ThesisCv, 1)
 }
 
 /// [`dataset_figures`] on data with a share `noise` of uniform noise (test points too),
-/// K by `method` (with Alg. 1, exactly the thesis's selection and a final fit).
+/// K by `method` (with Alg. 1, exactly the thesis's selection and a final fit), the
+/// independent EM runs on `threads` threads (the figures other than time do not change).
 pub fn dataset_figures_with(
     sizes: &[usize],
     runs: &[usize],
     noise: f64,
     method: KMethod,
+    threads: usize,
 ) -> Vec<DatasetFigure> {
     let params = LearnParams {
         k_method: method,
@@ -127,7 +129,8 @@ pub fn dataset_figures_with(
             let mut last = None;
             for _ in 0..r.max(1) {
                 let t0 = Instant::now();
-                let (sel, fit) = select_and_fit(&pts, &params, 7).expect("bench data is finite");
+                let (sel, fit) = select_and_fit_threads(&pts, &params, 7, threads)
+                    .expect("bench data is finite");
                 times.push(t0.elapsed().as_secs_f64());
                 last = Some((sel, fit));
             }
@@ -209,20 +212,26 @@ pub fn run(quick: bool) -> anyhow::Result<String> {
     };
     writeln!(
         out,
-        "\nOne dataset with 30 % uniform noise, 1 thread (held-out points noisy too):"
+        "\nOne dataset with 30 % uniform noise (held-out points noisy too); EM runs on 1 or 2 threads:"
     )?;
     writeln!(
         out,
-        "  {:>8} {:>10} {:>5} {:>10} {:>10} {:>3} {:>6} {:>14}",
-        "points", "K method", "runs", "median", "min", "K", "fits", "held-out LL/pt"
+        "  {:>8} {:>10} {:>7} {:>5} {:>10} {:>10} {:>3} {:>6} {:>14}",
+        "points", "K method", "threads", "runs", "median", "min", "K", "fits", "held-out LL/pt"
     )?;
-    for method in [KMethod::ThesisCv, KMethod::NoiseBic] {
-        for f in dataset_figures_with(&nsizes, &nruns, 0.3, method) {
+    for (method, threads) in [
+        (KMethod::ThesisCv, 1),
+        (KMethod::ThesisCv, 2),
+        (KMethod::NoiseBic, 1),
+        (KMethod::NoiseBic, 2),
+    ] {
+        for f in dataset_figures_with(&nsizes, &nruns, 0.3, method, threads) {
             writeln!(
                 out,
-                "  {:>8} {:>10} {:>5} {:>9.1}ms {:>9.1}ms {:>3} {:>6} {:>14.4}",
+                "  {:>8} {:>10} {:>7} {:>5} {:>9.1}ms {:>9.1}ms {:>3} {:>6} {:>14.4}",
                 f.n,
                 method.name(),
+                format!("{threads} thr"),
                 f.runs,
                 f.median_s * 1e3,
                 f.min_s * 1e3,
@@ -360,7 +369,11 @@ mod tests {
             .ok()
             .and_then(|s| serde_json::from_value(serde_json::Value::String(s)).ok())
             .unwrap_or(KMethod::ThesisCv);
-        let figs = dataset_figures_with(&sizes, &vec![runs; sizes.len()], noise, method);
+        let threads: usize = std::env::var("SPAT_BENCH_THREADS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(1);
+        let figs = dataset_figures_with(&sizes, &vec![runs; sizes.len()], noise, method, threads);
         println!("SPAT_JSON {}", serde_json::to_string(&figs).unwrap());
     }
 
