@@ -1,10 +1,12 @@
-//! Template learning (thesis Ch. 5–6, SPEC §2–5): pure code, no I/O, deterministic for a
+//! Template learning (thesis Ch. 5–6; readings in `docs/thesis-map.md`): pure code, no I/O, deterministic for a
 //! seed.
 //!
 //! [`train`] runs the whole pipeline: reference-frame datasets (Alg. 2, [`dataset`]), K by
-//! cross-validation (Alg. 1, [`kfold`]), EM (§2.4, [`gmm`]), π/ψ/Φ ([`ranking`]), the
-//! sorted template with validity ([`template`]) and both execution orders ([`plan`]).
+//! the method of [`LearnParams::k_method`] ([`kselect`]: the noise-aware default, or the
+//! thesis's cross-validation, Alg. 1, [`kfold`]), EM (§2.4, [`gmm`]), π/ψ/Φ ([`ranking`]),
+//! the sorted template with validity ([`template`]) and both execution orders ([`plan`]).
 //! Inputs are sorted canonically first, so the result does not depend on their order.
+//! Values equal up to a relative 1e-9 tie and follow the documented tie order ([`ties`]).
 //!
 //! What the serving layer calls:
 //! - [`train`]`(placements, layouts, params) -> TrainedTemplate` (JSON-serialisable: params,
@@ -22,15 +24,18 @@ pub mod dataset;
 pub mod gmm;
 pub mod grounding;
 pub mod kfold;
+pub mod kselect;
 pub mod params;
 pub mod plan;
 pub mod ranking;
 pub mod template;
+pub mod ties;
 
 pub use dataset::{DataPoint, Dataset, DatasetSet, RefKind, Reference, build_datasets};
 pub use gmm::{Component, FitReport, GmmError};
 pub use kfold::KSelection;
-pub use params::LearnParams;
+pub use kselect::{KMethod, select_and_fit, select_and_fit_threads};
+pub use params::{LearnParams, ParamError, ValidParams};
 pub use plan::{
     Plan, PlanError, PlanKind, PlanOptions, PlanStep, greedy_plan, optimal_cost_dijkstra,
     optimal_plan,
@@ -42,8 +47,9 @@ pub use template::{
 
 use crate::geometry::Pose;
 use crate::model::{Layout, Placement};
+use crate::rng::{derive_seed, sub_seed};
 use gmm::Point;
-use params::derive_seed;
+use kselect::background_log_density;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use thiserror::Error;
@@ -64,15 +70,25 @@ pub enum LearnError {
     NoPlacements,
 }
 
-/// Trains one dataset: K by Alg. 1, EM on all points, π/ψ/Φ of the best cluster.
-pub fn train_dataset(ds: &Dataset, params: &LearnParams) -> Result<(Model, FittedDataset), String> {
+/// Seed of a dataset's K choice and EM: from the task seed and the number of points only,
+/// never the dataset's name, so datasets that hold the same points up to a rigid
+/// transform (an item relative to a surface and to a POI at a fixed offset on it) get
+/// the same partitions and starts, hence the same fit and π (`docs/thesis-map.md`).
+pub fn dataset_seed(task_seed: u64, n: usize) -> u64 {
+    sub_seed(derive_seed(task_seed, "dataset"), n as u64, 0)
+}
+
+/// Trains one dataset: K by [`LearnParams::k_method`], EM on all points, π/ψ/Φ of the
+/// best cluster.
+pub fn train_dataset(ds: &Dataset, params: &ValidParams) -> Result<(Model, FittedDataset), String> {
     train_dataset_k(ds, params, None)
 }
 
-/// [`train_dataset`] with K fixed instead of chosen by Alg. 1 (`None`: Alg. 1).
+/// [`train_dataset`] with K fixed instead of chosen (`None`: chosen by the K method; a
+/// fixed K still uses the method's mixture, with or without background).
 pub fn train_dataset_k(
     ds: &Dataset,
-    params: &LearnParams,
+    params: &ValidParams,
     k: Option<usize>,
 ) -> Result<(Model, FittedDataset), String> {
     let points: Vec<Point> = ds
@@ -81,26 +97,44 @@ pub fn train_dataset_k(
         .map(|p| [p.pose.x, p.pose.y, p.pose.theta])
         .collect();
     let before: Vec<bool> = ds.points.iter().map(|p| p.before).collect();
-    let seed = derive_seed(params.seed, &ds.key);
-    let selection = match k {
-        None => kfold::select_k(&points, params, seed).map_err(|e| e.to_string())?,
-        Some(k) => KSelection {
-            k,
-            folds: 0,
-            cap: k,
-            scores: vec![],
-        },
+    let seed = dataset_seed(params.seed, points.len());
+    let (selection, fit) = match k {
+        None => kselect::select_and_fit(&points, params, seed).map_err(|e| e.to_string())?,
+        Some(k) => {
+            let background = if params.k_method.has_background() {
+                background_log_density(&points)
+            } else {
+                None
+            };
+            let fit = gmm::fit_with_background(
+                &points,
+                k,
+                &kfold::em_settings(params),
+                sub_seed(seed, 0, 0),
+                background,
+            )
+            .map_err(|e| e.to_string())?;
+            let selection = KSelection {
+                k,
+                folds: 0,
+                cap: k,
+                scores: vec![],
+                method: params.k_method,
+            };
+            (selection, fit)
+        }
     };
-    let fit = gmm::fit(
-        &points,
-        selection.k,
-        &kfold::em_settings(params),
-        params::sub_seed(seed, 0, 0),
-    )
-    .map_err(|e| e.to_string())?;
-    let labels = fit.gmm.labels(&points);
-    let ranked = ranking::rank(&points, &labels, selection.k)
-        .ok_or_else(|| "no cluster has 2 or more points".to_string())?;
+    let mut labels = fit.gmm.labels(&points);
+    let mut ranked = ranking::rank(&points, &labels, selection.k);
+    if ranked.is_none() && fit.gmm.background.is_some() {
+        // The background explains all but single points: rank the Gaussians' own
+        // clusters instead, as a mixture without background would.
+        let mut gaussians = fit.gmm.clone();
+        gaussians.background = None;
+        labels = gaussians.labels(&points);
+        ranked = ranking::rank(&points, &labels, selection.k);
+    }
+    let ranked = ranked.ok_or_else(|| "no cluster has 2 or more points".to_string())?;
     let psi = ranking::psi(&fit.gmm, ranked.cluster, &points, &labels, &before);
     let c = &fit.gmm.components[ranked.cluster];
     let mut model = Model {
@@ -126,6 +160,7 @@ pub fn train_dataset_k(
         dataset: ds.clone(),
         labels,
         components: fit.gmm.components.clone(),
+        background: fit.gmm.background,
         cluster_pis: ranked.cluster_pis,
         selection,
         fit: fit.report,
@@ -152,7 +187,11 @@ pub fn train_with_threads(
     params: &LearnParams,
     threads: usize,
 ) -> Result<TrainedTemplate, LearnError> {
-    params.validate().map_err(LearnError::InvalidParams)?;
+    let params = params
+        .clone()
+        .check()
+        .map_err(|e| LearnError::InvalidParams(e.0))?;
+    let params = &params;
     if placements.is_empty() {
         return Err(LearnError::NoPlacements);
     }
@@ -183,7 +222,7 @@ pub fn train_with_threads(
     template::sort_models(&mut models);
     let plans = template::default_plans(&models, &items);
     Ok(TrainedTemplate {
-        params: params.clone(),
+        params: params.params().clone(),
         items,
         total_placements: set.total_placements,
         min_points: set.min_points,
@@ -197,7 +236,7 @@ pub fn train_with_threads(
 
 /// Maps `f` over `inputs` on `threads` scoped threads (work shared by an atomic counter),
 /// returning results in input order.
-fn run_parallel<T: Sync, R: Send>(
+pub(crate) fn run_parallel<T: Sync, R: Send>(
     inputs: &[T],
     threads: usize,
     f: impl Fn(&T) -> R + Sync,

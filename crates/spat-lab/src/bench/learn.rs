@@ -1,4 +1,4 @@
-//! `spat bench learn`: medians of template learning on this machine (issue 3's targets).
+//! `spat bench learn`: medians of template learning on this machine (targets in `bench/RESULTS-learn.md`).
 //!
 //! - one dataset of 1 000 / 10 000 / 100 000 points, K by 10-fold CV (Alg. 1) then EM on
 //!   all points, with the held-out log-likelihood per point on 10 000 fresh points;
@@ -13,42 +13,19 @@
 use crate::demo;
 use crate::synthetic;
 use serde::{Deserialize, Serialize};
-use spat_core::learn::gmm::{self, Point};
-use spat_core::learn::kfold::{em_settings, select_k};
-use spat_core::learn::params::sub_seed;
+use spat_core::learn::gmm::Point;
 use spat_core::learn::{
-    LearnParams, PlanOptions, optimal_cost_dijkstra, optimal_plan, train_with_threads,
+    KMethod, LearnParams, PlanOptions, optimal_cost_dijkstra, optimal_plan, select_and_fit_threads,
+    train_with_threads,
 };
 use spat_core::model::Layout;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::time::Instant;
 
-/// The portable generator of `bench/sklearn_compare.py`.
-pub struct SplitMix(u64);
-
-impl SplitMix {
-    pub fn new(seed: u64) -> SplitMix {
-        SplitMix(seed)
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1) with 53 bits.
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-    /// Box–Muller, the cosine branch only.
-    pub fn normal(&mut self) -> f64 {
-        let u1 = 1.0 - self.uniform();
-        let u2 = self.uniform();
-        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-    }
-}
+/// The portable generator of `bench/sklearn_compare.py` (SplitMix64, 53-bit uniforms,
+/// the cosine branch of Box–Muller): the shared one of [`spat_core::rng`].
+pub use spat_core::rng::SplitMix64 as SplitMix;
 
 /// (weight, mean, standard deviations) of the benchmark mixture; θ stays far from ±π, so
 /// circular and linear θ coincide and scikit-learn fits the same model.
@@ -60,9 +37,22 @@ pub const BENCH_MIXTURE: [(f64, [f64; 3], [f64; 3]); 3] = [
 
 /// `n` points of [`BENCH_MIXTURE`] from `seed`.
 pub fn bench_points(n: usize, seed: u64) -> Vec<Point> {
+    bench_points_noisy(n, seed, 0.0)
+}
+
+/// [`bench_points`] where each point is, with probability `noise`, uniform noise on
+/// [−1, 1]² × [−π, π) instead (one extra uniform draw per point when `noise > 0`; with
+/// `noise = 0` the stream is exactly [`bench_points`]'s).
+pub fn bench_points_noisy(n: usize, seed: u64, noise: f64) -> Vec<Point> {
     let mut g = SplitMix::new(seed);
     (0..n)
         .map(|_| {
+            if noise > 0.0 && g.uniform() < noise {
+                let x = g.range_f64(-1.0, 1.0);
+                let y = g.range_f64(-1.0, 1.0);
+                let t = g.range_f64(-std::f64::consts::PI, std::f64::consts::PI);
+                return [x, y, t];
+            }
             let u = g.uniform();
             let mut acc = 0.0;
             let mut c = &BENCH_MIXTURE[BENCH_MIXTURE.len() - 1];
@@ -108,26 +98,50 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-/// Trains one dataset of each size `runs` times (data seed 1, test seed 2).
+/// Trains one dataset of each size `runs` times (data seed 1, test seed 2) with Alg. 1.
 pub fn dataset_figures(sizes: &[usize], runs: &[usize]) -> Vec<DatasetFigure> {
-    let params = LearnParams::default();
-    let test = bench_points(10_000, 2);
+    dataset_figures_with(sizes, runs, 0.0, KMethod::ThesisCv, 1)
+}
+
+/// [`dataset_figures`] on data with a share `noise` of uniform noise (test points too),
+/// K by `method` (with Alg. 1, exactly the thesis's selection and a final fit), the
+/// independent EM runs on `threads` threads (the figures other than time do not change).
+pub fn dataset_figures_with(
+    sizes: &[usize],
+    runs: &[usize],
+    noise: f64,
+    method: KMethod,
+    threads: usize,
+) -> Vec<DatasetFigure> {
+    let params = LearnParams {
+        k_method: method,
+        ..LearnParams::default()
+    }
+    .check()
+    .expect("default parameters are valid");
+    let test = bench_points_noisy(10_000, 2, noise);
     sizes
         .iter()
         .zip(runs)
         .map(|(&n, &r)| {
-            let pts = bench_points(n, 1);
+            let pts = bench_points_noisy(n, 1, noise);
             let mut times = Vec::new();
             let mut last = None;
             for _ in 0..r.max(1) {
                 let t0 = Instant::now();
-                let sel = select_k(&pts, &params, 7).expect("bench data is finite");
-                let fit =
-                    gmm::fit(&pts, sel.k, &em_settings(&params), sub_seed(7, 0, 0)).expect("fit");
+                let (sel, fit) = select_and_fit_threads(&pts, &params, 7, threads)
+                    .expect("bench data is finite");
                 times.push(t0.elapsed().as_secs_f64());
                 last = Some((sel, fit));
             }
             let (sel, fit) = last.expect("one run");
+            let fits = match method {
+                KMethod::ThesisCv => sel.scores.len() * sel.folds + 1,
+                KMethod::Bic | KMethod::NoiseBic => sel.scores.len() * params.em_inits,
+                KMethod::CvOneSe | KMethod::NoiseCv => {
+                    sel.scores.len() * sel.folds + params.em_inits
+                }
+            };
             DatasetFigure {
                 n,
                 runs: times.len(),
@@ -135,7 +149,7 @@ pub fn dataset_figures(sizes: &[usize], runs: &[usize]) -> Vec<DatasetFigure> {
                 min_s: times.iter().copied().fold(f64::INFINITY, f64::min),
                 k: sel.k,
                 heldout_mean_ll: fit.gmm.score(&test) / test.len() as f64,
-                fits: sel.scores.len() * sel.folds + 1,
+                fits,
             }
         })
         .collect()
@@ -188,6 +202,44 @@ pub fn run(quick: bool) -> anyhow::Result<String> {
             f.fits,
             f.heldout_mean_ll
         )?;
+    }
+
+    // Noisy datasets: Alg. 1 against the noise-aware default.
+    let (nsizes, nruns): (Vec<usize>, Vec<usize>) = if quick {
+        (vec![10_000], vec![3])
+    } else {
+        (vec![10_000, 100_000], vec![5, 3])
+    };
+    writeln!(
+        out,
+        "\nOne dataset with 30 % uniform noise (held-out points noisy too); EM runs on 1 or 2 threads:"
+    )?;
+    writeln!(
+        out,
+        "  {:>8} {:>10} {:>7} {:>5} {:>10} {:>10} {:>3} {:>6} {:>14}",
+        "points", "K method", "threads", "runs", "median", "min", "K", "fits", "held-out LL/pt"
+    )?;
+    for (method, threads) in [
+        (KMethod::ThesisCv, 1),
+        (KMethod::ThesisCv, 2),
+        (KMethod::NoiseBic, 1),
+        (KMethod::NoiseBic, 2),
+    ] {
+        for f in dataset_figures_with(&nsizes, &nruns, 0.3, method, threads) {
+            writeln!(
+                out,
+                "  {:>8} {:>10} {:>7} {:>5} {:>9.1}ms {:>9.1}ms {:>3} {:>6} {:>14.4}",
+                f.n,
+                method.name(),
+                format!("{threads} thr"),
+                f.runs,
+                f.median_s * 1e3,
+                f.min_s * 1e3,
+                f.k,
+                f.fits,
+                f.heldout_mean_ll
+            )?;
+        }
     }
 
     // π of one cluster (exact, all pairs).
@@ -309,7 +361,19 @@ mod tests {
             .ok()
             .and_then(|s| s.parse().ok())
             .unwrap_or(3);
-        let figs = dataset_figures(&sizes, &vec![runs; sizes.len()]);
+        let noise: f64 = std::env::var("SPAT_BENCH_NOISE")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0.0);
+        let method: KMethod = std::env::var("SPAT_BENCH_METHOD")
+            .ok()
+            .and_then(|s| serde_json::from_value(serde_json::Value::String(s)).ok())
+            .unwrap_or(KMethod::ThesisCv);
+        let threads: usize = std::env::var("SPAT_BENCH_THREADS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(1);
+        let figs = dataset_figures_with(&sizes, &vec![runs; sizes.len()], noise, method, threads);
         println!("SPAT_JSON {}", serde_json::to_string(&figs).unwrap());
     }
 
