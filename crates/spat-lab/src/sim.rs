@@ -2,7 +2,7 @@
 //! trajectories. Pure and deterministic for a seed.
 
 use spat_core::rng::SplitMix64;
-use spat_core::search::model::{Millis, Snapshot};
+use spat_core::search::{Millis, Snapshot};
 
 pub const MINUTE: Millis = 60_000;
 pub const HOUR: Millis = 60 * MINUTE;

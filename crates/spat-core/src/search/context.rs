@@ -1,4 +1,4 @@
-//! Beyond the thesis (SPEC §8): a persistence model that knows the other surfaces and the
+//! Beyond the thesis (its §7.4.2 failure case and §8.3 future work): a persistence model that knows the other surfaces and the
 //! time of day — strategy `context`, offered beside TPM, never in its place.
 //!
 //! The thesis's failure case (§7.4.2, RA3): independent per-surface models cannot tell
@@ -26,8 +26,9 @@
 use std::collections::HashMap;
 
 use super::SearchError;
-use super::model::{Millis, PairState, SurfaceClock, TOD_BINS, tod_bin};
+use super::model::{Millis, PairState, TOD_BINS, tod_bin};
 use super::query::{effective_mu, item_mean_mu};
+use super::update::SurfaceClock;
 
 /// Pseudo-count per surface of the time-of-day histogram.
 pub const ALPHA: f64 = 0.25;

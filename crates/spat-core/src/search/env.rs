@@ -7,11 +7,12 @@ use std::collections::HashMap;
 use serde::{Deserialize, Serialize};
 
 use super::SearchError;
-use super::model::{
-    GapStats, Millis, MoveOutcome, PairState, RemovalSampler, SeededSampler, Snapshot,
-    SnapshotOutcome, SurfaceClock, UpdateMode, apply_snapshot_trusted, robot_moved,
-};
+use super::model::{Millis, PairState, RemovalSampler, SeededSampler};
 use super::query::{QueryContext, Strategy, Suggestion, suggest};
+use super::update::{
+    GapStats, MoveOutcome, Snapshot, SnapshotOutcome, SurfaceClock, UpdateMode,
+    apply_snapshot_trusted, robot_moved,
+};
 
 /// Everything a service stores for one environment, in one value. The lookup indices are
 /// not serialised: call [`Environment::reindex`] after deserialising.

@@ -1,4 +1,5 @@
-//! Object search with temporal persistence models (thesis Ch. 7, SPEC §6).
+//! Object search with temporal persistence models (thesis Ch. 7; readings in
+//! `docs/thesis-map-ch7.md`).
 //!
 //! # What the storage/HTTP layer calls
 //!
@@ -28,7 +29,7 @@
 //!
 //! [`Environment`] holds all of it in memory (experiments, benchmark, replay reference).
 //!
-//! # Readings fixed here (SPEC §6 wins over the thesis)
+//! # Readings fixed here (reasons in `docs/thesis-map-ch7.md`)
 //! * t_s in Alg. 5 is the start of the *current presence run* (the time the item was seen
 //!   on the surface after being marked gone, or first seen); t_l is the last sighting.
 //! * μ̄ in the weighted update are the previous μ estimates (oldest first), and every new
@@ -49,19 +50,23 @@ pub mod context;
 pub mod env;
 pub mod model;
 pub mod query;
+pub mod update;
 
 #[cfg(test)]
 mod tests;
 
 pub use env::Environment;
 pub use model::{
-    FixedSampler, GapStats, Millis, MoveOutcome, PairState, Removal, RemovalSampler, SeededSampler,
-    Snapshot, SnapshotOutcome, SurfaceClock, UpdateMode, apply_snapshot, mu_opt_serde, mu_serde,
-    probability, removal_sample, robot_moved, weighted_mu,
+    FixedSampler, Millis, PairState, RemovalSampler, SeededSampler, mu_opt_serde, mu_serde,
+    probability, removal_sample, weighted_mu,
 };
 pub use query::{
     Curve, CurvePoint, QueryContext, RankedSurface, Strategy, Suggestion, default_window,
     millis_from_f64, persistence_curve, suggest, tp_random_mu,
+};
+pub use update::{
+    GapStats, MoveOutcome, Removal, Snapshot, SnapshotOutcome, SurfaceClock, UpdateMode,
+    apply_snapshot, robot_moved,
 };
 
 /// Every error is a client error (4xx); the models are unchanged when one is returned.

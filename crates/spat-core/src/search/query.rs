@@ -7,7 +7,8 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::SearchError;
-use super::model::{GapStats, Millis, PairState, SurfaceClock, log_probability, mu_opt_serde};
+use super::model::{Millis, PairState, log_probability, mu_opt_serde};
+use super::update::{GapStats, SurfaceClock};
 use crate::rng::{SplitMix64, fnv1a64};
 
 /// How to rank the surfaces for an item.
@@ -25,7 +26,7 @@ pub enum Strategy {
     /// Eq. 7.3 with μ per pair drawn uniformly between the smallest and largest gap
     /// between consecutive snapshots (seeded).
     TpRandom,
-    /// Beyond the thesis (SPEC §8): time of day + the other surfaces, see
+    /// Beyond the thesis (§7.4.2's failure case, §8.3): time of day + the other surfaces, see
     /// [`super::context`].
     Context,
 }

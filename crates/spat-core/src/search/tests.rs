@@ -1,4 +1,4 @@
-//! Tests of the persistence models and queries (issue 4). Hand-computed values are in
+//! Tests of the persistence models and queries (thesis §7.3, Alg. 5, Eq. 7.3). Hand-computed values are in
 //! minutes; `M` converts to ms.
 
 use super::*;

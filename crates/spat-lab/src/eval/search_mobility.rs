@@ -1,0 +1,201 @@
+//! Mobility (§7.4.1, Table 7.1)
+//! GeoLife cannot be downloaded here, so ten people are generated
+//! ([`crate::sim::mobility_users`]): home, work, errand places, weekday/weekend
+//! routines with jittered departure times, travel at 8 m/s, a GPS fix every 2–5 min with
+//! 15 m noise, over 1–8 weeks. Each trajectory (fixed by `--seed`) is discretised on a
+//! 10 × 10 grid over its bounding box; each visited cell is a surface (so Random picks
+//! among the known locations, as in the thesis) and the person is the item.
+//! Per trial (seeds `seed, seed+1, …`) 10 % of the fixes are drawn without replacement for
+//! training and 10 % of the rest for testing. A fix is an observation of the whole grid:
+//! the person is seen in its cell and not seen in the cell where it was marked present.
+//! **Deviation**: the thesis trains on all training fixes and then queries the test fixes,
+//! which interleave in time with them (the model would know the future); here training
+//! and test fixes are merged in time order and each test fix is queried with the model of
+//! the past only, then applied track-only.
+
+use super::{EvalOptions, METHODS, mean_std, seeds};
+use crate::sim::{discretise, mobility_users, trajectory};
+use serde_json::json;
+use spat_core::search::{Environment, Millis, Snapshot, UpdateMode};
+
+/// Thesis Table 7.1 means (percent) per experiment 1..10: TPM, TP Random, LS, MF, Random.
+const THESIS_71: [[f64; 10]; 5] = [
+    [
+        99.358, 89.192, 98.660, 82.944, 99.404, 93.210, 96.200, 80.955, 95.088, 97.124,
+    ],
+    [
+        29.811, 5.698, 42.118, 46.235, 55.962, 11.841, 43.516, 58.763, 40.481, 62.014,
+    ],
+    [
+        96.819, 64.600, 97.051, 78.922, 99.395, 89.050, 86.399, 70.243, 82.835, 88.574,
+    ],
+    [
+        88.903, 39.465, 97.051, 50.477, 98.779, 70.208, 52.478, 42.457, 16.785, 59.367,
+    ],
+    [
+        32.348, 3.784, 10.838, 2.940, 40.896, 5.263, 2.857, 8.558, 4.964, 40.133,
+    ],
+];
+const THESIS_71_N: [u32; 10] = [17387, 8748, 29118, 2477, 883, 4556, 17570, 1551, 79, 958];
+
+/// One trial for one generated user: accuracy per method (percent), training size.
+pub fn mobility_trial(cells: &[(Millis, usize)], trial_seed: u64) -> ([f64; 6], usize) {
+    let mut rng = spat_core::rng::SplitMix64::derive(trial_seed, b"mobility-sample");
+    let mut idx: Vec<usize> = (0..cells.len()).collect();
+    rng.shuffle(&mut idx);
+    let n_train = cells.len() / 10;
+    let n_test = (cells.len() - n_train) / 10;
+    let mut events: Vec<(usize, bool)> = idx[..n_train]
+        .iter()
+        .map(|&i| (i, true))
+        .chain(idx[n_train..n_train + n_test].iter().map(|&i| (i, false)))
+        .collect();
+    events.sort_unstable();
+    // The environment's surfaces are the cells the person ever visits (the thesis's
+    // Random picks "from among the known locations"); the others can never be the answer.
+    let names: Vec<String> = (0..100).map(|c| format!("cell {c:02}")).collect();
+    let mut visited: Vec<usize> = cells.iter().map(|c| c.1).collect();
+    visited.sort_unstable();
+    visited.dedup();
+    let refs: Vec<&str> = visited.iter().map(|&c| names[c].as_str()).collect();
+    let mut env = Environment::new(trial_seed, &refs, Some(&["person"])).expect("grid");
+    let mut hits = [0u64; 6];
+    let sampler = spat_core::search::SeededSampler { seed: trial_seed };
+    let user = vec!["person".to_string()];
+    for (i, is_train) in events {
+        let (t, cell) = cells[i];
+        let mode = if is_train {
+            UpdateMode::Learn
+        } else {
+            for (mi, (m, _)) in METHODS.iter().enumerate() {
+                if env.best("person", t, *m, trial_seed).as_deref() == Some(&names[cell]) {
+                    hits[mi] += 1;
+                }
+            }
+            UpdateMode::TrackOnly
+        };
+        // The whole grid is observed: seen in `cell`, absent where it was marked present.
+        let gone: Vec<String> = env
+            .item_pairs("person")
+            .filter(|p| p.present && p.surface != names[cell])
+            .map(|p| p.surface.clone())
+            .collect();
+        let seen = Snapshot {
+            surface: names[cell].clone(),
+            time: t,
+            items: user.clone(),
+        };
+        env.ingest_with(&seen, &sampler, mode).expect("valid");
+        for g in gone {
+            let empty = Snapshot {
+                surface: g,
+                time: t,
+                items: vec![],
+            };
+            env.ingest_with(&empty, &sampler, mode).expect("valid");
+        }
+    }
+    (
+        hits.map(|h| 100.0 * h as f64 / n_test.max(1) as f64),
+        n_train,
+    )
+}
+
+/// The printed (or JSON) mobility report.
+pub fn report(opts: &EvalOptions) -> String {
+    let seeds = seeds(opts);
+    let users = mobility_users();
+    let mut rows = Vec::new(); // (user, n_train, per method (mean, std))
+    for p in &users {
+        let cells = discretise(&trajectory(p, opts.seed), 10);
+        let trials: Vec<([f64; 6], usize)> =
+            seeds.iter().map(|&s| mobility_trial(&cells, s)).collect();
+        let n = trials[0].1;
+        let stats: Vec<(f64, f64)> = (0..6)
+            .map(|mi| mean_std(&trials.iter().map(|t| t.0[mi]).collect::<Vec<_>>()))
+            .collect();
+        rows.push((p.name.clone(), n, cells.len(), stats));
+    }
+    if opts.json {
+        let users: Vec<_> = rows
+            .iter()
+            .enumerate()
+            .map(|(ui, (name, n, total, stats))| {
+                let methods: Vec<_> = METHODS
+                    .iter()
+                    .enumerate()
+                    .map(|(mi, (m, label))| {
+                        json!({"method": label, "strategy": m.as_str(), "mean": stats[mi].0,
+                               "std": stats[mi].1,
+                               "thesis_experiment": THESIS_71.get(mi).map(|r| r[ui])})
+                    })
+                    .collect();
+                json!({"user": name, "n_train": n, "fixes": total, "thesis_n": THESIS_71_N[ui],
+                       "methods": methods})
+            })
+            .collect();
+        return serde_json::to_string_pretty(&json!({
+            "experiment": "mobility", "trajectory_seed": opts.seed, "trial_seeds": seeds,
+            "grid": "10x10", "table_7_1": users
+        }))
+        .expect("json");
+    }
+    let mut o = String::new();
+    o += &format!(
+        "Mobility (thesis §7.4.1, Table 7.1 layout) — 10 generated users (trajectory seed {}), \
+         {} trial(s) per user (sampling seeds {}..={}).\n\
+         10×10 grid; 10 % training fixes, 10 % of the rest for testing, merged in time order \
+         (each test fix is queried with the past only). Accuracy %: ours μ ± σ over trials \
+         [thesis, GeoLife experiment with the same index — a different person].\n\n",
+        opts.seed,
+        seeds.len(),
+        seeds[0],
+        seeds[seeds.len() - 1]
+    );
+    for (ui, (name, n, total, stats)) in rows.iter().enumerate() {
+        o += &format!(
+            "Experiment {} — {name} (N = {n} of {total} fixes) [thesis N = {}]\n",
+            ui + 1,
+            THESIS_71_N[ui]
+        );
+        for (mi, (_, label)) in METHODS.iter().enumerate() {
+            let th = THESIS_71
+                .get(mi)
+                .map_or("   —  ".to_string(), |r| format!("{:6.2}", r[ui]));
+            let d = stats[mi].0 - stats[0].0;
+            o += &format!(
+                "  {label:<20} {:7.2} ± {:5.2}   [{th}]   Δ vs TPM {d:+6.2}\n",
+                stats[mi].0, stats[mi].1
+            );
+        }
+    }
+    let avg = |mi: usize| rows.iter().map(|r| r.3[mi].0).sum::<f64>() / rows.len() as f64;
+    o += "\nMean over users:";
+    for (mi, (_, label)) in METHODS.iter().enumerate() {
+        let th = THESIS_71.get(mi).map_or(String::new(), |r| {
+            format!(" [{:.1}]", r.iter().sum::<f64>() / 10.0)
+        });
+        o += &format!("  {label} {:.1}{th};", avg(mi));
+    }
+    o += "\n";
+    o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mobility_trial_smoke() {
+        let users = mobility_users();
+        let cells = discretise(&trajectory(&users[4], 1), 10);
+        let (acc, n) = mobility_trial(&cells, 3);
+        assert!(n > 100);
+        assert!(
+            acc[0] > acc[4] + 20.0,
+            "TPM {} vs Random {}",
+            acc[0],
+            acc[4]
+        );
+    }
+}
