@@ -29,6 +29,7 @@ use crate::sim::{Apartment, Condition, SURFACES, robot_visits};
 use serde_json::json;
 use spat_core::search::{Environment, Millis, Strategy, UpdateMode};
 
+/// Thesis Table 7.2 (percent), rows as [`METHODS`] (no thesis row for the context model).
 const THESIS_72: [[f64; 6]; 5] = [
     [96.360, 83.021, 57.362, 92.743, 100.0, 24.071],
     [93.187, 75.932, 52.861, 28.021, 17.970, 20.433],

@@ -35,8 +35,7 @@ pub const METHODS: [(Strategy, &str); 6] = [
     (Strategy::Context, "Context (ours, §8)"),
 ];
 
-/// Thesis Table 7.2 (percent), rows as [`METHODS`] (no thesis row for the context model).
-
+/// Sample mean and standard deviation (n − 1).
 pub(crate) fn mean_std(xs: &[f64]) -> (f64, f64) {
     let n = xs.len().max(1) as f64;
     let m = xs.iter().sum::<f64>() / n;
@@ -48,6 +47,7 @@ pub(crate) fn mean_std(xs: &[f64]) -> (f64, f64) {
     (m, v.sqrt())
 }
 
+/// The seeds `seed, seed + 1, …` of a run.
 pub(crate) fn seeds(opts: &EvalOptions) -> Vec<u64> {
     (0..opts.seeds.max(1) as u64)
         .map(|k| opts.seed.wrapping_add(k))
