@@ -171,21 +171,34 @@ fn uniform_minutes(rng: &mut SplitMix64) -> Millis {
 /// `[from_day, to_day)`. The window starts at a uniform time between 07:00 and 18:00.
 /// Returns (time, surface).
 pub fn robot_visits(seed: u64, tag: &[u8], from_day: i64, to_day: i64) -> Vec<(Millis, usize)> {
+    robot_schedule(seed, tag, from_day, to_day).0
+}
+
+/// [`robot_visits`] and the operating windows `[start, end)` they fall in (one per
+/// operating day), from the same draws.
+pub fn robot_schedule(
+    seed: u64,
+    tag: &[u8],
+    from_day: i64,
+    to_day: i64,
+) -> (Vec<(Millis, usize)>, Vec<(Millis, Millis)>) {
     let mut rng = SplitMix64::derive(seed, tag);
     let mut out = Vec::new();
+    let mut windows = Vec::new();
     for d in from_day..to_day {
         if d % 7 >= 6 {
             continue;
         }
         let offset = rng.below((HOUSEHOLD_DAY - OPERATING) as u64 / MINUTE as u64 + 1) as i64;
         let start = APARTMENT_START + d * DAY + offset * MINUTE;
+        windows.push((start, start + OPERATING));
         let mut t = start;
         while t < start + OPERATING {
             out.push((t, rng.below(7) as usize));
             t += uniform_minutes(&mut rng);
         }
     }
-    out
+    (out, windows)
 }
 
 // ---------------------------------------------------------------------------------------

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::SearchError;
 use super::model::{Millis, PairState, RemovalSampler, SeededSampler};
-use super::query::{QueryContext, Strategy, Suggestion, suggest};
+use super::query::{QueryContext, SearchOptions, Strategy, Suggestion, suggest_with};
 use super::update::{
     GapStats, MoveOutcome, Snapshot, SnapshotOutcome, SurfaceClock, UpdateMode,
     apply_snapshot_trusted, robot_moved,
@@ -288,7 +288,11 @@ impl Environment {
             gaps: &self.gaps,
             clocks: &self.clocks,
         };
-        suggest(item, at, &self.surfaces, self.item_pairs(item), &ctx)
+        let opts = SearchOptions {
+            env_seed: self.seed,
+            limit: None,
+        };
+        suggest_with(item, at, &self.surfaces, self.item_pairs(item), &ctx, &opts)
     }
 
     /// Only the argmax of [`Self::suggest`], without building the full answer's strings

@@ -50,6 +50,7 @@ pub mod context;
 pub mod env;
 pub mod model;
 pub mod query;
+pub mod routine;
 pub mod update;
 
 #[cfg(test)]
@@ -61,8 +62,8 @@ pub use model::{
     probability, removal_sample, weighted_mu,
 };
 pub use query::{
-    Curve, CurvePoint, QueryContext, RankedSurface, Strategy, Suggestion, default_window,
-    millis_from_f64, persistence_curve, suggest, tp_random_mu,
+    Curve, CurvePoint, QueryContext, RankedSurface, SearchOptions, Strategy, Suggestion,
+    default_window, millis_from_f64, persistence_curve, suggest, suggest_with, tp_random_mu,
 };
 pub use update::{
     GapStats, MoveOutcome, Removal, Snapshot, SnapshotOutcome, SurfaceClock, UpdateMode,
@@ -76,7 +77,9 @@ pub enum SearchError {
     UnknownSurface(String),
     #[error("unknown item `{0}`")]
     UnknownItem(String),
-    #[error("unknown strategy `{0}` (tpm, last_seen, most_frequent, random, tp_random, context)")]
+    #[error(
+        "unknown strategy `{0}` (tpm, last_seen, most_frequent, random, tp_random, context, routine)"
+    )]
     UnknownStrategy(String),
     #[error("{0} name must not be empty")]
     EmptyName(&'static str),

@@ -87,6 +87,11 @@ pub struct PairState {
     /// the first sighting.
     #[serde(default)]
     pub tod: Vec<u32>,
+    /// Learned removals per 15-minute time-of-day bin (UTC) of the estimated removal
+    /// instant t_l + g (Alg. 5's draw; the exact time for a robot move), for the routine
+    /// model's time-of-day hazard ([`super::routine`]); empty until the first removal.
+    #[serde(default)]
+    pub left_tod: Vec<u32>,
 }
 
 impl PairState {
@@ -103,6 +108,7 @@ impl PairState {
             mu_history: Vec::new(),
             mu: f64::INFINITY,
             tod: Vec::new(),
+            left_tod: Vec::new(),
         }
     }
 
@@ -133,6 +139,12 @@ impl PairState {
         self.mu = weighted_mu(&self.mu_history, t_f);
         self.mu_history.push(self.mu);
         self.removals += 1;
+        // The removal instant: t_s + t_f (= t_l + g for a sampled removal).
+        let instant = self.first_seen.saturating_add(t_f.round() as Millis);
+        if self.left_tod.len() != TOD_BINS {
+            self.left_tod = vec![0; TOD_BINS];
+        }
+        self.left_tod[tod_bin(instant)] += 1;
     }
 }
 

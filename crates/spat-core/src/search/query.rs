@@ -29,16 +29,20 @@ pub enum Strategy {
     /// Beyond the thesis (§7.4.2's failure case, §8.3): time of day + the other surfaces, see
     /// [`super::context`].
     Context,
+    /// Beyond the thesis: TPM's μ with a time-of-day hazard, a time-of-day destination
+    /// and negative evidence, see [`super::routine`].
+    Routine,
 }
 
 impl Strategy {
-    pub const ALL: [Strategy; 6] = [
+    pub const ALL: [Strategy; 7] = [
         Strategy::Tpm,
         Strategy::LastSeen,
         Strategy::MostFrequent,
         Strategy::Random,
         Strategy::TpRandom,
         Strategy::Context,
+        Strategy::Routine,
     ];
 
     pub fn as_str(self) -> &'static str {
@@ -49,6 +53,7 @@ impl Strategy {
             Strategy::Random => "random",
             Strategy::TpRandom => "tp_random",
             Strategy::Context => "context",
+            Strategy::Routine => "routine",
         }
     }
 
@@ -96,6 +101,10 @@ pub struct RankedSurface {
     pub observations: u64,
     /// Marked present at the latest observation of the surface.
     pub present: bool,
+    /// The strategy's own probability that the item is here: Eq. 7.3 for tpm/tp_random
+    /// (independent per surface), a distribution over the surfaces for routine/context,
+    /// 1/|S| for random; `null` for last_seen and most_frequent (no probability).
+    pub p: Option<f64>,
 }
 
 /// A ranked answer to "where is `item` at `at`?".
@@ -108,9 +117,28 @@ pub struct Suggestion {
     pub seed: Option<u64>,
     /// The argmax (`null` if the environment has no surfaces).
     pub suggestion: Option<String>,
-    /// Every surface of the environment, best first. Ties: higher score, then more recent
-    /// sighting, then surface name.
+    /// The best surfaces first: `surfaces[0]` is the suggestion, the rest are the
+    /// alternatives with their `p`. Every surface of the environment unless a `limit` was
+    /// given ([`SearchOptions::limit`]). Ties: higher score, then more recent sighting,
+    /// then surface name.
     pub surfaces: Vec<RankedSurface>,
+    /// Number of surfaces ranked (before `limit`).
+    pub ranked: usize,
+    /// Negative evidence: set to the item's last sighting t_l when the item is marked
+    /// present nowhere and *every* surface of the environment has been observed after
+    /// t_l without it — the item is not where it was seen last, and nowhere the robot
+    /// looked. `null` otherwise (or when no surface clocks were given).
+    pub not_seen_since: Option<Millis>,
+}
+
+/// Per-request options of [`suggest_with`] beyond the strategy.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+pub struct SearchOptions {
+    /// The environment's seed (the one of its [`super::SeededSampler`]); TP Random's μ
+    /// draw depends on it, so two environments do not share draws.
+    pub env_seed: u64,
+    /// Return only the best `limit` surfaces (`None` = all). `Some(0)` is treated as 1.
+    pub limit: Option<usize>,
 }
 
 /// Environment-level inputs of a query besides the item's pairs.
@@ -135,17 +163,34 @@ pub fn millis_from_f64(x: f64) -> Result<Millis, SearchError> {
     Ok(x.round() as Millis)
 }
 
-/// Ranks every surface of the environment for `item` at `at`.
-///
-/// `surfaces`: the environment's surfaces; `pairs`: every stored state of `item` (any
-/// surface, any order). Cost O(|surfaces| + |pairs|). Errors (4xx): a pair of another
-/// item, a pair on a surface the environment does not have, duplicate surfaces.
+/// [`suggest_with`] with default options (environment seed 0, every surface).
 pub fn suggest<'a, I>(
     item: &str,
     at: Millis,
     surfaces: &[String],
     pairs: I,
     ctx: &QueryContext<'_>,
+) -> Result<Suggestion, SearchError>
+where
+    I: IntoIterator<Item = &'a PairState>,
+{
+    suggest_with(item, at, surfaces, pairs, ctx, &SearchOptions::default())
+}
+
+/// Ranks every surface of the environment for `item` at `at`.
+///
+/// `surfaces`: the environment's surfaces; `pairs`: every stored state of `item` (any
+/// surface, any order); `ctx.clocks`: the surface clocks (needed by `routine`, `context`
+/// and for [`Suggestion::not_seen_since`]). Cost O(|surfaces| + |pairs|). Errors (4xx): a
+/// pair of another item, a pair on a surface the environment does not have, duplicate
+/// surfaces.
+pub fn suggest_with<'a, I>(
+    item: &str,
+    at: Millis,
+    surfaces: &[String],
+    pairs: I,
+    ctx: &QueryContext<'_>,
+    opts: &SearchOptions,
 ) -> Result<Suggestion, SearchError>
 where
     I: IntoIterator<Item = &'a PairState>,
@@ -198,7 +243,7 @@ where
             for slot in &slots {
                 keyed.push(match slot {
                     Some(p) if p.observations > 0 => {
-                        let mu = tp_random_mu(ctx.seed, item, &p.surface, ctx.gaps);
+                        let mu = tp_random_mu(opts.env_seed, ctx.seed, item, &p.surface, ctx.gaps);
                         let lp = log_probability(mu, p.last_seen, at);
                         (lp, lp.exp())
                     }
@@ -240,7 +285,13 @@ where
                 keyed.push((s, s));
             }
         }
+        Strategy::Routine => {
+            for s in super::routine::scores(at, surfaces, &slots, ctx.clocks) {
+                keyed.push((s, s));
+            }
+        }
     }
+    let has_p = !matches!(ctx.strategy, Strategy::LastSeen | Strategy::MostFrequent);
 
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| {
@@ -270,9 +321,16 @@ where
                 last_seen: p.map(|p| p.last_seen),
                 observations: p.map_or(0, |p| p.observations),
                 present: p.is_some_and(|p| p.present),
+                p: has_p.then_some(keyed[k].1),
             }
         })
         .collect();
+    let not_seen_since = swept_without(&slots, surfaces, ctx.clocks);
+    let mut ranked = ranked;
+    let total = ranked.len();
+    if let Some(limit) = opts.limit {
+        ranked.truncate(limit.max(1));
+    }
     Ok(Suggestion {
         item: item.to_string(),
         at,
@@ -280,7 +338,26 @@ where
         seed: ctx.strategy.is_random().then_some(ctx.seed),
         suggestion: ranked.first().map(|r| r.surface.clone()),
         surfaces: ranked,
+        ranked: total,
+        not_seen_since,
     })
+}
+
+/// The item's last sighting if it is present nowhere and every surface has been observed
+/// after it (see [`Suggestion::not_seen_since`]).
+fn swept_without(
+    slots: &[Option<&PairState>],
+    surfaces: &[String],
+    clocks: &[SurfaceClock],
+) -> Option<Millis> {
+    if clocks.is_empty() || surfaces.is_empty() || slots.iter().flatten().any(|p| p.present) {
+        return None;
+    }
+    let t_l = slots.iter().flatten().map(|p| p.last_seen).max()?;
+    let obs = super::routine::last_observations(surfaces, clocks);
+    obs.iter()
+        .all(|o| o.is_some_and(|t_o| t_o > t_l))
+        .then_some(t_l)
 }
 
 /// The μ Eq. 7.3 uses for a pair, `None` when the pair has no model:
@@ -310,11 +387,13 @@ pub fn item_mean_mu<'a>(pairs: impl IntoIterator<Item = &'a PairState>) -> Optio
 }
 
 /// The μ TP Random uses for a pair: uniform in [min_gap, max_gap], a stable function of
-/// (seed, item, surface). ∞ (P = 1, i.e. last-seen order) until two snapshots exist.
-pub fn tp_random_mu(seed: u64, item: &str, surface: &str, gaps: &GapStats) -> f64 {
+/// (environment seed, query seed, item, surface). ∞ (P = 1, i.e. last-seen order) until
+/// two snapshots exist.
+pub fn tp_random_mu(env_seed: u64, seed: u64, item: &str, surface: &str, gaps: &GapStats) -> f64 {
     match (gaps.min_gap, gaps.max_gap) {
         (Some(lo), Some(hi)) => {
             let mut rng = SplitMix64::new(fnv1a64(&[
+                &env_seed.to_le_bytes(),
                 &seed.to_le_bytes(),
                 b"tp_random",
                 item.as_bytes(),

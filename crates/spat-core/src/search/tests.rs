@@ -197,10 +197,18 @@ fn suggestions_rank_by_p_and_baselines_differ() {
     let (lo, hi) = (env.gaps.min_gap.unwrap(), env.gaps.max_gap.unwrap());
     assert_eq!((lo, hi), (10 * M, 100 * M));
     for seed in 0..50 {
-        let mu = tp_random_mu(seed, "cup", "table", &env.gaps);
+        let mu = tp_random_mu(env.seed, seed, "cup", "table", &env.gaps);
         assert!(mu >= lo as f64 && mu <= hi as f64);
-        assert_eq!(mu, tp_random_mu(seed, "cup", "table", &env.gaps));
+        assert_eq!(mu, tp_random_mu(env.seed, seed, "cup", "table", &env.gaps));
     }
+    // The environment's seed is part of the draw: another environment draws differently.
+    let differ = (0..20)
+        .filter(|&s| {
+            tp_random_mu(1, s, "cup", "table", &env.gaps)
+                != tp_random_mu(2, s, "cup", "table", &env.gaps)
+        })
+        .count();
+    assert_eq!(differ, 20);
     let tr = env.suggest("cup", 470 * M, Strategy::TpRandom, 3).unwrap();
     assert_eq!(tr.seed, Some(3));
     assert_eq!(tr.surfaces.len(), 3);

@@ -10,26 +10,32 @@
 //! numbers are consistent: with a 5-hour day the plate would be on the counter only 80 %
 //! of the time and PC's shelf 60 %, not the 96 % and 91 % the thesis reports.)
 //!
-//! **Protocol.** Training: the robot picks a surface uniformly, observes it, waits
-//! U[1, 20] min, 5 hours a day, 6 days a week, for 2 weeks; each snapshot goes through
-//! Alg. 5. Test: 2 further weeks on the same schedules and the same robot procedure (an
-//! independent visit sequence). At each test visit, *before* its snapshot is applied,
-//! every item is queried at that time with every strategy and the answer is compared with
-//! the schedule's ground truth; then the snapshot is applied in track-only mode, i.e.
-//! last-seen times (t_{i,s}, and the Last Seen baseline's location) are updated as test
-//! observations are made, but μ and the observation counts are not (§7.4.1's note). TP
-//! Random is the mean over 10 μ draws per seed (Table 7.2's footnote). Accuracy per
-//! condition = correct / queries; mean ± std over seeds `seed, seed+1, …`. N is the number
-//! of training observations of the item (the thesis's N).
+//! **Training**: the robot picks a surface uniformly, observes it, waits U[1, 20] min,
+//! 5 hours a day, 6 days a week, for 2 weeks; each snapshot goes through Alg. 5. N is the
+//! number of training observations of the item (the thesis's N).
 //!
-//! Learning curve (Fig. 7.7): the same test after only the first k training snapshots.
+//! **Test**: 2 further weeks on the same schedules, N queries per item (at least one),
+//! answered with every strategy and compared with the schedule's ground truth, under two
+//! protocols reported side by side (`docs/thesis-map-ch7.md`):
+//! * **A** — query times uniform over the whole 2 test weeks (day and night), no further
+//!   observations;
+//! * **C** — query times uniform within the test robot's operating windows, while that
+//!   robot's snapshots (the same procedure, an independent visit sequence) are ingested
+//!   track-only as they happen: last-seen times and presence move, μ and the counts do not
+//!   (the thesis's test phase). A query at t is answered before a snapshot at t.
+//!
+//! TP Random is the mean over 10 μ draws per seed (Table 7.2's footnote). Accuracy per
+//! condition = correct / queries; mean ± std over seeds `seed, seed+1, …`.
+//!
+//! Learning curve (Fig. 7.7): protocol C after only the first k training snapshots.
 
 use super::{EvalOptions, METHODS, mean_std, seeds};
-use crate::sim::{Apartment, Condition, SURFACES, robot_visits};
+use crate::sim::{Apartment, Condition, DAY, SURFACES, robot_schedule, robot_visits};
 use serde_json::json;
-use spat_core::search::{Environment, Millis, Strategy, UpdateMode};
+use spat_core::rng::SplitMix64;
+use spat_core::search::{Environment, Millis, Snapshot, Strategy, UpdateMode};
 
-/// Thesis Table 7.2 (percent), rows as [`METHODS`] (no thesis row for the context model).
+/// Thesis Table 7.2 (percent), rows as [`METHODS`] (no thesis row beyond Random).
 const THESIS_72: [[f64; 6]; 5] = [
     [96.360, 83.021, 57.362, 92.743, 100.0, 24.071],
     [93.187, 75.932, 52.861, 28.021, 17.970, 20.433],
@@ -39,16 +45,29 @@ const THESIS_72: [[f64; 6]; 5] = [
 ];
 const THESIS_72_N: [u32; 6] = [89, 87, 79, 86, 78, 87];
 const TP_RANDOM_DRAWS: u64 = 10;
+const TRAIN_DAYS: i64 = 14;
+const TEST_DAYS: i64 = 28;
+
+/// The two test protocols.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Protocol {
+    /// Uniform over the test weeks, no test observations.
+    A,
+    /// Within operating hours, test snapshots ingested track-only.
+    C,
+}
 
 /// One apartment run.
 #[derive(Debug, Clone)]
 pub struct ApartmentRun {
-    /// `accuracy[method][condition]` in percent.
-    pub accuracy: [[f64; 6]; 6],
-    /// Training observations per condition's item.
+    /// `a[method][condition]`: protocol A accuracy in percent, methods as [`METHODS`].
+    pub a: Vec<[f64; 6]>,
+    /// Protocol C, same layout.
+    pub c: Vec<[f64; 6]>,
+    /// Training observations per condition's item (= queries per item and protocol).
     pub n: [u64; 6],
     pub train_snapshots: usize,
-    pub test_queries: usize,
+    pub test_snapshots: usize,
 }
 
 fn apartment_env(seed: u64) -> Environment {
@@ -56,37 +75,76 @@ fn apartment_env(seed: u64) -> Environment {
     Environment::new(seed, &SURFACES, Some(&items)).expect("static surfaces")
 }
 
-/// Accuracy (percent) per method × condition of a trained environment on a test visit
-/// sequence; applies the test snapshots track-only to a copy.
-fn apartment_test(
+/// Query times (time, condition index), sorted, `n[ci]` per condition.
+fn query_times(
+    seed: u64,
+    protocol: Protocol,
+    n: &[u64; 6],
+    windows: &[(Millis, Millis)],
+) -> Vec<(Millis, usize)> {
+    let tag: &[u8] = match protocol {
+        Protocol::A => b"queries-a",
+        Protocol::C => b"queries-c",
+    };
+    let mut rng = SplitMix64::derive(seed, tag);
+    let (t0, t1) = (
+        crate::sim::APARTMENT_START + TRAIN_DAYS * DAY,
+        crate::sim::APARTMENT_START + TEST_DAYS * DAY,
+    );
+    let mut out = Vec::new();
+    for (ci, &k) in n.iter().enumerate() {
+        for _ in 0..k.max(1) {
+            let t = match protocol {
+                Protocol::A => t0 + rng.below((t1 - t0) as u64) as Millis,
+                Protocol::C => {
+                    let (w0, w1) = windows[rng.below(windows.len() as u64) as usize];
+                    w0 + rng.below((w1 - w0) as u64) as Millis
+                }
+            };
+            out.push((t, ci));
+        }
+    }
+    out.sort_unstable();
+    out
+}
+
+/// Accuracy (percent) per method × condition: `queries` answered in time order, each
+/// after every snapshot of `test` older than it has been applied track-only (to a copy).
+fn score(
     env: &Environment,
     apt: &Apartment,
-    test: &[(Millis, usize)],
+    queries: &[(Millis, usize)],
+    test: &[Snapshot],
     seed: u64,
     methods: &[Strategy],
 ) -> Vec<[f64; 6]> {
     let mut env = env.clone();
     let mut hits = vec![[0u64; 6]; methods.len()];
+    let mut asked = [0u64; 6];
     let sampler = spat_core::search::FixedSampler(0.0); // unused in track-only mode
-    for &(t, s) in test {
-        for (ci, c) in Condition::ALL.iter().enumerate() {
-            let truth = SURFACES[apt.location(*c, t)];
-            for (mi, &m) in methods.iter().enumerate() {
-                let draws = if m == Strategy::TpRandom {
-                    TP_RANDOM_DRAWS
-                } else {
-                    1
-                };
-                for d in 0..draws {
-                    let qseed = seed.wrapping_mul(1000).wrapping_add(d);
-                    if env.best(c.item(), t, m, qseed).as_deref() == Some(truth) {
-                        hits[mi][ci] += 1;
-                    }
+    let mut next = 0;
+    for &(t, ci) in queries {
+        while next < test.len() && test[next].time < t {
+            env.ingest_with(&test[next], &sampler, UpdateMode::TrackOnly)
+                .expect("valid snapshot");
+            next += 1;
+        }
+        let c = Condition::ALL[ci];
+        let truth = SURFACES[apt.location(c, t)];
+        asked[ci] += 1;
+        for (mi, &m) in methods.iter().enumerate() {
+            let draws = if m == Strategy::TpRandom {
+                TP_RANDOM_DRAWS
+            } else {
+                1
+            };
+            for d in 0..draws {
+                let qseed = seed.wrapping_mul(1000).wrapping_add(d);
+                if env.best(c.item(), t, m, qseed).as_deref() == Some(truth) {
+                    hits[mi][ci] += 1;
                 }
             }
         }
-        env.ingest_with(&apt.observe(s, t), &sampler, UpdateMode::TrackOnly)
-            .expect("valid snapshot");
     }
     methods
         .iter()
@@ -97,53 +155,89 @@ fn apartment_test(
             } else {
                 1
             };
-            h.map(|x| 100.0 * x as f64 / (test.len() as u64 * draws).max(1) as f64)
+            let mut out = [0.0; 6];
+            for ci in 0..6 {
+                out[ci] = 100.0 * h[ci] as f64 / (asked[ci] * draws).max(1) as f64;
+            }
+            out
         })
         .collect()
 }
 
-/// Simulates, trains and tests one seed.
-pub fn apartment_run(seed: u64) -> ApartmentRun {
-    let apt = Apartment::new(seed, 28);
-    let train = robot_visits(seed, b"train", 0, 14);
-    let test = robot_visits(seed, b"test", 14, 28);
-    let mut env = apartment_env(seed);
-    for &(t, s) in &train {
-        env.ingest(&apt.observe(s, t)).expect("valid snapshot");
+struct Setup {
+    apt: Apartment,
+    train: Vec<Snapshot>,
+    test: Vec<Snapshot>,
+    windows: Vec<(Millis, Millis)>,
+}
+
+fn setup(seed: u64) -> Setup {
+    let apt = Apartment::new(seed, TEST_DAYS);
+    let train = robot_visits(seed, b"train", 0, TRAIN_DAYS)
+        .into_iter()
+        .map(|(t, s)| apt.observe(s, t))
+        .collect();
+    let (visits, windows) = robot_schedule(seed, b"test", TRAIN_DAYS, TEST_DAYS);
+    let test = visits.into_iter().map(|(t, s)| apt.observe(s, t)).collect();
+    Setup {
+        apt,
+        train,
+        test,
+        windows,
     }
-    let methods: Vec<Strategy> = METHODS.iter().map(|m| m.0).collect();
-    let acc = apartment_test(&env, &apt, &test, seed, &methods);
+}
+
+fn observations(env: &Environment) -> [u64; 6] {
     let mut n = [0u64; 6];
     for (ci, c) in Condition::ALL.iter().enumerate() {
         n[ci] = env.item_pairs(c.item()).map(|p| p.observations).sum();
     }
+    n
+}
+
+/// Simulates, trains and tests one seed under both protocols.
+pub fn apartment_run(seed: u64) -> ApartmentRun {
+    let su = setup(seed);
+    let mut env = apartment_env(seed);
+    for s in &su.train {
+        env.ingest(s).expect("valid snapshot");
+    }
+    let n = observations(&env);
+    let methods: Vec<Strategy> = METHODS.iter().map(|m| m.0).collect();
+    let qa = query_times(seed, Protocol::A, &n, &su.windows);
+    let qc = query_times(seed, Protocol::C, &n, &su.windows);
     ApartmentRun {
-        accuracy: acc.try_into().expect("six methods"),
+        a: score(&env, &su.apt, &qa, &[], seed, &methods),
+        c: score(&env, &su.apt, &qc, &su.test, seed, &methods),
         n,
-        train_snapshots: train.len(),
-        test_queries: test.len(),
+        train_snapshots: su.train.len(),
+        test_snapshots: su.test.len(),
     }
 }
 
-/// Fig. 7.7: TPM (and Last Seen) accuracy per condition after the first k training
-/// snapshots, for each k in `ks`.
+/// Fig. 7.7: TPM (and Last Seen) protocol-C accuracy per condition after the first k
+/// training snapshots, for each k in `ks` (queries: N of the full training per item).
 pub fn learning_curve(seed: u64, ks: &[usize]) -> Vec<(usize, [f64; 6], [f64; 6])> {
-    let apt = Apartment::new(seed, 28);
-    let train = robot_visits(seed, b"train", 0, 14);
-    let test = robot_visits(seed, b"test", 14, 28);
+    let su = setup(seed);
+    let mut full = apartment_env(seed);
+    for s in &su.train {
+        full.ingest(s).expect("valid snapshot");
+    }
+    let qc = query_times(seed, Protocol::C, &observations(&full), &su.windows);
     let mut env = apartment_env(seed);
     let mut done = 0;
     let mut out = Vec::new();
     for &k in ks {
-        let k = k.min(train.len());
-        for &(t, s) in &train[done..k] {
-            env.ingest(&apt.observe(s, t)).expect("valid snapshot");
+        let k = k.min(su.train.len());
+        for s in &su.train[done..k] {
+            env.ingest(s).expect("valid snapshot");
         }
         done = k;
-        let acc = apartment_test(
+        let acc = score(
             &env,
-            &apt,
-            &test,
+            &su.apt,
+            &qc,
+            &su.test,
             seed,
             &[Strategy::Tpm, Strategy::LastSeen],
         );
@@ -165,15 +259,20 @@ pub fn report(opts: &EvalOptions) -> String {
     let runs: Vec<ApartmentRun> = seeds.iter().map(|&s| apartment_run(s)).collect();
     let ks = curve_ks();
     let curves: Vec<_> = seeds.iter().map(|&s| learning_curve(s, &ks)).collect();
-    let stat = |mi: usize, ci: usize| {
-        let xs: Vec<f64> = runs.iter().map(|r| r.accuracy[mi][ci]).collect();
+    let stat = |p: Protocol, mi: usize, ci: usize| {
+        let xs: Vec<f64> = runs
+            .iter()
+            .map(|r| match p {
+                Protocol::A => r.a[mi][ci],
+                Protocol::C => r.c[mi][ci],
+            })
+            .collect();
         mean_std(&xs)
     };
     let n_mean = |ci: usize| runs.iter().map(|r| r.n[ci] as f64).sum::<f64>() / runs.len() as f64;
     let snaps = runs.iter().map(|r| r.train_snapshots).sum::<usize>() / runs.len();
-    let queries = runs.iter().map(|r| r.test_queries).sum::<usize>() / runs.len();
-    // Curve rows: k → (TPM mean per condition, LS mean per condition).
-    let curve_rows: Vec<(usize, [f64; 6], [f64; 6])> = (0..ks.len())
+    let test_snaps = runs.iter().map(|r| r.test_snapshots).sum::<usize>() / runs.len();
+    let mut curve_rows: Vec<(usize, [f64; 6], [f64; 6])> = (0..ks.len())
         .filter(|&i| curves[0].get(i).is_some())
         .map(|i| {
             let mut t = [0.0; 6];
@@ -186,9 +285,8 @@ pub fn report(opts: &EvalOptions) -> String {
             }
             (curves[0][i].0, t, l)
         })
-        .collect::<Vec<_>>();
-    let mut dedup = curve_rows;
-    dedup.dedup_by_key(|r| r.0);
+        .collect();
+    curve_rows.dedup_by_key(|r| r.0);
 
     if opts.json {
         let table: Vec<_> = METHODS
@@ -199,15 +297,17 @@ pub fn report(opts: &EvalOptions) -> String {
                     .iter()
                     .enumerate()
                     .map(|(ci, c)| {
-                        let (mean, std) = stat(mi, ci);
-                        json!({"condition": c.label(), "item": c.item(), "mean": mean, "std": std,
+                        let (a, sa) = stat(Protocol::A, mi, ci);
+                        let (cm, sc) = stat(Protocol::C, mi, ci);
+                        json!({"condition": c.label(), "item": c.item(),
+                               "a": {"mean": a, "std": sa}, "c": {"mean": cm, "std": sc},
                                "thesis": THESIS_72.get(mi).map(|r| r[ci])})
                     })
                     .collect();
                 json!({"method": label, "strategy": m.as_str(), "conditions": conds})
             })
             .collect();
-        let curve: Vec<_> = dedup
+        let curve: Vec<_> = curve_rows
             .iter()
             .map(|(k, t, l)| json!({"snapshots": k, "tpm": t, "last_seen": l}))
             .collect();
@@ -215,11 +315,11 @@ pub fn report(opts: &EvalOptions) -> String {
             "experiment": "apartment",
             "seeds": seeds,
             "train_snapshots_mean": snaps,
-            "test_queries_per_item_mean": queries,
+            "test_snapshots_mean": test_snaps,
             "n": (0..6).map(n_mean).collect::<Vec<_>>(),
             "conditions": Condition::ALL.iter().map(|c| c.label()).collect::<Vec<_>>(),
             "table_7_2": table,
-            "learning_curve": curve,
+            "learning_curve_protocol_c": curve,
         }))
         .expect("json");
     }
@@ -232,38 +332,46 @@ pub fn report(opts: &EvalOptions) -> String {
         seeds.len()
     );
     o += &format!(
-        "Training: 2 weeks, ~{snaps} snapshots; test: 2 further weeks, {queries} queries per item \
-         (every item queried at each test visit, before that snapshot is applied; last-seen times \
-         updated track-only, μ frozen). Accuracy %: ours mean ± std [thesis].\n\n"
+        "Training: 2 weeks, ~{snaps} snapshots. Test: 2 further weeks, N queries per item \
+         (N = its training observations). Protocol A: query times uniform over the test \
+         weeks, no test observations. Protocol C: query times within the test robot's \
+         operating hours, its ~{test_snaps} snapshots ingested track-only (μ frozen) as they \
+         happen. Accuracy %: A ± std | C ± std [thesis].\n\n"
     );
-    o += &format!("{:<20}", "");
+    o += &format!("{:<16}", "");
     for (ci, c) in Condition::ALL.iter().enumerate() {
         o += &format!(
-            "{:>24}",
+            "{:>31}",
             format!("{} (N={:.0}) [{}]", c.label(), n_mean(ci), THESIS_72_N[ci])
         );
     }
     o += "\n";
     for (mi, (_, label)) in METHODS.iter().enumerate() {
-        o += &format!("{label:<20}");
+        o += &format!("{label:<16}");
         for ci in 0..6 {
-            let (m, s) = stat(mi, ci);
+            let (a, sa) = stat(Protocol::A, mi, ci);
+            let (c, sc) = stat(Protocol::C, mi, ci);
             let th = THESIS_72
                 .get(mi)
-                .map_or("   —  ".to_string(), |r| format!("{:6.1}", r[ci]));
-            o += &format!("{:>24}", format!("{m:5.1} ± {s:4.1} [{th}]"));
+                .map_or("  —  ".to_string(), |r| format!("{:5.1}", r[ci]));
+            o += &format!(
+                "{:>31}",
+                format!("{a:5.1}±{sa:4.1} | {c:5.1}±{sc:4.1} [{th}]")
+            );
         }
         o += "\n";
     }
-    o += "\nTP Random: mean of 10 μ draws per seed. Context: time of day + other surfaces \
-          (beyond the thesis, SPEC §8).\n";
-    o += "\nLearning curve (Fig. 7.7): TPM accuracy % after k training snapshots (Last Seen in ()).\n";
+    o += "\nTP Random: mean of 10 μ draws per seed. Context and Routine are beyond the thesis \
+          (time of day, other surfaces, negative evidence; Routine in \
+          spat_core::search::routine).\n";
+    o += "\nLearning curve (Fig. 7.7), protocol C: TPM accuracy % after k training snapshots \
+          (Last Seen in ()).\n";
     o += &format!("{:>5}", "k");
     for c in Condition::ALL {
         o += &format!("{:>15}", c.label());
     }
     o += "\n";
-    for (k, t, l) in &dedup {
+    for (k, t, l) in &curve_rows {
         o += &format!("{k:>5}");
         for ci in 0..6 {
             o += &format!("{:>15}", format!("{:5.1} ({:5.1})", t[ci], l[ci]));
@@ -282,7 +390,7 @@ mod tests {
     fn apartment_search_findings_on_a_fixed_seed() {
         let r = apartment_run(7);
         let (tpm, ls, rnd) = (0, 2, 4);
-        let acc = |m: usize, c: Condition| r.accuracy[m][c as usize];
+        let acc = |m: usize, c: Condition| r.c[m][c as usize];
         assert_eq!(
             acc(tpm, Condition::S),
             100.0,
@@ -308,31 +416,40 @@ mod tests {
                 acc(ls, c)
             );
         }
-        assert!(r.train_snapshots > 250 && r.test_queries > 250);
+        assert!(r.train_snapshots > 250 && r.test_snapshots > 250);
     }
 
-    /// The context model (beyond the thesis) beats TPM on RA3 and matches it elsewhere (mean over
-    /// three seeds that were not used to choose its kernel: 101..=103).
+    /// The routine model (beyond the thesis) beats TPM on RA3 by more than 10 points and
+    /// is not worse elsewhere, under both protocols (mean over held-out seeds 101..=103;
+    /// its constants were chosen on seeds 1..=20).
     #[test]
-    fn context_beats_tpm_on_ra3_and_matches_elsewhere() {
+    fn routine_beats_tpm_on_ra3_and_matches_elsewhere() {
         let runs: Vec<ApartmentRun> = (101..=103).map(apartment_run).collect();
-        let mean = |m: usize, c: usize| runs.iter().map(|r| r.accuracy[m][c]).sum::<f64>() / 3.0;
-        let (tpm, ctx) = (0, 5);
-        assert!(
-            mean(ctx, Condition::Ra3 as usize) > mean(tpm, Condition::Ra3 as usize) + 5.0,
-            "RA3: context {} vs TPM {}",
-            mean(ctx, 2),
-            mean(tpm, 2)
-        );
-        for c in Condition::ALL {
-            let c = c as usize;
+        let (tpm, routine) = (0, 6);
+        assert_eq!(METHODS[routine].0, Strategy::Routine);
+        for (name, pick) in [("A", 0), ("C", 1)] {
+            let mean = |m: usize, c: usize| {
+                runs.iter()
+                    .map(|r| if pick == 0 { r.a[m][c] } else { r.c[m][c] })
+                    .sum::<f64>()
+                    / 3.0
+            };
+            let ra3 = Condition::Ra3 as usize;
             assert!(
-                mean(ctx, c) >= mean(tpm, c) - 4.0,
-                "{}: context {} vs TPM {}",
-                Condition::ALL[c].label(),
-                mean(ctx, c),
-                mean(tpm, c)
+                mean(routine, ra3) > mean(tpm, ra3) + 10.0,
+                "{name} RA3: routine {} vs TPM {}",
+                mean(routine, ra3),
+                mean(tpm, ra3)
             );
+            for c in 0..6 {
+                assert!(
+                    mean(routine, c) >= mean(tpm, c) - 2.0,
+                    "{name} {}: routine {} vs TPM {}",
+                    Condition::ALL[c].label(),
+                    mean(routine, c),
+                    mean(tpm, c)
+                );
+            }
         }
     }
 

@@ -25,14 +25,15 @@ pub fn run(name: &str, opts: &EvalOptions) -> anyhow::Result<String> {
     }
 }
 
-/// Methods in Table 7.2's order, plus the context model.
-pub const METHODS: [(Strategy, &str); 6] = [
+/// Methods in Table 7.2's order, then the two models beyond the thesis.
+pub const METHODS: [(Strategy, &str); 7] = [
     (Strategy::Tpm, "TPM"),
     (Strategy::TpRandom, "TP Random"),
     (Strategy::LastSeen, "Last Seen"),
     (Strategy::MostFrequent, "Most Frequent"),
     (Strategy::Random, "Random"),
-    (Strategy::Context, "Context (ours, §8)"),
+    (Strategy::Context, "Context"),
+    (Strategy::Routine, "Routine (ours)"),
 ];
 
 /// Sample mean and standard deviation (n − 1).

@@ -39,7 +39,7 @@ const THESIS_71: [[f64; 10]; 5] = [
 const THESIS_71_N: [u32; 10] = [17387, 8748, 29118, 2477, 883, 4556, 17570, 1551, 79, 958];
 
 /// One trial for one generated user: accuracy per method (percent), training size.
-pub fn mobility_trial(cells: &[(Millis, usize)], trial_seed: u64) -> ([f64; 6], usize) {
+pub fn mobility_trial(cells: &[(Millis, usize)], trial_seed: u64) -> ([f64; METHODS.len()], usize) {
     let mut rng = spat_core::rng::SplitMix64::derive(trial_seed, b"mobility-sample");
     let mut idx: Vec<usize> = (0..cells.len()).collect();
     rng.shuffle(&mut idx);
@@ -59,7 +59,7 @@ pub fn mobility_trial(cells: &[(Millis, usize)], trial_seed: u64) -> ([f64; 6], 
     visited.dedup();
     let refs: Vec<&str> = visited.iter().map(|&c| names[c].as_str()).collect();
     let mut env = Environment::new(trial_seed, &refs, Some(&["person"])).expect("grid");
-    let mut hits = [0u64; 6];
+    let mut hits = [0u64; METHODS.len()];
     let sampler = spat_core::search::SeededSampler { seed: trial_seed };
     let user = vec!["person".to_string()];
     for (i, is_train) in events {
@@ -108,10 +108,10 @@ pub fn report(opts: &EvalOptions) -> String {
     let mut rows = Vec::new(); // (user, n_train, per method (mean, std))
     for p in &users {
         let cells = discretise(&trajectory(p, opts.seed), 10);
-        let trials: Vec<([f64; 6], usize)> =
+        let trials: Vec<([f64; METHODS.len()], usize)> =
             seeds.iter().map(|&s| mobility_trial(&cells, s)).collect();
         let n = trials[0].1;
-        let stats: Vec<(f64, f64)> = (0..6)
+        let stats: Vec<(f64, f64)> = (0..METHODS.len())
             .map(|mi| mean_std(&trials.iter().map(|t| t.0[mi]).collect::<Vec<_>>()))
             .collect();
         rows.push((p.name.clone(), n, cells.len(), stats));
