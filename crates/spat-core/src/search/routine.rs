@@ -37,8 +37,10 @@ pub const PRIOR_WEIGHT: f64 = 2.0;
 pub const HAZARD_PRIOR: f64 = 2.0;
 /// Add-α smoothing of the all-day distribution.
 const ALPHA: f64 = 0.5;
-/// Kernel over a bin and its two neighbours (±15 min).
-const KERNEL: [f64; 3] = [1.0, 4.0, 1.0];
+/// Kernel over a bin and its two neighbours (±15 min); a sighting in the bin counts 1.
+const KERNEL: [f64; 3] = [0.25, 1.0, 0.25];
+/// Raw sightings collected when walking back from a time of day without any.
+const FALLBACK_MASS: f64 = 2.0;
 const DAY_MS: Millis = 86_400_000;
 
 /// The newest applied snapshot of each surface (same order as `surfaces`); a surface
@@ -158,28 +160,29 @@ pub fn scores(
         .collect();
     let all_total: f64 = all.iter().sum();
     let b = tod_bin(at);
-    let mut h = vec![0.0; n];
-    let mut found = false;
-    for back in 0..TOD_BINS {
-        let bin = (b + TOD_BINS - back) % TOD_BINS;
-        // Only the query's bin is smoothed; a fallback bin must have a raw sighting.
-        let any = slots
-            .iter()
-            .flatten()
-            .any(|p| p.tod.len() == TOD_BINS && (back > 0 && p.tod[bin] > 0 || back == 0));
-        if !any {
-            continue;
+    let mut h: Vec<f64> = slots
+        .iter()
+        .map(|s| s.map_or(0.0, |p| smoothed(&p.tod, b)))
+        .collect();
+    if h.iter().sum::<f64>() == 0.0 {
+        // No sighting near this time of day: walk back through the day, collecting raw
+        // sightings until FALLBACK_MASS of them (the item is where it was last seen in the
+        // day).
+        let mut mass = 0.0;
+        for back in 1..TOD_BINS {
+            let bin = (b + TOD_BINS - back) % TOD_BINS;
+            for (k, slot) in slots.iter().enumerate() {
+                if let Some(p) = slot
+                    && p.tod.len() == TOD_BINS
+                {
+                    h[k] += p.tod[bin] as f64;
+                    mass += p.tod[bin] as f64;
+                }
+            }
+            if mass >= FALLBACK_MASS {
+                break;
+            }
         }
-        for (k, slot) in slots.iter().enumerate() {
-            h[k] = slot.map_or(0.0, |p| smoothed(&p.tod, bin));
-        }
-        if h.iter().sum::<f64>() > 0.0 {
-            found = true;
-            break;
-        }
-    }
-    if !found {
-        h.iter_mut().for_each(|x| *x = 0.0);
     }
     let h_total: f64 = h.iter().sum();
     let q: Vec<f64> = (0..n)
