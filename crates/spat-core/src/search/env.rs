@@ -7,6 +7,7 @@ use std::collections::HashMap;
 use serde::{Deserialize, Serialize};
 
 use super::SearchError;
+use super::late::{SurfaceEvent, rebuild_surface};
 use super::model::{Millis, PairState, RemovalSampler, SeededSampler};
 use super::query::{QueryContext, SearchOptions, Strategy, Suggestion, suggest_with};
 use super::update::{
@@ -29,6 +30,11 @@ pub struct Environment {
     pub clocks: Vec<SurfaceClock>,
     /// Pair states per surface, same order as `surfaces`.
     pub pairs: Vec<Vec<PairState>>,
+    /// Per surface, every applied event in arrival order, kept only after
+    /// [`Environment::keep_history`]: then a late snapshot is applied by replaying its
+    /// surface in time order ([`super::rebuild_surface`]) instead of being refused.
+    #[serde(default)]
+    pub history: Option<Vec<Vec<SurfaceEvent>>>,
     #[serde(skip)]
     surface_index: HashMap<String, usize>,
     /// item → (surface index, index in `pairs[surface]`).
@@ -60,6 +66,7 @@ impl Environment {
             gaps: GapStats::default(),
             clocks: surfaces.iter().map(|s| SurfaceClock::new(s)).collect(),
             pairs: vec![Vec::new(); surfaces.len()],
+            history: None,
             surface_index: HashMap::new(),
             item_index: HashMap::new(),
             pair_of: vec![HashMap::new(); surfaces.len()],
@@ -104,6 +111,15 @@ impl Environment {
         (0..self.pairs[s].len())
             .filter(|&k| self.pairs[s][k].present)
             .collect()
+    }
+
+    /// From now on keep every applied event, so that late snapshots are replayed in time
+    /// order (exact, see [`super::late`]) rather than refused. Call it on a fresh
+    /// environment: events applied before are not in the history.
+    pub fn keep_history(&mut self) {
+        if self.history.is_none() {
+            self.history = Some(vec![Vec::new(); self.surfaces.len()]);
+        }
     }
 
     /// Replays snapshots (in arrival order) into a fresh environment: the reference the
@@ -154,6 +170,35 @@ impl Environment {
         for i in &snap.items {
             self.check_item(i)?;
         }
+        if snap.items.iter().any(String::is_empty) {
+            return Err(SearchError::EmptyName("item"));
+        }
+        let late = self.clocks[s]
+            .last_snapshot
+            .is_some_and(|last| snap.time < last);
+        if late && let Some(history) = &mut self.history {
+            history[s].push(SurfaceEvent::Observed {
+                snapshot: snap.clone(),
+                mode,
+            });
+            let (clock, pairs) = rebuild_surface(
+                &snap.surface,
+                &history[s],
+                sampler,
+                self.clocks[s].stale + 1,
+            )?;
+            self.gaps = gaps_of(history);
+            self.clocks[s] = clock;
+            self.pairs[s] = pairs;
+            self.reindex();
+            return Ok(SnapshotOutcome {
+                applied: true,
+                changed: (0..self.pairs[s].len()).collect(),
+                created: vec![],
+                removals: vec![],
+            });
+        }
+        let prev_newest = self.gaps.last_time;
         let mut candidates = std::mem::take(&mut self.present[s]);
         let n_present = candidates.len();
         for i in &snap.items {
@@ -196,6 +241,19 @@ impl Environment {
                 .or_default()
                 .push((s, k));
             self.pair_of[s].insert(item, k);
+        }
+        if out.applied
+            && let Some(history) = &mut self.history
+        {
+            history[s].push(SurfaceEvent::Observed {
+                snapshot: snap.clone(),
+                mode,
+            });
+            // Another surface already saw a newer snapshot: the TP Random range is over
+            // consecutive snapshots in time order.
+            if prev_newest.is_some_and(|p| snap.time < p) {
+                self.gaps = gaps_of(history);
+            }
         }
         if out.applied {
             let ps = &self.pairs[s];
@@ -240,6 +298,16 @@ impl Environment {
             fi.map(|k| &mut a[k]),
             ti.map(|k| &mut b[k]),
         )?;
+        if let Some(history) = &mut self.history {
+            history[f].push(SurfaceEvent::MovedOff {
+                item: item.to_string(),
+                time,
+            });
+            history[t].push(SurfaceEvent::MovedOn {
+                item: item.to_string(),
+                time,
+            });
+        }
         if let Some(p) = created {
             b.push(p);
             let k = b.len() - 1;
@@ -300,4 +368,17 @@ impl Environment {
     pub fn best(&self, item: &str, at: Millis, strategy: Strategy, seed: u64) -> Option<String> {
         self.suggest(item, at, strategy, seed).ok()?.suggestion
     }
+}
+
+/// The TP Random range over every observation in a history, in time order.
+fn gaps_of(history: &[Vec<SurfaceEvent>]) -> GapStats {
+    let times: Vec<Millis> = history
+        .iter()
+        .flatten()
+        .filter_map(|e| match e {
+            SurfaceEvent::Observed { snapshot, .. } => Some(snapshot.time),
+            _ => None,
+        })
+        .collect();
+    GapStats::from_times(&times)
 }

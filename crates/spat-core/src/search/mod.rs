@@ -48,6 +48,7 @@
 
 pub mod context;
 pub mod env;
+pub mod late;
 pub mod model;
 pub mod query;
 pub mod routine;
@@ -57,6 +58,7 @@ pub mod update;
 mod tests;
 
 pub use env::Environment;
+pub use late::{SurfaceEvent, rebuild_surface};
 pub use model::{
     FixedSampler, Millis, PairState, RemovalSampler, SeededSampler, mu_opt_serde, mu_serde,
     probability, removal_sample, weighted_mu,

@@ -133,6 +133,16 @@ impl PairState {
         }
     }
 
+    /// The robot took the (present) item off at `time`: the exact removal (§7.4.2), no
+    /// draw. Returns t_f.
+    pub(crate) fn move_off(&mut self, time: Millis) -> f64 {
+        let t_f = (time - self.first_seen) as f64;
+        self.last_seen = time;
+        self.present = false;
+        self.fold_removal(t_f);
+        t_f
+    }
+
     /// The weighted update of Alg. 5 with a removal duration `t_f` (ms):
     /// μ = (Σ_{j=1..n} (j/n) μ̄_j + t_f) / (Σ_{j=1..n} (j/n) + 1), μ̄ oldest first.
     pub fn fold_removal(&mut self, t_f: f64) {

@@ -2,7 +2,7 @@
 //! minutes; `M` converts to ms.
 
 use super::*;
-use proptest::prelude::{ProptestConfig, any, prop_assert_eq, proptest};
+use proptest::prelude::{ProptestConfig, any, prop_assert, prop_assert_eq, proptest};
 
 const M: i64 = 60_000;
 
@@ -410,6 +410,65 @@ proptest! {
         prop_assert_eq!(&gaps, &rep.gaps);
         for p in rep.pairs.iter().flatten() {
             prop_assert_eq!(p.mu_history.last().copied().unwrap_or(f64::INFINITY), p.mu);
+        }
+    }
+
+    /// Late data: ingesting a shuffled history (late snapshots replayed per surface in
+    /// time order) gives, bit for bit, the pair states, clocks' times and TP Random range
+    /// of in-order ingestion — in both update modes.
+    #[test]
+    fn shuffled_history_equals_in_order(
+        steps in proptest::collection::vec(
+            (0usize..3, 1i64..90, proptest::collection::vec(any::<bool>(), 4), any::<bool>()),
+            1..60,
+        ),
+        seed in any::<u64>(),
+        shuffle in any::<u64>(),
+    ) {
+        let surfaces = ["a", "b", "c"];
+        let items = ["cup", "fork", "book", "plant"];
+        let mut t = 1_704_092_400_000i64;
+        let mut snaps = Vec::new();
+        for (s, dt, seen, track) in &steps {
+            t += dt * 60_000;
+            let its: Vec<String> = items.iter().zip(seen).filter(|(_, b)| **b).map(|(i, _)| i.to_string()).collect();
+            let mode = if *track { UpdateMode::TrackOnly } else { UpdateMode::Learn };
+            snaps.push((Snapshot { surface: surfaces[*s].into(), time: t, items: its }, mode));
+        }
+        let sampler = SeededSampler { seed };
+        let mut ordered = Environment::new(seed, &surfaces, None).unwrap();
+        for (sn, mode) in &snaps {
+            ordered.ingest_with(sn, &sampler, *mode).unwrap();
+        }
+        let mut shuffled_snaps = snaps.clone();
+        crate::rng::SplitMix64::new(shuffle).shuffle(&mut shuffled_snaps);
+        let mut late = Environment::new(seed, &surfaces, None).unwrap();
+        late.keep_history();
+        for (sn, mode) in &shuffled_snaps {
+            prop_assert!(late.ingest_with(sn, &sampler, *mode).unwrap().applied);
+        }
+        let sorted = |env: &Environment, k: usize| {
+            let mut ps = env.pairs[k].clone();
+            ps.sort_by(|a, b| a.item.cmp(&b.item));
+            ps
+        };
+        for k in 0..3 {
+            let (a, b) = (sorted(&ordered, k), sorted(&late, k));
+            prop_assert_eq!(&a, &b);
+            for (x, y) in a.iter().zip(&b) {
+                prop_assert_eq!(x.mu.to_bits(), y.mu.to_bits());
+                prop_assert_eq!(serde_json::to_string(x).unwrap(), serde_json::to_string(y).unwrap());
+            }
+            prop_assert_eq!(ordered.clocks[k].last_snapshot, late.clocks[k].last_snapshot);
+            prop_assert_eq!(ordered.clocks[k].snapshots, late.clocks[k].snapshots);
+        }
+        prop_assert_eq!(&ordered.gaps, &late.gaps);
+        // The query side sees the same models.
+        for item in items {
+            let at = t + 30 * 60_000;
+            for st in Strategy::ALL {
+                prop_assert_eq!(ordered.suggest(item, at, st, 1).unwrap(), late.suggest(item, at, st, 1).unwrap());
+            }
         }
     }
 

@@ -174,7 +174,7 @@ pub(crate) fn apply_snapshot_trusted(
     ))
 }
 
-fn apply_validated(
+pub(crate) fn apply_validated(
     clock: &mut SurfaceClock,
     gaps: &mut GapStats,
     pairs: &mut Vec<PairState>,
@@ -341,10 +341,7 @@ pub fn robot_moved(
     }
     let removal = match from_pair {
         Some(p) if p.present => {
-            let t_f = (time - p.first_seen) as f64;
-            p.last_seen = time;
-            p.present = false;
-            p.fold_removal(t_f);
+            let t_f = p.move_off(time);
             Some(Removal {
                 item: item.to_string(),
                 surface: from.to_string(),
