@@ -577,3 +577,115 @@ fn context_resolves_the_thesis_ra3_failure_case() {
     let c = suggest("candle", now, &surfaces, [&s1, &s2], &q).unwrap();
     assert_eq!(c.suggestion.as_deref(), Some("s2"));
 }
+
+/// Routine model: an old sighting on the item's usual surface stays first (the failure
+/// of `context` in protocol A), and the time of day moves the answer.
+#[test]
+fn routine_keeps_the_usual_place_and_follows_the_time_of_day() {
+    let day = 24 * 60;
+    let mut env = env1(&["counter", "table", "shelf"]);
+    // Ten days: on the counter at 08:00 and 12:00, on the table at 10:00.
+    for d in 0..10 {
+        let t = d * day;
+        ingest_z(&mut env, &snap("counter", t + 8 * 60, &["plate"]), 0.0);
+        ingest_z(&mut env, &snap("counter", t + 10 * 60, &[]), 0.0);
+        ingest_z(&mut env, &snap("table", t + 10 * 60 + 1, &["plate"]), 0.0);
+        ingest_z(&mut env, &snap("table", t + 12 * 60, &[]), 0.0);
+        ingest_z(&mut env, &snap("counter", t + 12 * 60 + 1, &["plate"]), 0.0);
+    }
+    let base = 30 * day * M;
+    let at = |h: i64| base + h * 60 * M;
+    let best = |h| env.best("plate", at(h), Strategy::Routine, 0).unwrap();
+    // Twenty days later: the counter at noon, the table at 10:00.
+    assert_eq!(best(12), "counter");
+    assert_eq!(best(10), "table");
+    let s = env.suggest("plate", at(12), Strategy::Routine, 0).unwrap();
+    let total: f64 = s.surfaces.iter().map(|r| r.p.unwrap()).sum();
+    assert!((total - 1.0).abs() < 1e-9, "{total}");
+    // Context ranks the marked-present counter last once the sighting is old.
+    let c = env.suggest("plate", at(12), Strategy::Context, 0).unwrap();
+    assert_eq!(c.surfaces.last().unwrap().surface, "counter");
+}
+
+/// Negative evidence: a surface observed without the item since its last sighting loses
+/// score; a sweep of every surface makes the answer say so.
+#[test]
+fn negative_evidence_and_not_seen_since() {
+    let mut env = env1(&["a", "b", "c"]);
+    ingest_z(&mut env, &snap("a", 0, &["key"]), 0.0);
+    ingest_z(&mut env, &snap("a", 10, &[]), 0.0);
+    ingest_z(&mut env, &snap("b", 20, &["key"]), 0.0);
+    ingest_z(&mut env, &snap("b", 30, &[]), 0.0);
+    ingest_z(&mut env, &snap("c", 40, &["key"]), 0.0);
+    let before = env.suggest("key", 100 * M, Strategy::Routine, 0).unwrap();
+    assert_eq!(before.not_seen_since, None);
+    let p = |s: &Suggestion, name: &str| {
+        s.surfaces
+            .iter()
+            .find(|r| r.surface == name)
+            .unwrap()
+            .p
+            .unwrap()
+    };
+    let pa = p(&before, "a");
+    // Observe `a` again without the key: its share drops.
+    ingest_z(&mut env, &snap("a", 90, &[]), 0.0);
+    let after = env.suggest("key", 100 * M, Strategy::Routine, 0).unwrap();
+    assert!(p(&after, "a") < pa, "{} vs {pa}", p(&after, "a"));
+    assert_eq!(after.not_seen_since, None); // still marked present on c
+    // Sweep: c and b without it too.
+    ingest_z(&mut env, &snap("c", 91, &[]), 0.0);
+    ingest_z(&mut env, &snap("b", 92, &[]), 0.0);
+    for st in Strategy::ALL {
+        let s = env.suggest("key", 100 * M, st, 0).unwrap();
+        assert_eq!(s.not_seen_since, Some(40 * M), "{st}");
+    }
+}
+
+#[test]
+fn limit_keeps_the_best_and_reports_alternatives() {
+    let mut env = env1(&["a", "b", "c", "d"]);
+    for (k, s) in ["a", "b", "c"].iter().enumerate() {
+        ingest_z(&mut env, &snap(s, k as i64 * 10, &["cup"]), 0.0);
+        ingest_z(&mut env, &snap(s, k as i64 * 10 + 5, &[]), 0.0);
+    }
+    ingest_z(&mut env, &snap("c", 40, &["cup"]), 0.0);
+    let ctx = QueryContext {
+        strategy: Strategy::Routine,
+        seed: 0,
+        gaps: &env.gaps,
+        clocks: &env.clocks,
+    };
+    let all = suggest("cup", 50 * M, &env.surfaces, env.item_pairs("cup"), &ctx).unwrap();
+    let opts = SearchOptions {
+        env_seed: 1,
+        limit: Some(2),
+    };
+    let top = suggest_with(
+        "cup",
+        50 * M,
+        &env.surfaces,
+        env.item_pairs("cup"),
+        &ctx,
+        &opts,
+    )
+    .unwrap();
+    assert_eq!(top.surfaces.len(), 2);
+    assert_eq!(top.ranked, 4);
+    assert_eq!(top.surfaces[..], all.surfaces[..2]);
+    assert_eq!(top.suggestion, all.suggestion);
+    assert!(top.surfaces[1].p.unwrap() > 0.0);
+    let ls = env.suggest("cup", 50 * M, Strategy::LastSeen, 0).unwrap();
+    assert_eq!(ls.surfaces[0].p, None);
+}
+
+/// Duplicates in one snapshot are ignored (one sighting), not an error.
+#[test]
+fn duplicate_items_in_a_snapshot_count_once() {
+    let mut a = env1(&["t"]);
+    let mut b = env1(&["t"]);
+    ingest_z(&mut a, &snap("t", 0, &["cup", "cup", "fork"]), 0.0);
+    ingest_z(&mut b, &snap("t", 0, &["cup", "fork"]), 0.0);
+    assert_eq!(a.pairs, b.pairs);
+    assert_eq!(a.pair("cup", "t").unwrap().observations, 1);
+}
