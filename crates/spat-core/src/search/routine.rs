@@ -6,7 +6,7 @@
 //!
 //! 1. **Still there.** Let s_l be the surface of the item's most recent sighting (t_l).
 //!    If s_l has been observed since without the item, P_stay = 0. Otherwise (μ = ∞ on
-//!    s_l falls back to the item's mean finite μ, if it has one)
+//!    s_l falls back to the item's longest finite μ, if it has one)
 //!    P_stay = exp(−∫_{t_l}^{t} h(τ) dτ) with a time-of-day hazard
 //!    h(τ) = m(bin(τ)) / μ_{i,s_l}: μ is TPM's (Alg. 5), and m is how much more (or less)
 //!    often the item left s_l in that 15-minute bin than on average — learned removals
@@ -140,11 +140,17 @@ pub fn scores(
     // 1. Still there.
     let p_stay = if pl.present {
         let item_mu = item_mean_mu(slots.iter().flatten().copied());
-        // A pair never seen to leave (μ = ∞) uses the item's mean μ when the item is known
-        // to move elsewhere; only an item never seen to move anywhere stays for sure.
+        // A pair never seen to leave (μ = ∞) uses the item's longest finite μ when the
+        // item is known to move elsewhere; only an item never seen to move stays for sure.
+        let longest = slots
+            .iter()
+            .flatten()
+            .map(|p| p.mu)
+            .filter(|m| m.is_finite())
+            .fold(None, |a: Option<f64>, m| Some(a.map_or(m, |a| a.max(m))));
         let mu = effective_mu(pl, item_mu)
             .filter(|m| m.is_finite())
-            .or(item_mu)
+            .or(longest)
             .unwrap_or(f64::INFINITY);
         if mu == f64::INFINITY {
             1.0
