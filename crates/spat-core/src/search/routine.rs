@@ -41,7 +41,7 @@ const ALPHA: f64 = 0.5;
 /// Kernel over a bin and its two neighbours (±15 min); a sighting in the bin counts 1.
 const KERNEL: [f64; 3] = [0.25, 1.0, 0.25];
 /// Raw sightings collected when walking back from a time of day without any.
-const FALLBACK_MASS: f64 = 2.0;
+const FALLBACK_MASS: f64 = 4.0;
 const DAY_MS: Millis = 86_400_000;
 
 /// The newest applied snapshot of each surface (same order as `surfaces`); a surface
