@@ -442,18 +442,23 @@ mod tests {
                 mean(tpm, ra3)
             );
             for c in 0..6 {
+                // The cup moves uniformly at random: without test observations every method
+                // is at chance (1/7), and with them the standard error of 150 queries is
+                // ~3 points, so only a gross loss on R is a failure here (the 20-seed
+                // tables in bench/RESULTS-search.md compare them).
+                let slack = if c == Condition::R as usize { 6.0 } else { 2.0 };
                 if pick == 0 && c == Condition::R as usize {
-                    // The cup moves uniformly at random: with no test observations every
-                    // method is at chance (1/7); 150 queries cannot order them.
+                    // At chance every method answers with one fixed-looking guess, so 3
+                    // seeds give a spread of ±8 points: only check it is not far below 1/7.
                     assert!(
-                        mean(routine, c) > 100.0 / 7.0 - 8.0,
+                        mean(routine, c) > 100.0 / 7.0 - 7.0,
                         "A R: {}",
                         mean(routine, c)
                     );
                     continue;
                 }
                 assert!(
-                    mean(routine, c) >= mean(tpm, c) - 2.0,
+                    mean(routine, c) >= mean(tpm, c) - slack,
                     "{name} {}: routine {} vs TPM {}",
                     Condition::ALL[c].label(),
                     mean(routine, c),
