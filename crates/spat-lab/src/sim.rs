@@ -174,6 +174,11 @@ pub fn robot_visits(seed: u64, tag: &[u8], from_day: i64, to_day: i64) -> Vec<(M
     robot_schedule(seed, tag, from_day, to_day).0
 }
 
+/// A robot visit: (time, surface index).
+pub type Visit = (Millis, usize);
+/// An operating window `[start, end)`.
+pub type Window = (Millis, Millis);
+
 /// [`robot_visits`] and the operating windows `[start, end)` they fall in (one per
 /// operating day), from the same draws.
 pub fn robot_schedule(
@@ -181,7 +186,7 @@ pub fn robot_schedule(
     tag: &[u8],
     from_day: i64,
     to_day: i64,
-) -> (Vec<(Millis, usize)>, Vec<(Millis, Millis)>) {
+) -> (Vec<Visit>, Vec<Window>) {
     let mut rng = SplitMix64::derive(seed, tag);
     let mut out = Vec::new();
     let mut windows = Vec::new();

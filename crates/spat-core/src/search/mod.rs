@@ -3,31 +3,48 @@
 //!
 //! # What the storage/HTTP layer calls
 //!
-//! State, all `Serialize + Deserialize` (JSON; μ = ∞ is `null`):
-//! * [`PairState`] — one row per (item, surface) pair;
-//! * [`SurfaceClock`] — one row per surface (newest applied snapshot, stale count);
+//! State, all `Serialize + Deserialize` (JSON; μ = ∞ is `null`; new fields default, so
+//! older rows load):
+//! * [`PairState`] — one row per (item, surface) pair (μ, its history, first/last seen,
+//!   presence, counts, and the 96-bin time-of-day sighting and removal histograms the
+//!   routine model reads);
+//! * [`SurfaceClock`] — one row per surface (newest applied snapshot, counts);
 //! * [`GapStats`] — one row per environment (TP Random's gap range);
-//! * the environment's seed, for [`SeededSampler`].
+//! * the environment's seed, for [`SeededSampler`] and [`SearchOptions::env_seed`];
+//! * for late data: per surface, its applied events in arrival order ([`SurfaceEvent`]:
+//!   each snapshot with the [`UpdateMode`] it was applied with, each robot move).
 //!
 //! Updates (in place, nothing changed on `Err`):
 //! * [`apply_snapshot`]`(clock, gaps, pairs_of_that_surface, snapshot, sampler, mode)` →
 //!   [`SnapshotOutcome`] (indices of changed and appended pairs, removals, `applied`).
 //!   `pairs` may be just the rows `present OR item IN snapshot.items` of that surface;
 //!   `sampler` is `&SeededSampler { seed: env_seed }`; `mode` is [`UpdateMode::Learn`]
-//!   (or `TrackOnly`: last-seen times only, μ frozen — the thesis's test phase);
+//!   or `TrackOnly` (last-seen times and presence only; μ, counts and histograms frozen —
+//!   the thesis's test phase). Duplicate items in a snapshot count once. A snapshot older
+//!   than `clock.last_snapshot` returns `applied: false` and changes nothing but
+//!   `clock.stale`: the store then calls
+//! * [`rebuild_surface`]`(surface, events_of_that_surface + the late one, sampler, stale)`
+//!   → `(clock, pairs)`: every pair row of the surface replaced, in the same transaction,
+//!   and `GapStats::from_times(all applied snapshot times)` (see [`late`]). The result is
+//!   bit for bit what in-order ingestion gives;
 //! * [`robot_moved`]`(item, from, to, time, from_pair, to_pair)` → exact removal, and the
 //!   new destination state if there was none.
 //!
 //! Queries (read only):
-//! * [`suggest`]`(item, at, env_surfaces, pairs_of_that_item, &QueryContext)` →
-//!   [`Suggestion`], every surface ranked, for any [`Strategy`] (`tpm`, `last_seen`,
-//!   `most_frequent`, `random`, `tp_random`, and `context` — beyond the thesis, see
-//!   [`context`]); `QueryContext { strategy, seed, gaps, clocks }` (clocks are needed by
-//!   `context` only; `seed` by the random ones); [`millis_from_f64`] validates a
-//!   client-supplied time;
+//! * [`suggest_with`]`(item, at, env_surfaces, pairs_of_that_item, &QueryContext,
+//!   &SearchOptions)` → [`Suggestion`] for any [`Strategy`] (`tpm`, `last_seen`,
+//!   `most_frequent`, `random`, `tp_random`; beyond the thesis `routine` — see
+//!   [`routine`] — and the older `context`). `QueryContext { strategy, seed, gaps, clocks }`
+//!   (clocks: the environment's surface clocks, needed by `routine`, `context` and
+//!   `not_seen_since`); `SearchOptions { env_seed, limit }`. The answer's `surfaces` are
+//!   the best first, each with `p` (the strategy's probability), cut to `limit`;
+//!   `not_seen_since` says when a sweep of every surface missed the item. [`suggest`] is
+//!   `suggest_with` with default options (environment seed 0, no limit).
+//!   [`millis_from_f64`] validates a client-supplied time;
 //! * [`persistence_curve`]`(pair, from, to, points)` → [`Curve`] (Fig. 7.1).
 //!
-//! [`Environment`] holds all of it in memory (experiments, benchmark, replay reference).
+//! [`Environment`] holds all of it in memory (experiments, benchmark, replay reference);
+//! [`Environment::keep_history`] makes it apply late snapshots by replay.
 //!
 //! # Readings fixed here (reasons in `docs/thesis-map-ch7.md`)
 //! * t_s in Alg. 5 is the start of the *current presence run* (the time the item was seen
@@ -36,15 +53,17 @@
 //!   estimate is appended; μ is rounded to whole microseconds so JSON round trips exactly.
 //! * The Gaussian draw is a stable hash of (environment seed, item, surface, t_c)
 //!   ([`SeededSampler`]) or comes from an injected [`RemovalSampler`].
-//! * Out-of-order snapshots (older than the newest applied snapshot of that surface) are
-//!   not applied; see [`apply_snapshot`]. Replay goes in arrival order and skips them too.
+//! * Out-of-order snapshots are applied by replaying their surface in time order
+//!   ([`late`]); [`apply_snapshot`] alone (without the history) refuses them.
 //! * Eq. 7.3 is applied literally to every pair with a sighting (present or gone); surfaces
 //!   where the item was never seen score P = 0, and so do pairs seen only in track-only
 //!   mode; a pair gone with μ = ∞ (its only removals were tracked, not learned) uses the
-//!   item's mean finite μ ([`query::effective_mu`]) — μ = ∞ would give P = 1 forever. Ranking uses ln P, so tiny probabilities
-//!   never tie by underflow. Ties: more recent sighting, then surface name.
-//! * TP Random draws one μ per (seed, item, surface) uniformly between the smallest and
-//!   the largest positive gap between consecutive applied snapshots of the environment.
+//!   item's mean finite μ ([`query::effective_mu`]) — μ = ∞ would give P = 1 forever.
+//!   Ranking uses ln P, so tiny probabilities never tie by underflow. Ties: more recent
+//!   sighting, then surface name.
+//! * TP Random draws one μ per (environment seed, query seed, item, surface) uniformly
+//!   between the smallest and the largest positive gap between consecutive applied
+//!   snapshots of the environment.
 
 pub mod context;
 pub mod env;

@@ -30,7 +30,8 @@ pub struct SurfaceClock {
     pub last_snapshot: Option<Millis>,
     /// Applied snapshots.
     pub snapshots: u64,
-    /// Snapshots refused as out of order.
+    /// Snapshots that arrived out of order (refused by [`apply_snapshot`], or applied by
+    /// replay: [`super::rebuild_surface`]).
     pub stale: u64,
 }
 
@@ -118,11 +119,11 @@ pub struct SnapshotOutcome {
 /// Cost: O(pairs passed + μ-history length of the pairs that were removed).
 ///
 /// **Out of order**: a snapshot older than the newest applied snapshot of the same surface
-/// is *not applied* (the service stores and flags it): the models, the clock's time and the
-/// gap statistics stay as they were, only `clock.stale` is incremented, and `applied` is
-/// false. A snapshot at the same millisecond as the newest one is applied. Replay (see
-/// [`super::Environment::replay`]) feeds snapshots in arrival order, so stale ones are
-/// skipped there too and replay equals the incremental state.
+/// is *not applied here*: the models, the clock's time and the gap statistics stay as they
+/// were, only `clock.stale` is incremented, and `applied` is false. A caller that keeps
+/// the surface's history applies it with [`super::rebuild_surface`] (exact: the result
+/// equals in-order ingestion). A snapshot at the same millisecond as the newest one is
+/// applied. Duplicate item names in `snap.items` count once.
 ///
 /// Errors (nothing is changed): a pair or clock that belongs to another surface, two
 /// states for the same item, an empty surface or item name.
