@@ -1,8 +1,8 @@
-//! Tests of the persistence models and queries (issue 4). Hand-computed values are in
+//! Tests of the persistence models and queries (thesis §7.3, Alg. 5, Eq. 7.3). Hand-computed values are in
 //! minutes; `M` converts to ms.
 
 use super::*;
-use proptest::prelude::{ProptestConfig, any, prop_assert_eq, proptest};
+use proptest::prelude::{ProptestConfig, any, prop_assert, prop_assert_eq, proptest};
 
 const M: i64 = 60_000;
 
@@ -197,10 +197,18 @@ fn suggestions_rank_by_p_and_baselines_differ() {
     let (lo, hi) = (env.gaps.min_gap.unwrap(), env.gaps.max_gap.unwrap());
     assert_eq!((lo, hi), (10 * M, 100 * M));
     for seed in 0..50 {
-        let mu = tp_random_mu(seed, "cup", "table", &env.gaps);
+        let mu = tp_random_mu(env.seed, seed, "cup", "table", &env.gaps);
         assert!(mu >= lo as f64 && mu <= hi as f64);
-        assert_eq!(mu, tp_random_mu(seed, "cup", "table", &env.gaps));
+        assert_eq!(mu, tp_random_mu(env.seed, seed, "cup", "table", &env.gaps));
     }
+    // The environment's seed is part of the draw: another environment draws differently.
+    let differ = (0..20)
+        .filter(|&s| {
+            tp_random_mu(1, s, "cup", "table", &env.gaps)
+                != tp_random_mu(2, s, "cup", "table", &env.gaps)
+        })
+        .count();
+    assert_eq!(differ, 20);
     let tr = env.suggest("cup", 470 * M, Strategy::TpRandom, 3).unwrap();
     assert_eq!(tr.seed, Some(3));
     assert_eq!(tr.surfaces.len(), 3);
@@ -405,6 +413,65 @@ proptest! {
         }
     }
 
+    /// Late data: ingesting a shuffled history (late snapshots replayed per surface in
+    /// time order) gives, bit for bit, the pair states, clocks' times and TP Random range
+    /// of in-order ingestion — in both update modes.
+    #[test]
+    fn shuffled_history_equals_in_order(
+        steps in proptest::collection::vec(
+            (0usize..3, 1i64..90, proptest::collection::vec(any::<bool>(), 4), any::<bool>()),
+            1..60,
+        ),
+        seed in any::<u64>(),
+        shuffle in any::<u64>(),
+    ) {
+        let surfaces = ["a", "b", "c"];
+        let items = ["cup", "fork", "book", "plant"];
+        let mut t = 1_704_092_400_000i64;
+        let mut snaps = Vec::new();
+        for (s, dt, seen, track) in &steps {
+            t += dt * 60_000;
+            let its: Vec<String> = items.iter().zip(seen).filter(|(_, b)| **b).map(|(i, _)| i.to_string()).collect();
+            let mode = if *track { UpdateMode::TrackOnly } else { UpdateMode::Learn };
+            snaps.push((Snapshot { surface: surfaces[*s].into(), time: t, items: its }, mode));
+        }
+        let sampler = SeededSampler { seed };
+        let mut ordered = Environment::new(seed, &surfaces, None).unwrap();
+        for (sn, mode) in &snaps {
+            ordered.ingest_with(sn, &sampler, *mode).unwrap();
+        }
+        let mut shuffled_snaps = snaps.clone();
+        crate::rng::SplitMix64::new(shuffle).shuffle(&mut shuffled_snaps);
+        let mut late = Environment::new(seed, &surfaces, None).unwrap();
+        late.keep_history();
+        for (sn, mode) in &shuffled_snaps {
+            prop_assert!(late.ingest_with(sn, &sampler, *mode).unwrap().applied);
+        }
+        let sorted = |env: &Environment, k: usize| {
+            let mut ps = env.pairs[k].clone();
+            ps.sort_by(|a, b| a.item.cmp(&b.item));
+            ps
+        };
+        for k in 0..3 {
+            let (a, b) = (sorted(&ordered, k), sorted(&late, k));
+            prop_assert_eq!(&a, &b);
+            for (x, y) in a.iter().zip(&b) {
+                prop_assert_eq!(x.mu.to_bits(), y.mu.to_bits());
+                prop_assert_eq!(serde_json::to_string(x).unwrap(), serde_json::to_string(y).unwrap());
+            }
+            prop_assert_eq!(ordered.clocks[k].last_snapshot, late.clocks[k].last_snapshot);
+            prop_assert_eq!(ordered.clocks[k].snapshots, late.clocks[k].snapshots);
+        }
+        prop_assert_eq!(&ordered.gaps, &late.gaps);
+        // The query side sees the same models.
+        for item in items {
+            let at = t + 30 * 60_000;
+            for st in Strategy::ALL {
+                prop_assert_eq!(ordered.suggest(item, at, st, 1).unwrap(), late.suggest(item, at, st, 1).unwrap());
+            }
+        }
+    }
+
     /// Quantised μ values survive serde_json's default float parser bit for bit.
     #[test]
     fn quantised_mu_round_trips(x in 0.0f64..1e12) {
@@ -509,4 +576,116 @@ fn context_resolves_the_thesis_ra3_failure_case() {
     };
     let c = suggest("candle", now, &surfaces, [&s1, &s2], &q).unwrap();
     assert_eq!(c.suggestion.as_deref(), Some("s2"));
+}
+
+/// Routine model: an old sighting on the item's usual surface stays first (the failure
+/// of `context` in protocol A), and the time of day moves the answer.
+#[test]
+fn routine_keeps_the_usual_place_and_follows_the_time_of_day() {
+    let day = 24 * 60;
+    let mut env = env1(&["counter", "table", "shelf"]);
+    // Ten days: on the counter at 08:00 and 12:00, on the table at 10:00.
+    for d in 0..10 {
+        let t = d * day;
+        ingest_z(&mut env, &snap("counter", t + 8 * 60, &["plate"]), 0.0);
+        ingest_z(&mut env, &snap("counter", t + 10 * 60, &[]), 0.0);
+        ingest_z(&mut env, &snap("table", t + 10 * 60 + 1, &["plate"]), 0.0);
+        ingest_z(&mut env, &snap("table", t + 12 * 60, &[]), 0.0);
+        ingest_z(&mut env, &snap("counter", t + 12 * 60 + 1, &["plate"]), 0.0);
+    }
+    let base = 30 * day * M;
+    let at = |h: i64| base + h * 60 * M;
+    let best = |h| env.best("plate", at(h), Strategy::Routine, 0).unwrap();
+    // Twenty days later: the counter at noon, the table at 10:00.
+    assert_eq!(best(12), "counter");
+    assert_eq!(best(10), "table");
+    let s = env.suggest("plate", at(12), Strategy::Routine, 0).unwrap();
+    let total: f64 = s.surfaces.iter().map(|r| r.p.unwrap()).sum();
+    assert!((total - 1.0).abs() < 1e-9, "{total}");
+    // Context ranks the marked-present counter last once the sighting is old.
+    let c = env.suggest("plate", at(12), Strategy::Context, 0).unwrap();
+    assert_eq!(c.surfaces.last().unwrap().surface, "counter");
+}
+
+/// Negative evidence: a surface observed without the item since its last sighting loses
+/// score; a sweep of every surface makes the answer say so.
+#[test]
+fn negative_evidence_and_not_seen_since() {
+    let mut env = env1(&["a", "b", "c"]);
+    ingest_z(&mut env, &snap("a", 0, &["key"]), 0.0);
+    ingest_z(&mut env, &snap("a", 10, &[]), 0.0);
+    ingest_z(&mut env, &snap("b", 20, &["key"]), 0.0);
+    ingest_z(&mut env, &snap("b", 30, &[]), 0.0);
+    ingest_z(&mut env, &snap("c", 40, &["key"]), 0.0);
+    let before = env.suggest("key", 100 * M, Strategy::Routine, 0).unwrap();
+    assert_eq!(before.not_seen_since, None);
+    let p = |s: &Suggestion, name: &str| {
+        s.surfaces
+            .iter()
+            .find(|r| r.surface == name)
+            .unwrap()
+            .p
+            .unwrap()
+    };
+    let pa = p(&before, "a");
+    // Observe `a` again without the key: its share drops.
+    ingest_z(&mut env, &snap("a", 90, &[]), 0.0);
+    let after = env.suggest("key", 100 * M, Strategy::Routine, 0).unwrap();
+    assert!(p(&after, "a") < pa, "{} vs {pa}", p(&after, "a"));
+    assert_eq!(after.not_seen_since, None); // still marked present on c
+    // Sweep: c and b without it too.
+    ingest_z(&mut env, &snap("c", 91, &[]), 0.0);
+    ingest_z(&mut env, &snap("b", 92, &[]), 0.0);
+    for st in Strategy::ALL {
+        let s = env.suggest("key", 100 * M, st, 0).unwrap();
+        assert_eq!(s.not_seen_since, Some(40 * M), "{st}");
+    }
+}
+
+#[test]
+fn limit_keeps_the_best_and_reports_alternatives() {
+    let mut env = env1(&["a", "b", "c", "d"]);
+    for (k, s) in ["a", "b", "c"].iter().enumerate() {
+        ingest_z(&mut env, &snap(s, k as i64 * 10, &["cup"]), 0.0);
+        ingest_z(&mut env, &snap(s, k as i64 * 10 + 5, &[]), 0.0);
+    }
+    ingest_z(&mut env, &snap("c", 40, &["cup"]), 0.0);
+    let ctx = QueryContext {
+        strategy: Strategy::Routine,
+        seed: 0,
+        gaps: &env.gaps,
+        clocks: &env.clocks,
+    };
+    let all = suggest("cup", 50 * M, &env.surfaces, env.item_pairs("cup"), &ctx).unwrap();
+    let opts = SearchOptions {
+        env_seed: 1,
+        limit: Some(2),
+    };
+    let top = suggest_with(
+        "cup",
+        50 * M,
+        &env.surfaces,
+        env.item_pairs("cup"),
+        &ctx,
+        &opts,
+    )
+    .unwrap();
+    assert_eq!(top.surfaces.len(), 2);
+    assert_eq!(top.ranked, 4);
+    assert_eq!(top.surfaces[..], all.surfaces[..2]);
+    assert_eq!(top.suggestion, all.suggestion);
+    assert!(top.surfaces[1].p.unwrap() > 0.0);
+    let ls = env.suggest("cup", 50 * M, Strategy::LastSeen, 0).unwrap();
+    assert_eq!(ls.surfaces[0].p, None);
+}
+
+/// Duplicates in one snapshot are ignored (one sighting), not an error.
+#[test]
+fn duplicate_items_in_a_snapshot_count_once() {
+    let mut a = env1(&["t"]);
+    let mut b = env1(&["t"]);
+    ingest_z(&mut a, &snap("t", 0, &["cup", "cup", "fork"]), 0.0);
+    ingest_z(&mut b, &snap("t", 0, &["cup", "fork"]), 0.0);
+    assert_eq!(a.pairs, b.pairs);
+    assert_eq!(a.pair("cup", "t").unwrap().observations, 1);
 }
