@@ -70,7 +70,8 @@ enum Command {
         #[arg(long, default_value_t = 7)]
         seed: u64,
     },
-    /// Re-run a thesis experiment: tower, pyramid, household, apartment, mobility.
+    /// Re-run a thesis experiment: tower, pyramid, household, apartment, mobility, or the
+    /// K-selection grid: kselect (kselect-small, kselect-full).
     Eval {
         experiment: String,
         #[arg(long, default_value_t = 1)]
@@ -231,15 +232,7 @@ fn main() -> anyhow::Result<()> {
             json,
         } => {
             let opts = EvalOptions { seed, seeds, json };
-            let report = match experiment.as_str() {
-                "tower" | "pyramid" | "household" => {
-                    spat_lab::eval::templates::run(&experiment, &opts)?
-                }
-                "apartment" | "mobility" => spat_lab::eval::search_eval::run(&experiment, &opts)?,
-                other => anyhow::bail!(
-                    "unknown experiment {other:?}: choose tower, pyramid, household, apartment or mobility"
-                ),
-            };
+            let report = spat_lab::eval::run(&experiment, &opts)?;
             println!("{report}");
             Ok(())
         }

@@ -234,19 +234,10 @@ impl TrainedTemplate {
     }
 
     /// Eq. 5.1 in a world: the best valid model whose reference is present there, with the
-    /// mean in the world frame for every instance of the reference.
+    /// mean in the world frame for every instance of the reference. The same answer
+    /// `POST /tasks/{id}/place` serves: see [`super::grounding::place`].
     pub fn query_in_world(&self, item: &str, world: &World<'_>) -> Option<Hypothesis> {
-        let mut h = self.query(item, &world.present())?;
-        h.world = world
-            .frames(&h.model.reference)
-            .into_iter()
-            .map(|(reference_instance, frame)| WorldPose {
-                reference_instance,
-                frame,
-                pose: frame.compose(&h.model.mean),
-            })
-            .collect();
-        Some(h)
+        super::grounding::query_in_world(self, item, world)
     }
 
     /// The model of `item` relative to `reference`, if any.
