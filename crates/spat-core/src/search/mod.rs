@@ -1,5 +1,5 @@
 //! Object search with temporal persistence models (thesis Ch. 7; readings in
-//! `docs/thesis-map-ch7.md`).
+//! `docs/thesis-map.md`).
 //!
 //! # What the storage/HTTP layer calls
 //!
@@ -46,7 +46,7 @@
 //! [`Environment`] holds all of it in memory (experiments, benchmark, replay reference);
 //! [`Environment::keep_history`] makes it apply late snapshots by replay.
 //!
-//! # Readings fixed here (reasons in `docs/thesis-map-ch7.md`)
+//! # Readings fixed here (reasons in `docs/thesis-map.md`)
 //! * t_s in Alg. 5 is the start of the *current presence run* (the time the item was seen
 //!   on the surface after being marked gone, or first seen); t_l is the last sighting.
 //! * μ̄ in the weighted update are the previous μ estimates (oldest first), and every new

@@ -16,7 +16,7 @@
 //!
 //! **Test**: 2 further weeks on the same schedules, N queries per item (at least one),
 //! answered with every strategy and compared with the schedule's ground truth, under two
-//! protocols reported side by side (`docs/thesis-map-ch7.md`):
+//! protocols reported side by side (`docs/thesis-map.md`):
 //! * **A** — query times uniform over the whole 2 test weeks (day and night), no further
 //!   observations;
 //! * **C** — query times uniform within the test robot's operating windows, while that

@@ -3,7 +3,7 @@
 //! * [`apartment`] — the robotic apartment of §7.4.2 (Table 7.2, Fig. 7.7);
 //! * [`mobility`] — single-item tracking of §7.4.1 (Table 7.1) on generated trajectories.
 //!
-//! Which reading of the thesis each protocol follows is listed in `docs/thesis-map-ch7.md`.
+//! Which reading of the thesis each protocol follows is listed in `docs/thesis-map.md`.
 
 use super::EvalOptions;
 use spat_core::search::Strategy;
