@@ -1,4 +1,4 @@
-//! The object-search API (issue 4) on both backends: suggestions from snapshots posted over
+//! The object-search API on both backends: suggestions from snapshots posted over
 //! HTTP, replay equals the stored models, robot moves, and every rejection (problem+json,
 //! models unchanged).
 
