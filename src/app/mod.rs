@@ -20,10 +20,11 @@ pub mod placement;
 pub mod search;
 pub mod tasks;
 pub mod templates;
+pub mod tokens;
 pub mod validate;
 pub mod worlds;
 
-pub use auth::AdminGrant;
+pub use auth::{Action, AdminGrant, Grant, Resource};
 pub use error::{AppError, AppResult};
 
 use crate::store::{Counts, Page, Store};

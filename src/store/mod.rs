@@ -18,11 +18,13 @@ mod records;
 mod robots;
 mod settings;
 mod templates;
+mod tokens;
 mod worlds;
 
 pub use backend::StoreConfig;
 pub use error::{StoreError, StoreErrorKind};
 pub use records::*;
+pub use tokens::{NewTokenRecord, TokenRecord};
 
 use sqlx::{PgPool, SqlitePool};
 use std::sync::Arc;
