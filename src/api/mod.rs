@@ -3,6 +3,7 @@
 //! HTTP-only concerns (rate limits, metrics, body limits, timeout, client address); and
 //! [`app`], the router factory tests drive without a socket.
 
+pub mod access;
 pub mod environments;
 pub mod error;
 pub mod openapi;
@@ -13,6 +14,7 @@ pub mod search;
 pub mod support;
 pub mod tasks;
 pub mod templates;
+pub mod tokens;
 pub mod worlds;
 
 use crate::app::{AdminGrant, App, Notifier};
@@ -44,6 +46,8 @@ pub struct ApiConfig {
     /// Behind a reverse proxy: take the client address from the last `X-Forwarded-For`
     /// entry (the one the proxy appended) instead of the socket peer.
     pub trust_forwarded_for: bool,
+    /// Requests per second per bearer token, on every route (burst is 5×).
+    pub token_rate: f64,
 }
 
 impl Default for ApiConfig {
@@ -55,6 +59,7 @@ impl Default for ApiConfig {
             placement_rate: 20.0,
             session_rate: 2.0,
             trust_forwarded_for: false,
+            token_rate: 100.0,
         }
     }
 }
@@ -66,6 +71,7 @@ pub struct AppState {
     pub metrics: Arc<Metrics>,
     pub placement_limiter: Arc<RateLimiter>,
     pub session_limiter: Arc<RateLimiter>,
+    pub token_limiter: Arc<RateLimiter>,
     pub config: ApiConfig,
 }
 
@@ -87,6 +93,7 @@ impl AppState {
                 config.session_rate,
                 config.session_rate * 10.0,
             )),
+            token_limiter: Arc::new(RateLimiter::new(config.token_rate, config.token_rate * 5.0)),
             config,
         }
     }
@@ -115,12 +122,19 @@ impl Bearer {
 }
 
 /// The admin grant, checked before the body is read (a request without the admin token
-/// is refused whatever its body).
+/// is refused whatever its body). A request the access policy admitted as a researcher
+/// importing into or training its task carries the grant it stands for
+/// ([`access::Authorized`], `Grant::delegated_admin`).
 pub struct Admin(pub AdminGrant);
 
 impl FromRequestParts<AppState> for Admin {
     type Rejection = ApiError;
     async fn from_request_parts(parts: &mut Parts, st: &AppState) -> Result<Self, Self::Rejection> {
+        if let Some(a) = parts.extensions.get::<access::Authorized>()
+            && let Some(g) = a.grant.delegated_admin(a.resource, a.action)
+        {
+            return Ok(Admin(g));
+        }
         Ok(Admin(st.app.admin(bearer(&parts.headers))?))
     }
 }
@@ -309,6 +323,7 @@ pub fn app(state: AppState) -> Router {
         .merge(templates::routes())
         .merge(placement::routes())
         .merge(pins::routes())
+        .merge(tokens::routes())
         .layer(DefaultBodyLimit::max(state.config.body_limit));
     let import = Router::new()
         .route("/api/v1/tasks/{id}/import", post(tasks::import))
@@ -323,6 +338,10 @@ pub fn app(state: AppState) -> Router {
         .route("/metrics", get(metrics))
         .merge(utoipa_swagger_ui::SwaggerUi::new("/docs").url("/openapi.json", openapi()))
         .merge(crate::pages::router())
+        .layer(middleware::from_fn_with_state(
+            state.clone(),
+            access::enforce,
+        ))
         .layer(middleware::from_fn_with_state(state.clone(), track))
         .layer(middleware::from_fn(problems))
         .layer(TimeoutLayer::with_status_code(

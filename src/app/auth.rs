@@ -75,9 +75,13 @@ pub enum Action {
 pub enum Grant {
     Admin,
     /// The robot token of this environment (minted when it was created).
-    Robot { environment_id: i64 },
+    Robot {
+        environment_id: i64,
+    },
     /// The token of this crowd session.
-    Session { session_id: i64 },
+    Session {
+        session_id: i64,
+    },
     /// A scoped token the admin minted.
     Scoped(crate::store::TokenRecord),
 }
@@ -92,7 +96,11 @@ impl Grant {
         use Action as A;
         use Resource as R;
         match self {
-            Grant::Admin => true,
+            // Observations and crowd placements come only from their robot or session.
+            Grant::Admin => !matches!(
+                (resource, action),
+                (R::Environment(_) | R::Session(_), A::Write)
+            ),
             Grant::Robot { environment_id } => {
                 matches!(resource, R::Environment(e) if e == *environment_id)
                     && matches!(action, A::Read | A::Write)

@@ -182,12 +182,16 @@ impl App {
             }
         }
         if let Some(e) = t.environment_id {
-            self.store.get_environment(e).await.map_err(|err| match err {
-                StoreError::NotFound(_) => {
-                    AppError::invalid("environment_id", format!("environment {e} does not exist"))
-                }
-                other => other.into(),
-            })?;
+            self.store
+                .get_environment(e)
+                .await
+                .map_err(|err| match err {
+                    StoreError::NotFound(_) => AppError::invalid(
+                        "environment_id",
+                        format!("environment {e} does not exist"),
+                    ),
+                    other => other.into(),
+                })?;
         }
         if let Some(k) = t.task_id {
             self.store.get_task(k).await.map_err(|err| match err {

@@ -72,6 +72,7 @@ pub fn config() -> ApiConfig {
     ApiConfig {
         placement_rate: 10_000.0,
         session_rate: 10_000.0,
+        token_rate: 10_000.0,
         ..ApiConfig::default()
     }
 }
@@ -223,7 +224,14 @@ impl TestApp {
             .await
     }
 
+    /// A GET with the admin token, which may read everything (docs/access.md); use
+    /// [`TestApp::anon_get`] for what a stranger sees.
     pub async fn get(&self, uri: &str) -> Reply {
+        self.call(Method::GET, uri, Some(ADMIN), None).await
+    }
+
+    /// A GET without any token.
+    pub async fn anon_get(&self, uri: &str) -> Reply {
         self.call(Method::GET, uri, None, None).await
     }
 
