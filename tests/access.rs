@@ -82,7 +82,7 @@ fn expected(policy: Policy, cred: Cred) -> Outcome {
         // own robot token (docs/access.md, "Known gaps").
         Policy::Environment(_) => match cred {
             Robot1 | RobotScopedEnv1 => Admitted,
-            Admin => Forbidden,
+            Admin => Unauthorized,
             _ => refuse,
         },
         Policy::Task(Action::Read) | Policy::Job(_) => match cred {
@@ -95,10 +95,9 @@ fn expected(policy: Policy, cred: Cred) -> Outcome {
         },
         // The session's own token; the use cases check it (the admin passes the read
         // policy, then the use case asks for the session token; see docs/access.md).
-        Policy::Session(a) => match cred {
+        Policy::Session(_) => match cred {
             Session1 => Admitted,
-            Admin if a == Action::Read => Unauthorized,
-            Admin => Forbidden,
+            Admin => Unauthorized,
             _ => refuse,
         },
     }

@@ -434,7 +434,8 @@ async fn bad_input_is_rejected_and_not_stored(t: &TestApp) {
             Some(json!({})),
         )
         .await,
-        422,
+        // Access is decided before the body is read (docs/access.md).
+        401,
     );
     assert_problem(&t.get("/api/v1/worlds/abc").await, 400);
     assert_problem(&t.get("/api/v1/nothing").await, 404);
@@ -799,7 +800,8 @@ async fn robot_snapshots(t: &TestApp) {
             Some(snap("Shelf", 1, json!([]))),
         )
         .await,
-        404,
+        // Another environment's token learns nothing about 999 (docs/access.md).
+        401,
     );
     assert_eq!(before, t.counts().await);
     // Idempotency key: the retry returns the stored snapshot.

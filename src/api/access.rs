@@ -140,6 +140,25 @@ pub async fn enforce(State(st): State<AppState>, req: Request, next: Next) -> Re
     };
     let policy = match policy_for(req.method(), &route) {
         Some(p) => p,
+        // A method the route does not have: answer 405 from the table, so no handler
+        // runs without a rule.
+        None if RULES.iter().any(|r| r.route == route) => {
+            let allow: Vec<&str> = RULES
+                .iter()
+                .filter(|r| r.route == route)
+                .map(|r| r.method)
+                .collect();
+            let mut res = ApiError::new(
+                axum::http::StatusCode::METHOD_NOT_ALLOWED,
+                "method-not-allowed",
+                format!("{route} allows {}", allow.join(", ")),
+            )
+            .into_response();
+            if let Ok(v) = HeaderValue::from_str(&allow.join(", ")) {
+                res.headers_mut().insert(header::ALLOW, v);
+            }
+            return res;
+        }
         None if route.starts_with("/api/") => {
             tracing::error!(%route, method = %req.method(), "route without an access rule");
             return ApiError::new(

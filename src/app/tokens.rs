@@ -72,6 +72,11 @@ impl App {
         let grant = self.identify(token, resource).await?;
         match grant {
             Some(g) if g.permits(resource, action) => Ok(g),
+            // Only the robot or the session itself writes there; to them the admin token
+            // is just not their token.
+            Some(Grant::Admin) => Err(AppError::Unauthorized(
+                "this needs the robot or session token of the resource".into(),
+            )),
             Some(g) => Err(AppError::Forbidden(format!(
                 "the {} may not do this",
                 g.describe()
