@@ -458,7 +458,8 @@ async fn bad_input_changes_nothing(t: &TestApp) {
             Some(m("Cup", "Counter", KT)),
         )
         .await,
-        404,
+        // Another environment's token learns nothing about 999 (docs/access.md).
+        401,
     );
     assert_eq!(state(t, &e).await, before);
     assert_eq!(state(t, &other).await, before_other);
