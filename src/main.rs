@@ -6,6 +6,7 @@ use spat::app::App;
 use spat::app::auth::{hash_token, new_token};
 use spat_lab::eval::EvalOptions;
 use std::net::SocketAddr;
+use std::time::Duration;
 
 #[derive(Parser)]
 #[command(
@@ -23,6 +24,31 @@ struct DbArgs {
     /// Database: a SQLite file path or `sqlite://…`, or `postgres://…`.
     #[arg(long, env = "DATABASE_URL", default_value = "sqlite://spat.db")]
     database_url: String,
+    /// Longest wait for a database connection before a request answers 503.
+    #[arg(long, env = "SPAT_DB_ACQUIRE_TIMEOUT_MS", default_value_t = 1500)]
+    db_acquire_timeout_ms: u64,
+    /// Longest a statement may run (PostgreSQL) or wait for the write lock (SQLite).
+    #[arg(long, env = "SPAT_DB_STATEMENT_TIMEOUT_MS", default_value_t = 5000)]
+    db_statement_timeout_ms: u64,
+    /// Pool size (default: 8 for a SQLite file, 16 for PostgreSQL).
+    #[arg(long, env = "SPAT_DB_MAX_CONNECTIONS")]
+    db_max_connections: Option<u32>,
+}
+
+impl DbArgs {
+    fn store_config(&self) -> spat::store::StoreConfig {
+        spat::store::StoreConfig {
+            acquire_timeout: Duration::from_millis(self.db_acquire_timeout_ms),
+            statement_timeout: Duration::from_millis(self.db_statement_timeout_ms),
+            max_connections: self.db_max_connections.filter(|&n| n > 0),
+        }
+    }
+
+    async fn connect(&self) -> anyhow::Result<std::sync::Arc<spat::store::Store>> {
+        Ok(std::sync::Arc::new(
+            spat::store::Store::connect(&self.database_url, self.store_config()).await?,
+        ))
+    }
 }
 
 #[derive(clap::Args, Clone)]
@@ -59,8 +85,22 @@ enum Command {
         /// Behind a reverse proxy: rate-limit by the last X-Forwarded-For entry.
         #[arg(long, env = "SPAT_TRUST_FORWARDED_FOR")]
         trust_forwarded_for: bool,
+        /// Requests per second per bearer token (burst 5×).
+        #[arg(long, env = "SPAT_TOKEN_RATE", default_value_t = 100.0)]
+        token_rate: f64,
+        /// On SIGTERM/SIGINT: how long in-flight requests and a running training may take
+        /// to finish before the process exits anyway.
+        #[arg(long, env = "SPAT_SHUTDOWN_GRACE_MS", default_value_t = 20000)]
+        shutdown_grace_ms: u64,
         #[command(flatten)]
         workers: WorkerArgs,
+    },
+    /// Exit 0 when the local server answers `/readyz` with 200 in time, else 1.
+    Healthcheck {
+        #[arg(long, env = "SPAT_BIND", default_value = "127.0.0.1:8080")]
+        bind: SocketAddr,
+        #[arg(long, default_value_t = 2000)]
+        timeout_ms: u64,
     },
     /// Load the demo world, tasks and crowd data into the database.
     Demo {
@@ -126,8 +166,9 @@ async fn serve(
     demo: bool,
     config: ApiConfig,
     workers: WorkerArgs,
+    grace: Duration,
 ) -> anyhow::Result<()> {
-    let store = spat::store::connect(&db.database_url).await?;
+    let store = db.connect().await?;
     tracing::info!(backend = store.backend(), "database ready");
     if demo {
         let s = spat::demo_load::load(store.as_ref(), 7).await?;
@@ -181,17 +222,93 @@ async fn serve(
             tracing::debug!(error = %e, "could not set TCP_NODELAY");
         }
     });
-    axum::serve(
+    let (stop_tx, mut stop_rx) = tokio::sync::watch::channel(false);
+    let signal = tokio::spawn(async move {
+        let name = shutdown_signal().await;
+        tracing::info!(signal = name, "shutting down: draining requests, stopping workers");
+        let _ = stop_tx.send(true);
+    });
+    let mut drain_rx = stop_rx.clone();
+    let mut deadline_rx = stop_rx.clone();
+    let server = axum::serve(
         listener,
         router.into_make_service_with_connect_info::<SocketAddr>(),
     )
-    .with_graceful_shutdown(async {
-        let _ = tokio::signal::ctrl_c().await;
-    })
-    .await?;
-    // Let a retrain in progress finish and record its outcome before the process exits.
-    retrain_workers.stop().await;
+    .with_graceful_shutdown(async move {
+        let _ = drain_rx.wait_for(|s| *s).await;
+    });
+    // Requests drain while the workers stop claiming and finish the job in hand; both
+    // bounded by the grace period once the signal came.
+    let workers_done = async move {
+        let _ = stop_rx.wait_for(|s| *s).await;
+        retrain_workers.stop().await;
+    };
+    let bounded = async {
+        let _ = deadline_rx.wait_for(|s| *s).await;
+        tokio::time::sleep(grace).await;
+    };
+    tokio::select! {
+        (served, ()) = async { tokio::join!(server, workers_done) } => served?,
+        () = bounded => tracing::warn!(
+            grace_ms = grace.as_millis() as u64,
+            "shutdown grace period over; exiting with work still in flight"
+        ),
+    }
+    signal.abort();
+    tracing::info!("stopped");
     Ok(())
+}
+
+/// Waits for SIGTERM or SIGINT (Ctrl-C); returns which.
+async fn shutdown_signal() -> &'static str {
+    #[cfg(unix)]
+    {
+        use tokio::signal::unix::{SignalKind, signal};
+        match signal(SignalKind::terminate()) {
+            Ok(mut term) => tokio::select! {
+                _ = term.recv() => "SIGTERM",
+                _ = tokio::signal::ctrl_c() => "SIGINT",
+            },
+            Err(_) => {
+                let _ = tokio::signal::ctrl_c().await;
+                "SIGINT"
+            }
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = tokio::signal::ctrl_c().await;
+        "SIGINT"
+    }
+}
+
+/// `spat healthcheck`: GET /readyz on the local port of `bind` within `timeout`.
+async fn healthcheck(bind: SocketAddr, timeout: Duration) -> bool {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    let host = if bind.ip().is_unspecified() {
+        match bind {
+            SocketAddr::V4(_) => std::net::IpAddr::from([127, 0, 0, 1]),
+            SocketAddr::V6(_) => std::net::IpAddr::from(std::net::Ipv6Addr::LOCALHOST),
+        }
+    } else {
+        bind.ip()
+    };
+    let addr = SocketAddr::new(host, bind.port());
+    let probe = async {
+        let mut s = tokio::net::TcpStream::connect(addr).await?;
+        s.write_all(b"GET /readyz HTTP/1.0\r\nHost: localhost\r\nConnection: close\r\n\r\n")
+            .await?;
+        let mut buf = Vec::new();
+        s.read_to_end(&mut buf).await?;
+        let head = String::from_utf8_lossy(&buf);
+        Ok::<bool, std::io::Error>(
+            head.split_whitespace().nth(1) == Some("200"),
+        )
+    };
+    match tokio::time::timeout(timeout, probe).await {
+        Ok(Ok(ok)) => ok,
+        _ => false,
+    }
 }
 
 fn main() -> anyhow::Result<()> {
@@ -204,6 +321,8 @@ fn main() -> anyhow::Result<()> {
             body_limit,
             placement_rate,
             trust_forwarded_for,
+            token_rate,
+            shutdown_grace_ms,
             workers,
         } => {
             init_tracing();
@@ -211,14 +330,23 @@ fn main() -> anyhow::Result<()> {
                 body_limit,
                 placement_rate,
                 trust_forwarded_for,
+                token_rate,
                 ..ApiConfig::default()
             };
-            tokio::runtime::Runtime::new()?.block_on(serve(db, bind, demo, config, workers))
+            let grace = Duration::from_millis(shutdown_grace_ms);
+            tokio::runtime::Runtime::new()?.block_on(serve(db, bind, demo, config, workers, grace))
+        }
+        Command::Healthcheck { bind, timeout_ms } => {
+            let ok = tokio::runtime::Builder::new_current_thread()
+                .enable_all()
+                .build()?
+                .block_on(healthcheck(bind, Duration::from_millis(timeout_ms)));
+            std::process::exit(if ok { 0 } else { 1 })
         }
         Command::Demo { db, seed } => {
             init_tracing();
             tokio::runtime::Runtime::new()?.block_on(async {
-                let store = spat::store::connect(&db.database_url).await?;
+                let store = db.connect().await?;
                 let s = spat::demo_load::load(store.as_ref(), seed).await?;
                 println!("{}", serde_json::to_string_pretty(&s)?);
                 Ok(())
