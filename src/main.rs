@@ -85,6 +85,9 @@ enum Command {
         /// Behind a reverse proxy: rate-limit by the last X-Forwarded-For entry.
         #[arg(long, env = "SPAT_TRUST_FORWARDED_FOR")]
         trust_forwarded_for: bool,
+        /// Crowd sessions started per second per client address (burst 10×).
+        #[arg(long, env = "SPAT_SESSION_RATE", default_value_t = 2.0)]
+        session_rate: f64,
         /// Requests per second per bearer token (burst 5×).
         #[arg(long, env = "SPAT_TOKEN_RATE", default_value_t = 100.0)]
         token_rate: f64,
@@ -225,7 +228,10 @@ async fn serve(
     let (stop_tx, mut stop_rx) = tokio::sync::watch::channel(false);
     let signal = tokio::spawn(async move {
         let name = shutdown_signal().await;
-        tracing::info!(signal = name, "shutting down: draining requests, stopping workers");
+        tracing::info!(
+            signal = name,
+            "shutting down: draining requests, stopping workers"
+        );
         let _ = stop_tx.send(true);
     });
     let mut drain_rx = stop_rx.clone();
@@ -301,9 +307,7 @@ async fn healthcheck(bind: SocketAddr, timeout: Duration) -> bool {
         let mut buf = Vec::new();
         s.read_to_end(&mut buf).await?;
         let head = String::from_utf8_lossy(&buf);
-        Ok::<bool, std::io::Error>(
-            head.split_whitespace().nth(1) == Some("200"),
-        )
+        Ok::<bool, std::io::Error>(head.split_whitespace().nth(1) == Some("200"))
     };
     match tokio::time::timeout(timeout, probe).await {
         Ok(Ok(ok)) => ok,
@@ -321,6 +325,7 @@ fn main() -> anyhow::Result<()> {
             body_limit,
             placement_rate,
             trust_forwarded_for,
+            session_rate,
             token_rate,
             shutdown_grace_ms,
             workers,
@@ -330,6 +335,7 @@ fn main() -> anyhow::Result<()> {
                 body_limit,
                 placement_rate,
                 trust_forwarded_for,
+                session_rate,
                 token_rate,
                 ..ApiConfig::default()
             };

@@ -1,0 +1,170 @@
+//! Operator faults against a real `spat serve` process: SIGTERM with requests in flight and
+//! a training running (every acknowledged write is stored, no job is left leased, exit 0),
+//! and `spat healthcheck` against a live and a dead port.
+
+mod common;
+
+use common::process::Server;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+fn sigterm(pid: u32) {
+    let ok = std::process::Command::new("kill")
+        .args(["-TERM", &pid.to_string()])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok, "kill -TERM failed");
+}
+
+async fn running_jobs(store: &spat::store::Store, tasks: &[i64]) -> Vec<i64> {
+    let mut out = Vec::new();
+    for &t in tasks {
+        let page = spat::store::Page {
+            offset: 0,
+            limit: 500,
+        };
+        let (jobs, _) = store.list_jobs(t, page).await.unwrap();
+        out.extend(jobs.iter().filter(|j| j.state == "running").map(|j| j.id));
+    }
+    out
+}
+
+#[tokio::test]
+async fn sigterm_drains_requests_and_leaves_no_job_leased() {
+    let dir = tempfile::tempdir().unwrap();
+    let url = format!("sqlite://{}", dir.path().join("spat.db").display());
+    let store = spat::store::connect(&url).await.unwrap();
+    // With the demo crowd, so a retrain has placements to train on.
+    let demo = spat::demo_load::load(store.as_ref(), 7).await.unwrap();
+    let tasks: Vec<i64> = demo.tasks.values().copied().collect();
+    let server = Arc::new(
+        Server::start(
+            &url,
+            &[
+                "--workers",
+                "1",
+                "--debounce-ms",
+                "0",
+                "--shutdown-grace-ms",
+                "60000",
+                "--session-rate",
+                "100000",
+            ],
+        )
+        .await,
+    );
+    // A training in hand: queue one retrain per task and wait until one is claimed.
+    for &t in &tasks {
+        let (s, b) = server
+            .call(
+                "POST",
+                &format!("/api/v1/tasks/{t}/train"),
+                Some(common::ADMIN),
+                None,
+            )
+            .await;
+        assert_eq!(s, 202, "{b}");
+    }
+    let start = Instant::now();
+    let mut training = Vec::new();
+    while training.is_empty() && start.elapsed() < Duration::from_secs(20) {
+        training = running_jobs(&store, &tasks).await;
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    assert!(!training.is_empty(), "no retrain started");
+
+    // Writers keep starting crowd sessions until the server stops accepting.
+    let stop = Arc::new(AtomicBool::new(false));
+    let mut writers = Vec::new();
+    for w in 0..8 {
+        let server = server.clone();
+        let stop = stop.clone();
+        let task = tasks[w % tasks.len()];
+        writers.push(tokio::spawn(async move {
+            let mut acknowledged = Vec::new();
+            let mut refused = 0;
+            while !stop.load(Ordering::Relaxed) {
+                match server
+                    .try_call(
+                        "POST",
+                        &format!("/api/v1/tasks/{task}/sessions"),
+                        None,
+                        None,
+                    )
+                    .await
+                {
+                    Ok((201, b)) => acknowledged.push(b["session"]["id"].as_i64().unwrap()),
+                    Ok((status, b)) => panic!("a request in flight got {status}: {b}"),
+                    // Connection refused or reset before a reply: not acknowledged.
+                    Err(_) => {
+                        refused += 1;
+                        if refused > 3 {
+                            break;
+                        }
+                        tokio::time::sleep(Duration::from_millis(5)).await;
+                    }
+                }
+            }
+            acknowledged
+        }));
+    }
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let signalled = Instant::now();
+    sigterm(server.child.id());
+    let mut acknowledged = Vec::new();
+    for w in writers {
+        acknowledged.extend(w.await.unwrap());
+    }
+    stop.store(true, Ordering::Relaxed);
+    let mut server = Arc::try_unwrap(server)
+        .ok()
+        .expect("writers hold no server");
+    // The process exits by itself, with 0.
+    let status = loop {
+        if let Some(status) = server.child.try_wait().unwrap() {
+            break status;
+        }
+        assert!(
+            signalled.elapsed() < Duration::from_secs(60),
+            "spat serve did not exit after SIGTERM"
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    };
+    let took = signalled.elapsed();
+    assert!(status.success(), "exit status {status:?}");
+    assert!(!acknowledged.is_empty(), "no write was acknowledged");
+    for id in &acknowledged {
+        store
+            .get_session(*id)
+            .await
+            .unwrap_or_else(|e| panic!("acknowledged session {id} is missing after shutdown: {e}"));
+    }
+    let leased = running_jobs(&store, &tasks).await;
+    assert!(leased.is_empty(), "jobs left leased: {leased:?}");
+    eprintln!(
+        "SIGTERM: {} acknowledged writes all stored; exit 0 after {} ms; {} job(s) were training",
+        acknowledged.len(),
+        took.as_millis(),
+        training.len()
+    );
+}
+
+#[tokio::test]
+async fn healthcheck_answers_for_a_live_and_a_dead_port() {
+    let dir = tempfile::tempdir().unwrap();
+    let url = format!("sqlite://{}", dir.path().join("spat.db").display());
+    let server = Server::start(&url, &["--workers", "0"]).await;
+    let check = |port: u16| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_spat"))
+            .args(["healthcheck", "--timeout-ms", "1000"])
+            .env("SPAT_BIND", format!("0.0.0.0:{port}"))
+            .status()
+            .unwrap()
+    };
+    assert_eq!(check(server.port).code(), Some(0));
+    let port = server.port;
+    server.kill9();
+    assert_eq!(check(port).code(), Some(1));
+}
