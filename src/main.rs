@@ -85,6 +85,9 @@ enum Command {
         /// Behind a reverse proxy: rate-limit by the last X-Forwarded-For entry.
         #[arg(long, env = "SPAT_TRUST_FORWARDED_FOR")]
         trust_forwarded_for: bool,
+        /// Served behind TLS: send `Strict-Transport-Security`.
+        #[arg(long, env = "SPAT_HSTS")]
+        hsts: bool,
         /// Crowd sessions started per second per client address (burst 10×).
         #[arg(long, env = "SPAT_SESSION_RATE", default_value_t = 2.0)]
         session_rate: f64,
@@ -325,6 +328,7 @@ fn main() -> anyhow::Result<()> {
             body_limit,
             placement_rate,
             trust_forwarded_for,
+            hsts,
             session_rate,
             token_rate,
             shutdown_grace_ms,
@@ -335,6 +339,7 @@ fn main() -> anyhow::Result<()> {
                 body_limit,
                 placement_rate,
                 trust_forwarded_for,
+                hsts,
                 session_rate,
                 token_rate,
                 ..ApiConfig::default()

@@ -585,3 +585,62 @@ async fn rate_limit_per_token() {
     assert_eq!(t.anon_get("/api/v1/tasks").await.status, 200);
     t.finish().await;
 }
+
+/// Security headers on API answers, documents, pages and errors; the request id echoed in
+/// the response and in problem bodies; the Swagger UI's page loads only what its CSP
+/// allows (no inline scripts).
+#[tokio::test]
+async fn security_headers_and_request_ids() {
+    let t = common::sqlite().await;
+    for uri in [
+        "/api/v1/tasks",
+        "/openapi.json",
+        "/docs/",
+        "/healthz",
+        "/api/v1/nothing",
+    ] {
+        let r = t.anon_get(uri).await;
+        assert_eq!(r.headers["x-content-type-options"], "nosniff", "{uri}");
+        assert!(r.headers.contains_key("referrer-policy"), "{uri}");
+        assert!(r.headers.contains_key("x-frame-options"), "{uri}");
+        let csp = r.headers["content-security-policy"].to_str().unwrap();
+        assert!(csp.contains("frame-ancestors 'none'"), "{uri}: {csp}");
+        assert!(r.headers.contains_key("x-request-id"), "{uri}");
+        assert!(!r.headers.contains_key("strict-transport-security"));
+    }
+    let docs = t.anon_get("/docs/").await;
+    assert_eq!(docs.status, 200, "{}", docs.text);
+    let csp = docs.headers["content-security-policy"].to_str().unwrap();
+    assert!(csp.contains("script-src 'self'"), "{csp}");
+    let inline_scripts =
+        docs.text.matches("<script>").count() + docs.text.matches("<script >").count();
+    assert_eq!(
+        inline_scripts, 0,
+        "the Swagger UI page has inline scripts: {}",
+        docs.text
+    );
+
+    let req = axum::http::Request::get("/api/v1/environments")
+        .header("x-request-id", "probe-42")
+        .body(axum::body::Body::empty())
+        .unwrap();
+    let r = t.raw(req).await;
+    assert_eq!(r.status, 401);
+    assert_eq!(r.headers["x-request-id"], "probe-42");
+    assert_eq!(r.body["request_id"], "probe-42");
+    t.finish().await;
+
+    let t = common::sqlite_with(spat::api::ApiConfig {
+        hsts: true,
+        ..common::config()
+    })
+    .await;
+    let r = t.anon_get("/api/v1/tasks").await;
+    assert!(
+        r.headers["strict-transport-security"]
+            .to_str()
+            .unwrap()
+            .contains("max-age=")
+    );
+    t.finish().await;
+}

@@ -168,3 +168,70 @@ async fn healthcheck_answers_for_a_live_and_a_dead_port() {
     server.kill9();
     assert_eq!(check(port).code(), Some(1));
 }
+
+/// A read-only SQLite file: `/readyz` says not ready, writes answer 503 with
+/// `Retry-After`, and no driver or SQL text reaches the client.
+#[tokio::test]
+async fn read_only_sqlite_is_not_ready_and_says_so_plainly() {
+    use tower::ServiceExt;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("spat.db");
+    let store = spat::store::connect(&format!("sqlite://{}", path.display()))
+        .await
+        .unwrap();
+    let demo = spat::demo_load::load_with(store.as_ref(), 7, false)
+        .await
+        .unwrap();
+    drop(store);
+    let url = format!("sqlite://{}?mode=ro", path.display());
+    let store = spat::store::connect(&url).await.unwrap();
+    let state = spat::api::AppState::new(
+        store,
+        spat::api::support::hash_token(common::ADMIN),
+        common::config(),
+    );
+    let app = spat::api::app(state);
+    let call = |method: &str, uri: String| {
+        axum::http::Request::builder()
+            .method(method)
+            .uri(uri)
+            .body(axum::body::Body::empty())
+            .unwrap()
+    };
+    let task = demo.tasks.values().next().copied().unwrap();
+    for (method, uri) in [
+        ("GET", "/readyz".to_string()),
+        ("POST", format!("/api/v1/tasks/{task}/sessions")),
+    ] {
+        let started = std::time::Instant::now();
+        let res = app
+            .clone()
+            .oneshot(call(method, uri.clone()))
+            .await
+            .unwrap();
+        assert_eq!(res.status(), 503, "{method} {uri}");
+        assert_eq!(res.headers()["retry-after"], "1");
+        let body = axum::body::to_bytes(res.into_body(), usize::MAX)
+            .await
+            .unwrap();
+        let text = String::from_utf8_lossy(&body).to_lowercase();
+        for leak in [
+            "readonly",
+            "code:",
+            "sqlite",
+            "sqlx",
+            "insert",
+            "select",
+            "attempt to",
+        ] {
+            assert!(
+                !text.contains(leak),
+                "{method} {uri} leaks {leak:?}: {text}"
+            );
+        }
+        eprintln!(
+            "{method} {uri}: 503 in {} ms: {text}",
+            started.elapsed().as_millis()
+        );
+    }
+}

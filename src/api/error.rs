@@ -24,6 +24,19 @@ pub struct Problem {
     /// The request field the problem is about, as a JSON pointer-like path, when known.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub field: Option<String>,
+    /// The request's id (`X-Request-Id`), to quote when reporting a problem.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub request_id: Option<String>,
+}
+
+tokio::task_local! {
+    /// The id of the request being served (set by the request-id layer in `api/mod.rs`).
+    pub static REQUEST_ID: String;
+}
+
+/// The id of the request being served, if any.
+pub fn current_request_id() -> Option<String> {
+    REQUEST_ID.try_with(Clone::clone).ok()
 }
 
 /// Why a request failed.
@@ -89,6 +102,7 @@ impl ApiError {
             status: self.status.as_u16(),
             detail: self.detail.clone(),
             field: self.field.clone(),
+            request_id: current_request_id(),
         }
     }
 }
@@ -105,11 +119,23 @@ pub fn problem_response(status: StatusCode, problem: &Problem) -> Response {
 }
 
 impl IntoResponse for ApiError {
-    fn into_response(self) -> Response {
-        if self.status.is_server_error() {
-            tracing::error!(detail = %self.detail, "request failed");
+    fn into_response(mut self) -> Response {
+        let request_id = current_request_id().unwrap_or_default();
+        if self.status == StatusCode::INTERNAL_SERVER_ERROR {
+            // The cause goes to the log; the client gets only the id to quote.
+            tracing::error!(request_id = %request_id, detail = %self.detail, "internal error");
+            self.detail =
+                format!("internal error; quote request id {request_id:?} when reporting it");
+        } else if self.status.is_server_error() {
+            tracing::warn!(request_id = %request_id, detail = %self.detail, "request failed");
         }
-        problem_response(self.status, &self.problem())
+        let mut res = problem_response(self.status, &self.problem());
+        if self.status == StatusCode::SERVICE_UNAVAILABLE {
+            // The store's timeouts are short, so a retry after a second is reasonable.
+            res.headers_mut()
+                .insert(header::RETRY_AFTER, HeaderValue::from_static("1"));
+        }
+        res
     }
 }
 

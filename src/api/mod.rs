@@ -48,6 +48,8 @@ pub struct ApiConfig {
     pub trust_forwarded_for: bool,
     /// Requests per second per bearer token, on every route (burst is 5×).
     pub token_rate: f64,
+    /// Served behind TLS: send `Strict-Transport-Security`.
+    pub hsts: bool,
 }
 
 impl Default for ApiConfig {
@@ -60,6 +62,7 @@ impl Default for ApiConfig {
             session_rate: 2.0,
             trust_forwarded_for: false,
             token_rate: 100.0,
+            hsts: false,
         }
     }
 }
@@ -211,13 +214,89 @@ async fn track(State(st): State<AppState>, req: Request, next: Next) -> Response
         .unwrap_or_else(|| "unmatched".into());
     let method = req.method().to_string();
     let start = Instant::now();
-    let res = next.run(req).await;
+    let mut res = next.run(req).await;
+    res.extensions_mut().insert(RouteName(route.clone()));
     st.metrics.record(
         &method,
         &route,
         res.status().as_u16(),
         start.elapsed().as_secs_f64() * 1000.0,
     );
+    res
+}
+
+/// Gives every request an id (its `X-Request-Id` when it is short and printable, else a
+/// fresh one), echoed in the response and in problem bodies, and logs one line per request.
+async fn request_id(req: Request, next: Next) -> Response {
+    let id = req
+        .headers()
+        .get("x-request-id")
+        .and_then(|v| v.to_str().ok())
+        .filter(|v| {
+            !v.is_empty()
+                && v.len() <= 128
+                && v.bytes()
+                    .all(|b| b.is_ascii_alphanumeric() || b"-_.:".contains(&b))
+        })
+        .map(str::to_string)
+        .unwrap_or_else(|| crate::app::auth::new_token()[..16].to_string());
+    let method = req.method().clone();
+    let path = req.uri().path().to_string();
+    let start = Instant::now();
+    let mut res = error::REQUEST_ID.scope(id.clone(), next.run(req)).await;
+    let route = res
+        .extensions()
+        .get::<RouteName>()
+        .map(|r| r.0.clone())
+        .unwrap_or(path);
+    tracing::info!(
+        request_id = %id,
+        method = %method,
+        route = %route,
+        status = res.status().as_u16(),
+        latency_ms = start.elapsed().as_secs_f64() * 1000.0,
+        "request"
+    );
+    if let Ok(v) = HeaderValue::from_str(&id) {
+        res.headers_mut().insert("x-request-id", v);
+    }
+    res
+}
+
+/// The matched route of a request, carried on its response for the request log.
+#[derive(Clone)]
+struct RouteName(String);
+
+/// Security headers on every response; pages that set their own CSP keep it.
+async fn security_headers(State(st): State<AppState>, req: Request, next: Next) -> Response {
+    let docs = req.uri().path().starts_with("/docs");
+    let mut res = next.run(req).await;
+    let h = res.headers_mut();
+    h.insert(
+        "x-content-type-options",
+        HeaderValue::from_static("nosniff"),
+    );
+    h.entry("referrer-policy")
+        .or_insert(HeaderValue::from_static("no-referrer"));
+    h.entry("x-frame-options")
+        .or_insert(HeaderValue::from_static("DENY"));
+    let csp = if docs {
+        // The vendored Swagger UI: its own scripts and styles (it injects inline styles),
+        // the document from this origin, inline SVG images.
+        "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; \
+         img-src 'self' data:; connect-src 'self'; frame-ancestors 'none'; base-uri 'none'; \
+         form-action 'none'"
+    } else {
+        "default-src 'none'; frame-ancestors 'none'; base-uri 'none'"
+    };
+    h.entry(header::CONTENT_SECURITY_POLICY)
+        .or_insert(HeaderValue::from_static(csp));
+    if st.config.hsts {
+        h.insert(
+            header::STRICT_TRANSPORT_SECURITY,
+            HeaderValue::from_static("max-age=31536000; includeSubDomains"),
+        );
+    }
     res
 }
 
@@ -344,6 +423,11 @@ pub fn app(state: AppState) -> Router {
         ))
         .layer(middleware::from_fn_with_state(state.clone(), track))
         .layer(middleware::from_fn(problems))
+        .layer(middleware::from_fn_with_state(
+            state.clone(),
+            security_headers,
+        ))
+        .layer(middleware::from_fn(request_id))
         .layer(TimeoutLayer::with_status_code(
             StatusCode::REQUEST_TIMEOUT,
             timeout,
