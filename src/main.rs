@@ -139,17 +139,27 @@ enum Command {
     Openapi,
 }
 
+/// Logs: JSON lines when stdout is not a terminal (files, containers, journald) or when
+/// `SPAT_LOG_FORMAT=json`; coloured text on a terminal (`SPAT_LOG_FORMAT=text` forces it).
 fn init_tracing() {
+    use std::io::IsTerminal;
     use tracing_subscriber::EnvFilter;
-    let _ = tracing_subscriber::fmt()
-        .with_env_filter(
-            EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info")),
-        )
-        .try_init();
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
+    let json = match std::env::var("SPAT_LOG_FORMAT").as_deref() {
+        Ok("json") => true,
+        Ok("text") => false,
+        _ => !std::io::stdout().is_terminal(),
+    };
+    let builder = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stdout);
+    let _ = if json {
+        builder.json().flatten_event(true).try_init()
+    } else {
+        builder.with_ansi(true).try_init()
+    };
 }
 
-/// The admin token's hash: from `SPAT_ADMIN_TOKEN`, else generated at first start, stored
-/// as a hash only, and printed once.
 async fn admin_token_hash(store: &spat::store::Store) -> anyhow::Result<String> {
     if let Ok(t) = std::env::var("SPAT_ADMIN_TOKEN") {
         if t.len() < 16 {
