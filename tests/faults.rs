@@ -235,3 +235,94 @@ async fn read_only_sqlite_is_not_ready_and_says_so_plainly() {
         );
     }
 }
+
+/// `docker compose config`, as far as it can be checked without a Docker engine: the file
+/// parses as YAML (anchors resolved, by PyYAML), every service has an image or a build,
+/// every `depends_on` names a service (and `service_healthy` one that has a healthcheck),
+/// the SPAT replicas check themselves with `spat healthcheck`, named volumes are declared,
+/// and `${…}` interpolations are well-formed.
+#[test]
+fn docker_compose_file_is_a_valid_deployment() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = std::fs::read_to_string(format!("{root}/docker-compose.yml")).unwrap();
+    let out = std::process::Command::new("python3")
+        .args([
+            "-c",
+            "import json, sys, yaml; print(json.dumps(yaml.safe_load(open(sys.argv[1]))))",
+            &format!("{root}/docker-compose.yml"),
+        ])
+        .output()
+        .expect("python3 with PyYAML parses the compose file");
+    assert!(
+        out.status.success(),
+        "docker-compose.yml does not parse: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let services = doc["services"].as_object().expect("services");
+    let volumes = doc["volumes"].as_object().cloned().unwrap_or_default();
+    for (name, s) in services {
+        assert!(
+            s.get("image").is_some() || s.get("build").is_some(),
+            "{name}: no image or build"
+        );
+        if let Some(deps) = s.get("depends_on").and_then(|d| d.as_object()) {
+            for (dep, cond) in deps {
+                let target = services
+                    .get(dep)
+                    .unwrap_or_else(|| panic!("{name} depends on unknown {dep}"));
+                let c = cond["condition"].as_str().unwrap_or("service_started");
+                assert!(
+                    [
+                        "service_started",
+                        "service_healthy",
+                        "service_completed_successfully"
+                    ]
+                    .contains(&c),
+                    "{name}: condition {c}"
+                );
+                if c == "service_healthy" {
+                    assert!(
+                        target.get("healthcheck").is_some(),
+                        "{dep} has no healthcheck"
+                    );
+                }
+            }
+        }
+        for v in s["volumes"].as_array().into_iter().flatten() {
+            let source = v.as_str().unwrap().split(':').next().unwrap();
+            if !source.starts_with('.') && !source.starts_with('/') {
+                assert!(
+                    volumes.contains_key(source),
+                    "{name}: volume {source} not declared"
+                );
+            }
+        }
+    }
+    for replica in ["spat-a", "spat-b"] {
+        let s = &services[replica];
+        assert_eq!(
+            s["healthcheck"]["test"],
+            serde_json::json!(["CMD", "spat", "healthcheck"])
+        );
+        assert!(
+            s["environment"]["DATABASE_URL"]
+                .as_str()
+                .unwrap()
+                .starts_with("postgres://")
+        );
+    }
+    for (i, _) in text.match_indices("${") {
+        let rest = &text[i + 2..];
+        let end = rest.find('}').expect("unclosed ${");
+        let var = rest[..end].split([':', '-', '?']).next().unwrap();
+        assert!(
+            !var.is_empty() && var.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'),
+            "bad interpolation ${{{}}}",
+            &rest[..end]
+        );
+    }
+    // The proxy's upstream names the replicas.
+    let nginx = std::fs::read_to_string(format!("{root}/deploy/nginx.conf")).unwrap();
+    assert!(nginx.contains("spat-a") && nginx.contains("spat-b"));
+}
