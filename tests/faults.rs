@@ -96,6 +96,13 @@ async fn sigterm_drains_requests_and_leaves_no_job_leased() {
                     .await
                 {
                     Ok((201, b)) => acknowledged.push(b["session"]["id"].as_i64().unwrap()),
+                    // Connection closed before a reply (refused after the listener stopped).
+                    Ok((0, _)) => {
+                        refused += 1;
+                        if refused > 3 {
+                            break;
+                        }
+                    }
                     Ok((status, b)) => panic!("a request in flight got {status}: {b}"),
                     // Connection refused or reset before a reply: not acknowledged.
                     Err(_) => {
@@ -325,4 +332,146 @@ fn docker_compose_file_is_a_valid_deployment() {
     // The proxy's upstream names the replicas.
     let nginx = std::fs::read_to_string(format!("{root}/deploy/nginx.conf")).unwrap();
     assert!(nginx.contains("spat-a") && nginx.contains("spat-b"));
+}
+
+/// `kill -9` while 8 writers post crowd placements: every acknowledged (2xx) placement is
+/// stored after a restart.
+async fn kill9_under_writers(url: &str) {
+    let store = spat::store::connect(url).await.unwrap();
+    let demo = spat::demo_load::load_with(store.as_ref(), 7, false)
+        .await
+        .unwrap();
+    drop(store);
+    let task = demo.tasks["table"];
+    let server = Arc::new(
+        Server::start(
+            url,
+            &[
+                "--workers",
+                "0",
+                "--session-rate",
+                "100000",
+                "--placement-rate",
+                "100000",
+            ],
+        )
+        .await,
+    );
+    let stop = Arc::new(AtomicBool::new(false));
+    let mut writers = Vec::new();
+    for _ in 0..8 {
+        let server = server.clone();
+        let stop = stop.clone();
+        writers.push(tokio::spawn(async move {
+            // Each write: a crowd session, then its one placement; both acknowledged or not.
+            let mut acked = Vec::new();
+            while !stop.load(Ordering::Relaxed) {
+                let started = match server
+                    .try_call(
+                        "POST",
+                        &format!("/api/v1/tasks/{task}/sessions"),
+                        None,
+                        None,
+                    )
+                    .await
+                {
+                    Ok((201, b)) => b,
+                    // No reply: the process died mid-request; not acknowledged.
+                    Ok((0, _)) => break,
+                    Ok((status, b)) => panic!("session start got {status}: {b}"),
+                    Err(_) => break,
+                };
+                let sid = started["session"]["id"].as_i64().unwrap();
+                let token = started["token"].as_str().unwrap().to_string();
+                acked.push((sid, token.clone(), None));
+                let body = serde_json::json!({"item": "Plate", "surface": "Dining Table",
+                    "pose": {"x": 0.1, "y": 0.2, "theta": 0.3}, "seq": 0});
+                match server
+                    .try_call(
+                        "POST",
+                        &format!("/api/v1/sessions/{sid}/placements"),
+                        Some(&token),
+                        Some(&body),
+                    )
+                    .await
+                {
+                    Ok((201 | 200, b)) => acked.last_mut().unwrap().2 = b["id"].as_i64(),
+                    Ok((0, _)) => break,
+                    Ok((status, b)) => panic!("placement got {status}: {b}"),
+                    Err(_) => break,
+                }
+            }
+            acked
+        }));
+    }
+    tokio::time::sleep(Duration::from_millis(700)).await;
+    let pid = server.child.id();
+    assert!(
+        std::process::Command::new("kill")
+            .args(["-KILL", &pid.to_string()])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let mut results = Vec::new();
+    for w in writers {
+        results.push(w.await.unwrap());
+    }
+    stop.store(true, Ordering::Relaxed);
+    drop(
+        Arc::try_unwrap(server)
+            .ok()
+            .expect("writers hold no server"),
+    );
+    let again = Server::start(url, &["--workers", "0"]).await;
+    let mut total = 0;
+    for (sid, token, placement) in results.into_iter().flatten() {
+        let (s, view) = again
+            .call(
+                "GET",
+                &format!("/api/v1/sessions/{sid}"),
+                Some(&token),
+                None,
+            )
+            .await;
+        assert_eq!(
+            s, 200,
+            "acknowledged session {sid} lost after kill -9: {view}"
+        );
+        total += 1;
+        if let Some(id) = placement {
+            let stored: Vec<i64> = view["placements"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| p["id"].as_i64().unwrap())
+                .collect();
+            assert!(
+                stored.contains(&id),
+                "acknowledged placement {id} lost after kill -9"
+            );
+            total += 1;
+        }
+    }
+    assert!(total > 0, "nothing was acknowledged before the kill");
+    eprintln!(
+        "kill -9 under 8 writers ({url}): {total} acknowledged writes (sessions, placements) all stored"
+    );
+}
+
+#[tokio::test]
+async fn kill9_under_8_writers_sqlite() {
+    let dir = tempfile::tempdir().unwrap();
+    kill9_under_writers(&format!(
+        "sqlite://{}",
+        dir.path().join("spat.db").display()
+    ))
+    .await;
+}
+
+#[tokio::test]
+async fn kill9_under_8_writers_postgres() {
+    if let Some(db) = common::fresh_pg().await {
+        kill9_under_writers(&db.url).await;
+    }
 }
