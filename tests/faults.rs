@@ -475,3 +475,214 @@ async fn kill9_under_8_writers_postgres() {
         kill9_under_writers(&db.url).await;
     }
 }
+
+/// A throwaway PostgreSQL cluster of this test's own (`initdb` + `pg_ctl` in a temp dir, on
+/// a free port), so an outage never touches the shared server. Stopped when dropped.
+struct Cluster {
+    dir: tempfile::TempDir,
+    port: u16,
+}
+
+const PG_BIN: &str = "/usr/lib/postgresql/15/bin";
+
+/// Runs a PostgreSQL tool, as the `postgres` user when we are root (PostgreSQL refuses root).
+fn pg_tool(tool: &str, args: &[&str]) -> std::process::Output {
+    let bin = format!("{PG_BIN}/{tool}");
+    let root = std::process::Command::new("id")
+        .arg("-u")
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
+        .unwrap_or(false);
+    let mut cmd = if root {
+        let mut c = std::process::Command::new("runuser");
+        c.args(["-u", "postgres", "--", &bin]);
+        c
+    } else {
+        std::process::Command::new(&bin)
+    };
+    cmd.args(args).output().expect("run a PostgreSQL tool")
+}
+
+impl Cluster {
+    fn start() -> Option<Cluster> {
+        if !std::path::Path::new(PG_BIN).join("initdb").exists() {
+            assert!(std::env::var_os("CI").is_none(), "CI needs {PG_BIN}/initdb");
+            eprintln!("!!! SKIPPING the outage test: no {PG_BIN}/initdb !!!");
+            return None;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let _ = std::process::Command::new("chown")
+            .args(["-R", "postgres", dir.path().to_str().unwrap()])
+            .status();
+        let data = dir.path().join("data");
+        let out = pg_tool(
+            "initdb",
+            &[
+                "-D",
+                data.to_str().unwrap(),
+                "-A",
+                "trust",
+                "-U",
+                "postgres",
+            ],
+        );
+        assert!(
+            out.status.success(),
+            "initdb: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let port = std::net::TcpListener::bind("127.0.0.1:0")
+            .unwrap()
+            .local_addr()
+            .unwrap()
+            .port();
+        let c = Cluster { dir, port };
+        c.up();
+        Some(c)
+    }
+
+    fn up(&self) {
+        let data = self.dir.path().join("data");
+        let opts = format!(
+            "-p {} -k {} -c listen_addresses=127.0.0.1 -c fsync=on",
+            self.port,
+            self.dir.path().display()
+        );
+        let log = self.dir.path().join("log");
+        let out = pg_tool(
+            "pg_ctl",
+            &[
+                "-D",
+                data.to_str().unwrap(),
+                "-o",
+                &opts,
+                "-l",
+                log.to_str().unwrap(),
+                "-w",
+                "start",
+            ],
+        );
+        assert!(
+            out.status.success(),
+            "pg_ctl start: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+
+    fn down(&self) {
+        let data = self.dir.path().join("data");
+        let _ = pg_tool(
+            "pg_ctl",
+            &[
+                "-D",
+                data.to_str().unwrap(),
+                "-m",
+                "immediate",
+                "-w",
+                "stop",
+            ],
+        );
+    }
+
+    fn url(&self, db: &str) -> String {
+        format!("postgres://postgres@127.0.0.1:{}/{db}", self.port)
+    }
+}
+
+impl Drop for Cluster {
+    fn drop(&mut self) {
+        self.down();
+    }
+}
+
+/// PostgreSQL goes away under a running service: requests answer 503 quickly and
+/// `/readyz` says not ready; when it returns the service is ready again by itself and
+/// nothing acknowledged before the outage is lost.
+#[tokio::test]
+async fn postgres_outage_answers_503_fast_and_recovers() {
+    let Some(cluster) = Cluster::start() else {
+        return;
+    };
+    {
+        use sqlx::Connection;
+        let mut c = sqlx::PgConnection::connect(&cluster.url("postgres"))
+            .await
+            .unwrap();
+        sqlx::query("CREATE DATABASE spat")
+            .execute(&mut c)
+            .await
+            .unwrap();
+    }
+    let url = cluster.url("spat");
+    let store = spat::store::connect(&url).await.unwrap();
+    let demo = spat::demo_load::load_with(store.as_ref(), 7, false)
+        .await
+        .unwrap();
+    drop(store);
+    let task = demo.tasks["table"];
+    let server = Server::start(
+        &url,
+        &[
+            "--workers",
+            "1",
+            "--db-acquire-timeout-ms",
+            "500",
+            "--db-statement-timeout-ms",
+            "1000",
+            "--session-rate",
+            "1000",
+        ],
+    )
+    .await;
+    let start_session = format!("/api/v1/tasks/{task}/sessions");
+    let (s, before) = server.call("POST", &start_session, None, None).await;
+    assert_eq!(s, 201, "{before}");
+
+    cluster.down();
+    for (method, path) in [
+        ("GET", "/readyz"),
+        ("POST", start_session.as_str()),
+        ("GET", "/readyz"),
+    ] {
+        let t = Instant::now();
+        let (s, body) = server.call(method, path, None, None).await;
+        let took = t.elapsed();
+        assert_eq!(s, 503, "{method} {path} during the outage: {body}");
+        assert!(
+            took < Duration::from_secs(3),
+            "{method} {path} took {took:?}"
+        );
+        let text = body.to_string().to_lowercase();
+        assert!(
+            !text.contains("connection refused") && !text.contains("sqlx"),
+            "{text}"
+        );
+        eprintln!("outage: {method} {path} -> 503 in {} ms", took.as_millis());
+    }
+
+    cluster.up();
+    let t = Instant::now();
+    loop {
+        if let Ok((200, _)) = server.try_call("GET", "/readyz", None, None).await {
+            break;
+        }
+        assert!(
+            t.elapsed() < Duration::from_secs(20),
+            "not ready again after the database returned"
+        );
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    eprintln!(
+        "ready again {} ms after the database returned",
+        t.elapsed().as_millis()
+    );
+    let (s, after) = server.call("POST", &start_session, None, None).await;
+    assert_eq!(s, 201, "{after}");
+    let token = before["token"].as_str().unwrap();
+    let sid = before["session"]["id"].as_i64().unwrap();
+    let (s, view) = server
+        .call("GET", &format!("/api/v1/sessions/{sid}"), Some(token), None)
+        .await;
+    assert_eq!(s, 200, "the session acknowledged before the outage: {view}");
+    drop(server);
+}
