@@ -422,15 +422,17 @@ pub fn app(state: AppState) -> Router {
             access::enforce,
         ))
         .layer(middleware::from_fn_with_state(state.clone(), track))
+        // Inside the problem, header and request-id layers, so a timeout is problem+json
+        // with the same headers and id as every other answer.
+        .layer(TimeoutLayer::with_status_code(
+            StatusCode::REQUEST_TIMEOUT,
+            timeout,
+        ))
         .layer(middleware::from_fn(problems))
         .layer(middleware::from_fn_with_state(
             state.clone(),
             security_headers,
         ))
         .layer(middleware::from_fn(request_id))
-        .layer(TimeoutLayer::with_status_code(
-            StatusCode::REQUEST_TIMEOUT,
-            timeout,
-        ))
         .with_state(state)
 }
