@@ -3,6 +3,7 @@
 //! HTTP-only concerns (rate limits, metrics, body limits, timeout, client address); and
 //! [`app`], the router factory tests drive without a socket.
 
+pub mod access;
 pub mod environments;
 pub mod error;
 pub mod openapi;
@@ -13,6 +14,7 @@ pub mod search;
 pub mod support;
 pub mod tasks;
 pub mod templates;
+pub mod tokens;
 pub mod worlds;
 
 use crate::app::{AdminGrant, App, Notifier};
@@ -44,6 +46,10 @@ pub struct ApiConfig {
     /// Behind a reverse proxy: take the client address from the last `X-Forwarded-For`
     /// entry (the one the proxy appended) instead of the socket peer.
     pub trust_forwarded_for: bool,
+    /// Requests per second per bearer token, on every route (burst is 5×).
+    pub token_rate: f64,
+    /// Served behind TLS: send `Strict-Transport-Security`.
+    pub hsts: bool,
 }
 
 impl Default for ApiConfig {
@@ -55,6 +61,8 @@ impl Default for ApiConfig {
             placement_rate: 20.0,
             session_rate: 2.0,
             trust_forwarded_for: false,
+            token_rate: 100.0,
+            hsts: false,
         }
     }
 }
@@ -66,6 +74,7 @@ pub struct AppState {
     pub metrics: Arc<Metrics>,
     pub placement_limiter: Arc<RateLimiter>,
     pub session_limiter: Arc<RateLimiter>,
+    pub token_limiter: Arc<RateLimiter>,
     pub config: ApiConfig,
 }
 
@@ -87,6 +96,7 @@ impl AppState {
                 config.session_rate,
                 config.session_rate * 10.0,
             )),
+            token_limiter: Arc::new(RateLimiter::new(config.token_rate, config.token_rate * 5.0)),
             config,
         }
     }
@@ -115,12 +125,19 @@ impl Bearer {
 }
 
 /// The admin grant, checked before the body is read (a request without the admin token
-/// is refused whatever its body).
+/// is refused whatever its body). A request the access policy admitted as a researcher
+/// importing into or training its task carries the grant it stands for
+/// ([`access::Authorized`], `Grant::delegated_admin`).
 pub struct Admin(pub AdminGrant);
 
 impl FromRequestParts<AppState> for Admin {
     type Rejection = ApiError;
     async fn from_request_parts(parts: &mut Parts, st: &AppState) -> Result<Self, Self::Rejection> {
+        if let Some(a) = parts.extensions.get::<access::Authorized>()
+            && let Some(g) = a.grant.delegated_admin(a.resource, a.action)
+        {
+            return Ok(Admin(g));
+        }
         Ok(Admin(st.app.admin(bearer(&parts.headers))?))
     }
 }
@@ -197,13 +214,89 @@ async fn track(State(st): State<AppState>, req: Request, next: Next) -> Response
         .unwrap_or_else(|| "unmatched".into());
     let method = req.method().to_string();
     let start = Instant::now();
-    let res = next.run(req).await;
+    let mut res = next.run(req).await;
+    res.extensions_mut().insert(RouteName(route.clone()));
     st.metrics.record(
         &method,
         &route,
         res.status().as_u16(),
         start.elapsed().as_secs_f64() * 1000.0,
     );
+    res
+}
+
+/// Gives every request an id (its `X-Request-Id` when it is short and printable, else a
+/// fresh one), echoed in the response and in problem bodies, and logs one line per request.
+async fn request_id(req: Request, next: Next) -> Response {
+    let id = req
+        .headers()
+        .get("x-request-id")
+        .and_then(|v| v.to_str().ok())
+        .filter(|v| {
+            !v.is_empty()
+                && v.len() <= 128
+                && v.bytes()
+                    .all(|b| b.is_ascii_alphanumeric() || b"-_.:".contains(&b))
+        })
+        .map(str::to_string)
+        .unwrap_or_else(|| crate::app::auth::new_token()[..16].to_string());
+    let method = req.method().clone();
+    let path = req.uri().path().to_string();
+    let start = Instant::now();
+    let mut res = error::REQUEST_ID.scope(id.clone(), next.run(req)).await;
+    let route = res
+        .extensions()
+        .get::<RouteName>()
+        .map(|r| r.0.clone())
+        .unwrap_or(path);
+    tracing::info!(
+        request_id = %id,
+        method = %method,
+        route = %route,
+        status = res.status().as_u16(),
+        latency_ms = start.elapsed().as_secs_f64() * 1000.0,
+        "request"
+    );
+    if let Ok(v) = HeaderValue::from_str(&id) {
+        res.headers_mut().insert("x-request-id", v);
+    }
+    res
+}
+
+/// The matched route of a request, carried on its response for the request log.
+#[derive(Clone)]
+struct RouteName(String);
+
+/// Security headers on every response; pages that set their own CSP keep it.
+async fn security_headers(State(st): State<AppState>, req: Request, next: Next) -> Response {
+    let docs = req.uri().path().starts_with("/docs");
+    let mut res = next.run(req).await;
+    let h = res.headers_mut();
+    h.insert(
+        "x-content-type-options",
+        HeaderValue::from_static("nosniff"),
+    );
+    h.entry("referrer-policy")
+        .or_insert(HeaderValue::from_static("no-referrer"));
+    h.entry("x-frame-options")
+        .or_insert(HeaderValue::from_static("DENY"));
+    let csp = if docs {
+        // The vendored Swagger UI: its own scripts and styles (it injects inline styles),
+        // the document from this origin, inline SVG images.
+        "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; \
+         img-src 'self' data:; connect-src 'self'; frame-ancestors 'none'; base-uri 'none'; \
+         form-action 'none'"
+    } else {
+        "default-src 'none'; frame-ancestors 'none'; base-uri 'none'"
+    };
+    h.entry(header::CONTENT_SECURITY_POLICY)
+        .or_insert(HeaderValue::from_static(csp));
+    if st.config.hsts {
+        h.insert(
+            header::STRICT_TRANSPORT_SECURITY,
+            HeaderValue::from_static("max-age=31536000; includeSubDomains"),
+        );
+    }
     res
 }
 
@@ -309,6 +402,7 @@ pub fn app(state: AppState) -> Router {
         .merge(templates::routes())
         .merge(placement::routes())
         .merge(pins::routes())
+        .merge(tokens::routes())
         .layer(DefaultBodyLimit::max(state.config.body_limit));
     let import = Router::new()
         .route("/api/v1/tasks/{id}/import", post(tasks::import))
@@ -323,11 +417,22 @@ pub fn app(state: AppState) -> Router {
         .route("/metrics", get(metrics))
         .merge(utoipa_swagger_ui::SwaggerUi::new("/docs").url("/openapi.json", openapi()))
         .merge(crate::pages::router())
+        .layer(middleware::from_fn_with_state(
+            state.clone(),
+            access::enforce,
+        ))
         .layer(middleware::from_fn_with_state(state.clone(), track))
-        .layer(middleware::from_fn(problems))
+        // Inside the problem, header and request-id layers, so a timeout is problem+json
+        // with the same headers and id as every other answer.
         .layer(TimeoutLayer::with_status_code(
             StatusCode::REQUEST_TIMEOUT,
             timeout,
         ))
+        .layer(middleware::from_fn(problems))
+        .layer(middleware::from_fn_with_state(
+            state.clone(),
+            security_headers,
+        ))
+        .layer(middleware::from_fn(request_id))
         .with_state(state)
 }
