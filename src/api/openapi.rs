@@ -58,5 +58,8 @@ pub fn openapi() -> utoipa::openapi::OpenApi {
     doc.merge(templates::TemplatesApi::openapi());
     doc.merge(placement::PlacementApi::openapi());
     doc.merge(pins::PinsApi::openapi());
+    doc.merge(super::tokens::TokensApi::openapi());
+    // Security schemes and per-operation requirements come from the access rule table.
+    super::access::document(&mut doc);
     doc
 }
