@@ -8,4 +8,5 @@ pub mod app;
 pub mod demo_load;
 pub mod jobs;
 pub mod pages;
+pub mod rosbridge;
 pub mod store;

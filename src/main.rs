@@ -59,6 +59,9 @@ enum Command {
         /// Behind a reverse proxy: rate-limit by the last X-Forwarded-For entry.
         #[arg(long, env = "SPAT_TRUST_FORWARDED_FOR")]
         trust_forwarded_for: bool,
+        /// transport: also serve rosbridge v2 (WebSocket, root path) on this address.
+        #[arg(long, env = "SPAT_ROSBRIDGE")]
+        rosbridge: Option<SocketAddr>,
         #[command(flatten)]
         workers: WorkerArgs,
     },
@@ -126,6 +129,7 @@ async fn serve(
     demo: bool,
     config: ApiConfig,
     workers: WorkerArgs,
+    rosbridge: Option<SocketAddr>, // transport
 ) -> anyhow::Result<()> {
     let store = spat::store::connect(&db.database_url).await?;
     tracing::info!(backend = store.backend(), "database ready");
@@ -170,6 +174,13 @@ async fn serve(
         }
     }
     tracing::info!(workers = workers.workers, "retrain workers started");
+    if let Some(addr) = rosbridge {
+        // transport: rosbridge v2 at the root path of its own listener
+        let l = tokio::net::TcpListener::bind(addr).await?;
+        tracing::info!("rosbridge on ws://{}", l.local_addr()?);
+        let r: axum::Router = spat::rosbridge::routes(app.clone(), Default::default(), "/");
+        tokio::spawn(async move { axum::serve(l, r).await });
+    }
     let router = api::app(AppState::for_app(app, config));
     let listener = tokio::net::TcpListener::bind(bind).await?;
     tracing::info!("listening on http://{}", listener.local_addr()?);
@@ -205,6 +216,7 @@ fn main() -> anyhow::Result<()> {
             placement_rate,
             trust_forwarded_for,
             workers,
+            rosbridge,
         } => {
             init_tracing();
             let config = ApiConfig {
@@ -213,7 +225,7 @@ fn main() -> anyhow::Result<()> {
                 trust_forwarded_for,
                 ..ApiConfig::default()
             };
-            tokio::runtime::Runtime::new()?.block_on(serve(db, bind, demo, config, workers))
+            tokio::runtime::Runtime::new()?.block_on(serve(db, bind, demo, config, workers, rosbridge))
         }
         Command::Demo { db, seed } => {
             init_tracing();

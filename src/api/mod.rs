@@ -3,6 +3,7 @@
 //! HTTP-only concerns (rate limits, metrics, body limits, timeout, client address); and
 //! [`app`], the router factory tests drive without a socket.
 
+pub mod compression; // transport: Accept-Encoding compression
 pub mod environments;
 pub mod error;
 pub mod openapi;
@@ -323,8 +324,15 @@ pub fn app(state: AppState) -> Router {
         .route("/metrics", get(metrics))
         .merge(utoipa_swagger_ui::SwaggerUi::new("/docs").url("/openapi.json", openapi()))
         .merge(crate::pages::router())
+        // transport: rosbridge v2 on the main port
+        .merge(crate::rosbridge::routes(
+            state.app.clone(),
+            crate::rosbridge::BridgeConfig::default(),
+            "/rosbridge",
+        ))
         .layer(middleware::from_fn_with_state(state.clone(), track))
         .layer(middleware::from_fn(problems))
+        .layer(compression::compression_layer()) // transport: compression
         .layer(TimeoutLayer::with_status_code(
             StatusCode::REQUEST_TIMEOUT,
             timeout,

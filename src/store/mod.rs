@@ -11,6 +11,8 @@
 
 pub mod backend;
 mod crowd;
+mod events; // rosbridge + SSE change feeds
+pub use events::TemplateVersionEvent;
 mod error;
 mod jobs;
 mod query;

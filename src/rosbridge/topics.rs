@@ -1,0 +1,296 @@
+//! Topics: `/spat/snapshots` (a robot publishes what it saw), `/spat/template_updates`
+//! (new template versions) and `/spat/suggestions` (search suggestions, republished only
+//! when they change beyond a delta).
+//!
+//! Subscriptions read the database, not an in-process channel: a node that did not train
+//! or ingest sees the same rows (template versions by their increasing id; suggestions
+//! recomputed from the stored persistence models). `/spat/suggestions` follows the idea of
+//! tf2_web_republisher that the thesis measures in Ch. 3: a client names a threshold and
+//! gets a message only when the ranking changes or some P moved by more than it.
+
+use super::protocol::{self, Compression, Frame};
+use crate::app::environments::SnapshotInput;
+use crate::app::search::SearchQuery;
+use crate::app::{App, AppError, AppResult};
+use serde::Deserialize;
+use serde_json::{Map, Value, json};
+use spat_core::search::Suggestion;
+use std::collections::{HashMap, VecDeque};
+use std::time::{Duration, Instant};
+use tokio::sync::mpsc;
+
+pub const SNAPSHOTS: &str = "/spat/snapshots";
+pub const TEMPLATE_UPDATES: &str = "/spat/template_updates";
+pub const SUGGESTIONS: &str = "/spat/suggestions";
+
+/// What `/spat/suggestions` follows on one connection (set with the
+/// `/spat/suggestion_filter` service).
+#[derive(Debug, Clone)]
+pub struct SuggestionFilter {
+    pub environment_id: i64,
+    pub items: Vec<String>,
+    /// Republish when some surface's P changed by more than this (0 = on every change).
+    pub delta: f64,
+    pub strategy: Option<String>,
+}
+
+impl SuggestionFilter {
+    /// Checks the arguments against the environment (items default to all of them).
+    pub async fn new(
+        app: &App,
+        environment_id: i64,
+        mut args: Map<String, Value>,
+    ) -> AppResult<SuggestionFilter> {
+        let env = app.get_environment(environment_id).await?.environment;
+        let items = match args.remove("items") {
+            None | Some(Value::Null) => env.items.clone(),
+            Some(v) => serde_json::from_value::<Vec<String>>(v)
+                .map_err(|_| AppError::invalid("items", "must be a list of item names"))?,
+        };
+        if items.is_empty() || items.len() > 100 {
+            return Err(AppError::invalid("items", "must name 1 to 100 items"));
+        }
+        for (i, it) in items.iter().enumerate() {
+            if !env.items.contains(it) {
+                return Err(AppError::invalid(
+                    format!("items[{i}]"),
+                    format!("{it:?} is not an item of this environment"),
+                ));
+            }
+        }
+        let delta = match args.remove("delta") {
+            None | Some(Value::Null) => 0.05,
+            Some(v) => v
+                .as_f64()
+                .filter(|d| (0.0..=1.0).contains(d))
+                .ok_or_else(|| AppError::invalid("delta", "must be a number in [0, 1]"))?,
+        };
+        let strategy = match args.remove("strategy") {
+            None | Some(Value::Null) => None,
+            Some(Value::String(s)) => Some(s),
+            Some(_) => return Err(AppError::invalid("strategy", "must be a string")),
+        };
+        let f = SuggestionFilter {
+            environment_id,
+            items,
+            delta,
+            strategy,
+        };
+        // The strategy is checked by running the query once.
+        f.query(app, &f.items[0]).await?;
+        Ok(f)
+    }
+
+    async fn query(&self, app: &App, item: &str) -> AppResult<Suggestion> {
+        app.search(
+            self.environment_id,
+            SearchQuery {
+                item: Some(item.to_string()),
+                strategy: self.strategy.clone(),
+                ..SearchQuery::default()
+            },
+        )
+        .await
+    }
+
+    pub fn describe(&self) -> Value {
+        json!({"environment_id": self.environment_id, "items": self.items,
+               "delta": self.delta, "strategy": self.strategy})
+    }
+}
+
+/// True when `new` differs from `old` enough to republish: another ranking, or a P that
+/// moved by more than `delta`.
+pub fn changed(old: &Suggestion, new: &Suggestion, delta: f64) -> bool {
+    if old.surfaces.len() != new.surfaces.len() {
+        return true;
+    }
+    old.surfaces.iter().zip(&new.surfaces).any(|(a, b)| {
+        a.surface != b.surface
+            || a.present != b.present
+            || (a.probability - b.probability).abs() > delta
+            || (delta == 0.0 && a.probability != b.probability)
+    })
+}
+
+/// A message published on `/spat/snapshots`: one surface, or a whole sweep (one time,
+/// many surfaces, surfaces seen empty included).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SnapshotMessage {
+    pub environment_id: i64,
+    #[serde(default)]
+    pub observed_at: Option<i64>,
+    /// A single surface.
+    #[serde(default)]
+    pub surface: Option<String>,
+    #[serde(default)]
+    pub items: Option<Vec<String>>,
+    /// A sweep.
+    #[serde(default)]
+    pub surfaces: Option<Vec<SweepSurface>>,
+    /// Retries with the same key do not duplicate (per surface for a sweep).
+    #[serde(default)]
+    pub idempotency_key: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSurface {
+    pub surface: String,
+    pub items: Vec<String>,
+}
+
+/// Ingests a published snapshot or sweep with the connection's robot token; returns how
+/// many surfaces were stored.
+pub async fn ingest(app: &App, token: Option<&str>, msg: Value) -> AppResult<usize> {
+    let m: SnapshotMessage =
+        serde_json::from_value(msg).map_err(|e| AppError::BadRequest(e.to_string()))?;
+    let parts: Vec<(String, Vec<String>)> = match (m.surface, m.items, m.surfaces) {
+        (Some(s), Some(items), None) => vec![(s, items)],
+        (None, None, Some(list)) if !list.is_empty() && list.len() <= 1000 => {
+            list.into_iter().map(|s| (s.surface, s.items)).collect()
+        }
+        _ => {
+            return Err(AppError::invalid(
+                "",
+                "give either surface + items, or surfaces (1 to 1000 entries)",
+            ));
+        }
+    };
+    let observed_at = Some(m.observed_at.unwrap_or_else(crate::store::now_ms));
+    let n = parts.len();
+    for (i, (surface, items)) in parts.into_iter().enumerate() {
+        let key = m
+            .idempotency_key
+            .as_ref()
+            .map(|k| if n == 1 { k.clone() } else { format!("{k}:{i}") });
+        app.ingest_snapshot(
+            token,
+            m.environment_id,
+            key.as_deref().map(str::as_bytes),
+            SnapshotInput {
+                surface,
+                observed_at,
+                items,
+            },
+        )
+        .await
+        .map_err(|e| match e {
+            AppError::Invalid { field, detail } if n > 1 => AppError::Invalid {
+                field: format!("surfaces[{i}].{field}"),
+                detail,
+            },
+            other => other,
+        })?;
+    }
+    Ok(n)
+}
+
+/// How one subscription is delivered.
+#[derive(Debug, Clone)]
+pub struct Delivery {
+    pub id: Option<String>,
+    pub topic: String,
+    pub compression: Compression,
+    pub fragment_size: Option<usize>,
+    /// Least time between two messages (rosbridge `throttle_rate`, ms).
+    pub throttle: Duration,
+    /// Messages kept while throttled; the oldest are dropped (rosbridge `queue_length`).
+    pub queue_length: usize,
+}
+
+/// What a subscription publishes.
+pub enum Source {
+    Templates { after_id: i64 },
+    Suggestions { filter: SuggestionFilter, last: HashMap<String, Suggestion> },
+}
+
+impl Source {
+    /// New messages since the last call.
+    async fn poll(&mut self, app: &App) -> AppResult<Vec<Value>> {
+        match self {
+            Source::Templates { after_id } => {
+                let rows = app.store.template_versions_after(*after_id, 100).await?;
+                let mut out = Vec::with_capacity(rows.len());
+                for r in rows {
+                    *after_id = r.id;
+                    out.push(json!({"task_id": r.task_id, "version": r.version, "etag": r.etag,
+                        "placements": r.placements, "trained_at": r.trained_at}));
+                }
+                Ok(out)
+            }
+            Source::Suggestions { filter, last } => {
+                let mut out = Vec::new();
+                for item in filter.items.clone() {
+                    let s = filter.query(app, &item).await?;
+                    let publish = last
+                        .get(&item)
+                        .is_none_or(|old| changed(old, &s, filter.delta));
+                    if publish {
+                        let mut v = serde_json::to_value(&s)
+                            .map_err(|e| AppError::internal(e.to_string()))?;
+                        v["environment_id"] = json!(filter.environment_id);
+                        out.push(v);
+                        last.insert(item, s);
+                    }
+                }
+                Ok(out)
+            }
+        }
+    }
+}
+
+/// Runs one subscription until the connection's sender closes (the task is aborted on
+/// `unsubscribe`). `poll` is how often the database is read.
+pub async fn run(
+    app: App,
+    mut source: Source,
+    d: Delivery,
+    poll: Duration,
+    out: mpsc::Sender<Frame>,
+) {
+    let mut queue: VecDeque<Value> = VecDeque::new();
+    let mut last_sent: Option<Instant> = None;
+    let tick = if d.throttle.is_zero() {
+        poll
+    } else {
+        poll.min(d.throttle)
+    };
+    let mut last_poll: Option<Instant> = None;
+    loop {
+        if last_poll.is_none_or(|t| t.elapsed() >= poll) {
+            last_poll = Some(Instant::now());
+            match source.poll(&app).await {
+                Ok(msgs) => {
+                    for m in msgs {
+                        queue.push_back(m);
+                        while queue.len() > d.queue_length.max(1) {
+                            queue.pop_front();
+                        }
+                    }
+                }
+                Err(e) => {
+                    let st = super::status_of(&e, d.id.as_deref());
+                    if out.send(Frame::Text(st.to_string())).await.is_err() {
+                        return;
+                    }
+                }
+            }
+        }
+        while let Some(m) = queue.front() {
+            if last_sent.is_some_and(|t| t.elapsed() < d.throttle) {
+                break;
+            }
+            let msg = json!({"op": "publish", "topic": d.topic, "msg": m});
+            queue.pop_front();
+            for f in protocol::encode(&msg, d.compression, d.fragment_size) {
+                if out.send(f).await.is_err() {
+                    return;
+                }
+            }
+            last_sent = Some(Instant::now());
+        }
+        tokio::time::sleep(tick).await;
+    }
+}
