@@ -12,6 +12,7 @@ pub mod pins;
 pub mod placement;
 pub mod search;
 pub mod support;
+pub mod sweeps; // transport: sweeps and bulk upload
 pub mod tasks;
 pub mod templates;
 pub mod worlds;
@@ -311,6 +312,7 @@ pub fn app(state: AppState) -> Router {
         .merge(placement::routes())
         .merge(pins::routes())
         .layer(DefaultBodyLimit::max(state.config.body_limit));
+    let api = api.merge(sweeps::routes()); // transport: sweeps and bulk upload
     let import = Router::new()
         .route("/api/v1/tasks/{id}/import", post(tasks::import))
         .layer(DefaultBodyLimit::max(state.config.import_body_limit));

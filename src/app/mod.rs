@@ -18,6 +18,7 @@ pub mod error;
 pub mod persistence;
 pub mod placement;
 pub mod search;
+pub mod sweeps; // transport: sweeps and bulk upload
 pub mod tasks;
 pub mod templates;
 pub mod validate;

@@ -19,6 +19,7 @@ mod query;
 mod records;
 mod robots;
 mod settings;
+mod sweeps; // sweeps and bulk snapshot upload
 mod templates;
 mod worlds;
 
