@@ -222,3 +222,478 @@ async fn roslibpy_reads_templates_posts_sweeps_and_follows_suggestions() {
         "{out}"
     );
 }
+
+/// Sets an environment's removal-time seed, so two environments draw alike.
+async fn set_seed(url: &str, env: i64, seed: i64) {
+    const SQL: &str = "UPDATE environments SET seed = $1 WHERE id = $2";
+    if url.starts_with("sqlite") {
+        let p = sqlx::SqlitePool::connect(url).await.unwrap();
+        sqlx::query(SQL).bind(seed).bind(env).execute(&p).await.unwrap();
+        p.close().await;
+    } else {
+        let p = sqlx::PgPool::connect(url).await.unwrap();
+        sqlx::query(SQL).bind(seed).bind(env).execute(&p).await.unwrap();
+        p.close().await;
+    }
+}
+
+const SURFACES: [&str; 4] = ["table", "shelf", "counter", "sofa"];
+const ITEMS: [&str; 3] = ["keys", "mug", "remote"];
+
+/// A deterministic robot history: `n` sweeps a minute apart, each item on one surface
+/// or away, some surfaces seen empty.
+fn history(n: usize) -> Vec<(i64, Vec<(String, Vec<String>)>)> {
+    let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        x
+    };
+    let t0 = 1_700_000_000_000i64;
+    (0..n)
+        .map(|k| {
+            let mut on: Vec<(String, Vec<String>)> =
+                SURFACES.iter().map(|s| (s.to_string(), Vec::new())).collect();
+            for it in ITEMS {
+                let r = (next() % 6) as usize;
+                if r < SURFACES.len() {
+                    on[r].1.push(it.to_string());
+                }
+            }
+            (t0 + 60_000 * k as i64, on)
+        })
+        .collect()
+}
+
+async fn new_env(t: &common::TestApp, name: &str) -> (i64, String) {
+    let r = t
+        .admin_post(
+            "/api/v1/environments",
+            json!({"name": name, "surfaces": SURFACES, "items": ITEMS}),
+        )
+        .await;
+    assert_eq!(r.status, 201, "{}", r.text);
+    let id = r.body["environment"]["id"].as_i64().unwrap();
+    set_seed(&t.url, id, 4242).await;
+    (id, r.body["robot_token"].as_str().unwrap().to_string())
+}
+
+async fn answers(t: &common::TestApp, env: i64, at: i64) -> Vec<Value> {
+    let mut out = Vec::new();
+    for it in ITEMS {
+        for strategy in ["tpm", "last_seen", "most_frequent", "context"] {
+            let r = t
+                .get(&format!(
+                    "/api/v1/environments/{env}/search?item={it}&at={at}&strategy={strategy}"
+                ))
+                .await;
+            assert_eq!(r.status, 200, "{}", r.text);
+            out.push(r.body);
+        }
+    }
+    let mut m = t.get(&format!("/api/v1/environments/{env}/models")).await.body;
+    m["environment_id"] = json!(null);
+    out.push(m);
+    out
+}
+
+/// Sweeps and the NDJSON bulk upload give the same search answers and models as the same
+/// snapshots posted one by one; a retried sweep stores nothing twice.
+async fn sweeps_replay_single_snapshots(t: &common::TestApp) {
+    use axum::http::Method;
+    let h = history(40);
+    let (single, tok1) = new_env(t, "single").await;
+    let (swept, tok2) = new_env(t, "swept").await;
+    let (bulk, tok3) = new_env(t, "bulk").await;
+    for (at, on) in &h {
+        for (s, items) in on {
+            let r = t
+                .call(
+                    Method::POST,
+                    &format!("/api/v1/environments/{single}/snapshots"),
+                    Some(&tok1),
+                    Some(json!({"surface": s, "observed_at": at, "items": items})),
+                )
+                .await;
+            assert_eq!(r.status, 201, "{}", r.text);
+        }
+    }
+    for (k, (at, on)) in h.iter().enumerate() {
+        let surfaces: Vec<Value> = on
+            .iter()
+            .map(|(s, items)| json!({"surface": s, "items": items}))
+            .collect();
+        let body = json!({"observed_at": at, "surfaces": surfaces});
+        let req = |key: String| {
+            axum::http::Request::builder()
+                .method(Method::POST)
+                .uri(format!("/api/v1/environments/{swept}/sweeps"))
+                .header("authorization", format!("Bearer {tok2}"))
+                .header("content-type", "application/json")
+                .header("idempotency-key", key)
+                .body(axum::body::Body::from(body.to_string()))
+                .unwrap()
+        };
+        let r = t.raw(req(format!("sweep-{k}"))).await;
+        assert_eq!(r.status, 201, "{}", r.text);
+        assert_eq!(r.body["snapshots"].as_array().unwrap().len(), SURFACES.len());
+        if k % 10 == 0 {
+            let again = t.raw(req(format!("sweep-{k}"))).await;
+            assert_eq!(again.status, 200, "{}", again.text);
+            assert_eq!(again.body["snapshots"], r.body["snapshots"]);
+        }
+    }
+    let mut ndjson = String::new();
+    for (at, on) in &h {
+        for (s, items) in on {
+            ndjson.push_str(&json!({"surface": s, "observed_at": at, "items": items}).to_string());
+            ndjson.push('\n');
+        }
+    }
+    let req = axum::http::Request::builder()
+        .method(Method::POST)
+        .uri(format!("/api/v1/environments/{bulk}/snapshots/bulk"))
+        .header("authorization", format!("Bearer {tok3}"))
+        .header("content-type", "application/x-ndjson")
+        .body(axum::body::Body::from(ndjson))
+        .unwrap();
+    let r = t.raw(req).await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    assert_eq!(r.body["stored"], h.len() * SURFACES.len(), "{}", r.text);
+
+    let at = h.last().unwrap().0 + 3_600_000;
+    let a = answers(t, single, at).await;
+    assert_eq!(a, answers(t, swept, at).await, "sweeps differ from single snapshots");
+    assert_eq!(a, answers(t, bulk, at).await, "bulk differs from single snapshots");
+    for env in [single, swept, bulk] {
+        let r = t.get(&format!("/api/v1/environments/{env}")).await;
+        assert_eq!(r.body["snapshots"], h.len() * SURFACES.len(), "{}", r.text);
+    }
+
+    // Bad input: nothing stored, problem+json with the field.
+    let bad = t
+        .call(
+            Method::POST,
+            &format!("/api/v1/environments/{swept}/sweeps"),
+            Some(&tok2),
+            Some(json!({"surfaces": [{"surface": "table", "items": []}, {"surface": "roof", "items": []}]})),
+        )
+        .await;
+    common::assert_problem(&bad, 422);
+    assert_eq!(bad.body["field"], "surfaces[1].surface", "{}", bad.text);
+    let wrong = t
+        .call(
+            Method::POST,
+            &format!("/api/v1/environments/{swept}/sweeps"),
+            Some(&tok1),
+            Some(json!({"surfaces": [{"surface": "table", "items": []}]})),
+        )
+        .await;
+    assert_eq!(wrong.status.as_u16(), 401, "{}", wrong.text);
+    let r = t.get(&format!("/api/v1/environments/{swept}")).await;
+    assert_eq!(r.body["snapshots"], h.len() * SURFACES.len());
+}
+
+#[tokio::test]
+async fn sweeps_replay_single_snapshots_sqlite() {
+    let t = common::sqlite().await;
+    sweeps_replay_single_snapshots(&t).await;
+}
+
+#[tokio::test]
+async fn sweeps_replay_single_snapshots_postgres() {
+    let Some(t) = common::postgres().await else {
+        return;
+    };
+    sweeps_replay_single_snapshots(&t).await;
+    t.finish().await;
+}
+
+/// Reads an SSE response from `port` until `needle` has appeared `times` times (or fails
+/// after `within`); returns the text read.
+async fn read_sse(port: u16, path: &str, last_id: Option<i64>, needle: &str, times: usize) -> String {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    let mut s = tokio::net::TcpStream::connect(("127.0.0.1", port)).await.unwrap();
+    let resume = last_id.map_or(String::new(), |i| format!("Last-Event-ID: {i}\r\n"));
+    s.write_all(
+        format!("GET {path} HTTP/1.1\r\nHost: x\r\nAccept: text/event-stream\r\n{resume}\r\n")
+            .as_bytes(),
+    )
+    .await
+    .unwrap();
+    let mut text = String::new();
+    let mut buf = [0u8; 8192];
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while text.matches(needle).count() < times {
+        let left = deadline.saturating_duration_since(Instant::now());
+        match tokio::time::timeout(left, s.read(&mut buf)).await {
+            Ok(Ok(n)) if n > 0 => text.push_str(&String::from_utf8_lossy(&buf[..n])),
+            _ => panic!("{needle:?} ×{times} not seen on {path}:\n{text}"),
+        }
+    }
+    text
+}
+
+/// Two app instances on one PostgreSQL database: snapshots and a template version made
+/// through one are pushed by the other's SSE streams, and `Last-Event-ID` resumes.
+#[tokio::test(flavor = "multi_thread", worker_threads = 4)]
+async fn sse_streams_are_correct_across_nodes() {
+    use axum::http::Method;
+    let Some(a) = common::postgres().await else {
+        return;
+    };
+    let store_b = spat::store::connect(&a.url).await.unwrap();
+    let state_b = spat::api::AppState::new(
+        store_b.clone(),
+        spat::api::support::hash_token(ADMIN),
+        common::config(),
+    );
+    let port_b = serve(spat::api::app(state_b)).await;
+    let (env, tok) = new_env(&a, "sse").await;
+    let path = format!("/api/v1/environments/{env}/events");
+    let reader = tokio::spawn({
+        let path = path.clone();
+        async move { read_sse(port_b, &path, None, "event: snapshot", 2).await }
+    });
+    tokio::time::sleep(Duration::from_millis(700)).await;
+    for (s, items) in [("table", vec!["keys"]), ("shelf", vec![])] {
+        let r = a
+            .call(
+                Method::POST,
+                &format!("/api/v1/environments/{env}/snapshots"),
+                Some(&tok),
+                Some(json!({"surface": s, "items": items})),
+            )
+            .await;
+        assert_eq!(r.status, 201, "{}", r.text);
+    }
+    let text = reader.await.unwrap();
+    assert!(text.contains("text/event-stream"), "{text}");
+    assert!(text.contains("event: suggestion"), "{text}");
+    let ids: Vec<i64> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("id: ").or_else(|| l.strip_prefix("id:")))
+        .filter_map(|v| v.trim().parse().ok())
+        .collect();
+    let first = *ids.first().unwrap();
+    // Resuming after the first snapshot replays the second one from the database.
+    let again = read_sse(port_b, &path, Some(first), "event: snapshot", 1).await;
+    assert!(again.contains("\"surface\":\"shelf\""), "{again}");
+    assert!(!again.contains("\"surface\":\"table\""), "{again}");
+    // A malformed Last-Event-ID is a problem, not a stream.
+    let r = a
+        .raw(
+            axum::http::Request::builder()
+                .uri(&path)
+                .header("last-event-id", "yesterday")
+                .body(axum::body::Body::empty())
+                .unwrap(),
+        )
+        .await;
+    common::assert_problem(&r, 422);
+    drop(store_b);
+    a.finish().await;
+}
+
+// ---------------------------------------------------------------------------------------
+// Measurements for bench/RESULTS-transport.md (printed, never asserted on timing):
+// `cargo test --test transport -- --ignored --nocapture bench_transport`
+
+fn median_ms(mut f: impl FnMut(), reps: usize) -> f64 {
+    let mut v: Vec<f64> = (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64() * 1000.0
+        })
+        .collect();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// CPU seconds (user + system) this process has used, from /proc.
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let after = stat.rsplit(')').next().unwrap_or("");
+    let f: Vec<&str> = after.split_whitespace().collect();
+    let ticks = |i: usize| f.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    (ticks(11) + ticks(12)) / 100.0
+}
+
+async fn body_of(t: &common::TestApp, uri: &str, encoding: Option<&str>) -> Vec<u8> {
+    let mut b = axum::http::Request::builder().uri(uri);
+    if let Some(e) = encoding {
+        b = b.header("accept-encoding", e);
+    }
+    use tower::ServiceExt;
+    let res = t
+        .app
+        .clone()
+        .oneshot(b.body(axum::body::Body::empty()).unwrap())
+        .await
+        .unwrap();
+    assert!(res.status().is_success(), "{uri}: {}", res.status());
+    axum::body::to_bytes(res.into_body(), usize::MAX)
+        .await
+        .unwrap()
+        .to_vec()
+}
+
+fn compress_table(rows: &[(&str, Vec<u8>)], wire: &[(usize, usize, usize)]) -> String {
+    use std::io::Write;
+    let mut out = String::from(
+        "| message | original KB | gzip KB (ms) | brotli KB (ms) | zstd KB (ms) | png KB (ms) | best % |\n|---|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for ((name, raw), (gz_wire, br_wire, zs_wire)) in rows.iter().zip(wire) {
+        let kb = |n: usize| n as f64 / 1024.0;
+        let gz_ms = median_ms(
+            || {
+                let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::new(6));
+                e.write_all(raw).unwrap();
+                e.finish().unwrap();
+            },
+            15,
+        );
+        let br_ms = median_ms(
+            || {
+                let mut o = Vec::new();
+                let mut w = brotli::CompressorWriter::new(&mut o, 4096, 4, 22);
+                w.write_all(raw).unwrap();
+                drop(w);
+            },
+            15,
+        );
+        let zs_ms = median_ms(|| drop(zstd::encode_all(&raw[..], 3).unwrap()), 15);
+        let text = String::from_utf8_lossy(raw).to_string();
+        let png = spat::rosbridge::protocol::png_pack(text.as_bytes());
+        let png_ms = median_ms(|| drop(spat::rosbridge::protocol::png_pack(text.as_bytes())), 15);
+        let best = [*gz_wire, *br_wire, *zs_wire].into_iter().min().unwrap();
+        out.push_str(&format!(
+            "| {name} | {:.1} | {:.1} ({gz_ms:.2}) | {:.1} ({br_ms:.2}) | {:.1} ({zs_ms:.2}) | {:.1} ({png_ms:.2}) | {:.1} |\n",
+            kb(raw.len()),
+            kb(*gz_wire),
+            kb(*br_wire),
+            kb(*zs_wire),
+            kb(png.len()),
+            100.0 * best as f64 / raw.len() as f64,
+        ));
+    }
+    out
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+#[ignore = "benchmark: prints the transport figures"]
+async fn bench_transport() {
+    use axum::http::Method;
+    let t = common::sqlite().await;
+    // Messages: the napkin template trained on 180 users, its datasets, placements,
+    // a page of 500 snapshots, the OpenAPI document.
+    let s = spat::demo_load::load_with(t.store.as_ref(), 7, false).await.unwrap();
+    let task = s.tasks["napkin"];
+    let world = t.get(&format!("/api/v1/worlds/{}", s.world_id)).await.body;
+    let ids: Vec<i64> = world["configurations"].as_array().unwrap().iter().map(|c| c["id"].as_i64().unwrap()).collect();
+    let r = t.admin_post(&format!("/api/v1/tasks/{task}/import"), common::napkin_sessions(&ids, 180, 3, "u")).await;
+    assert_eq!(r.status, 201);
+    let cfg = fast_workers();
+    let _w = spawn_workers(t.store.clone(), &cfg, 1);
+    let r = t.admin_post(&format!("/api/v1/tasks/{task}/train"), json!({})).await;
+    assert!(r.status.is_success(), "{}", r.text);
+    app_wait_version(&t, task, 1).await;
+    let (env, tok) = new_env(&t, "bench").await;
+    let h = history(125);
+    let mut nd = String::new();
+    for (at, on) in &h {
+        for (s, items) in on {
+            nd.push_str(&json!({"surface": s, "observed_at": at, "items": items}).to_string());
+            nd.push('\n');
+        }
+    }
+    let req = axum::http::Request::builder().method(Method::POST)
+        .uri(format!("/api/v1/environments/{env}/snapshots/bulk"))
+        .header("authorization", format!("Bearer {tok}"))
+        .body(axum::body::Body::from(nd)).unwrap();
+    assert_eq!(t.raw(req).await.status, 200);
+    let uris = [
+        ("template (all hypotheses)", format!("/api/v1/tasks/{task}/template")),
+        ("datasets", format!("/api/v1/tasks/{task}/template/datasets")),
+        ("placements", format!("/api/v1/tasks/{task}/placements")),
+        ("500 snapshots", format!("/api/v1/environments/{env}/snapshots?limit=500")),
+        ("/openapi.json", "/openapi.json".to_string()),
+    ];
+    let mut rows = Vec::new();
+    let mut wire = Vec::new();
+    for (name, uri) in &uris {
+        let raw = body_of(&t, uri, None).await;
+        let gz = body_of(&t, uri, Some("gzip")).await.len();
+        let br = body_of(&t, uri, Some("br")).await.len();
+        let zs = body_of(&t, uri, Some("zstd")).await.len();
+        rows.push((*name, raw));
+        wire.push((gz, br, zs));
+    }
+    println!("\n### Large messages (sizes as the compression layer sends them)\n");
+    println!("{}", compress_table(&rows, &wire));
+
+    // Ingest: single snapshots, sweeps of 7 surfaces, NDJSON bulk; wall and CPU time.
+    let surfaces7 = ["s1", "s2", "s3", "s4", "s5", "s6", "s7"];
+    let mk = |name: &str| json!({"name": name, "surfaces": surfaces7, "items": ["a", "b", "c", "d"]});
+    let mut report = String::from("| path | snapshots | wall s | snapshots/s | CPU ms per snapshot |\n|---|---:|---:|---:|---:|\n");
+    let t0 = 1_600_000_000_000i64;
+    for mode in ["single", "sweep", "bulk"] {
+        let r = t.admin_post("/api/v1/environments", mk(mode)).await;
+        let id = r.body["environment"]["id"].as_i64().unwrap();
+        let tok = r.body["robot_token"].as_str().unwrap().to_string();
+        let n_sweeps = match mode { "bulk" => 20_000, _ => 300 };
+        let (w0, c0) = (Instant::now(), cpu_seconds());
+        match mode {
+            "single" => for k in 0..n_sweeps { for (j, s) in surfaces7.iter().enumerate() {
+                let items: Vec<&str> = ["a", "b", "c", "d"].into_iter().filter(|_| (k + j) % 3 == 0).collect();
+                let r = t.call(Method::POST, &format!("/api/v1/environments/{id}/snapshots"), Some(&tok),
+                    Some(json!({"surface": s, "observed_at": t0 + k as i64 * 60_000, "items": items}))).await;
+                assert_eq!(r.status, 201);
+            }},
+            "sweep" => for k in 0..n_sweeps {
+                let sf: Vec<Value> = surfaces7.iter().enumerate().map(|(j, s)| {
+                    let items: Vec<&str> = ["a", "b", "c", "d"].into_iter().filter(|_| (k + j) % 3 == 0).collect();
+                    json!({"surface": s, "items": items})}).collect();
+                let r = t.call(Method::POST, &format!("/api/v1/environments/{id}/sweeps"), Some(&tok),
+                    Some(json!({"observed_at": t0 + k as i64 * 60_000, "surfaces": sf}))).await;
+                assert_eq!(r.status, 201, "{}", r.text);
+            },
+            _ => {
+                let mut nd = String::new();
+                for k in 0..n_sweeps { for (j, s) in surfaces7.iter().enumerate() {
+                    let items: Vec<&str> = ["a", "b", "c", "d"].into_iter().filter(|_| (k + j) % 3 == 0).collect();
+                    nd.push_str(&json!({"surface": s, "observed_at": t0 + k as i64 * 60_000, "items": items}).to_string());
+                    nd.push('\n');
+                }}
+                let req = axum::http::Request::builder().method(Method::POST)
+                    .uri(format!("/api/v1/environments/{id}/snapshots/bulk"))
+                    .header("authorization", format!("Bearer {tok}"))
+                    .body(axum::body::Body::from(nd)).unwrap();
+                let r = t.raw(req).await;
+                assert_eq!(r.status, 200, "{}", r.text);
+            }
+        }
+        let n = n_sweeps * 7;
+        let (wall, cpu) = (w0.elapsed().as_secs_f64(), cpu_seconds() - c0);
+        report.push_str(&format!("| {mode} | {n} | {wall:.2} | {:.0} | {:.3} |\n", n as f64 / wall, cpu * 1000.0 / n as f64));
+    }
+    println!("\n### Ingest ({} backend, in-process, this build's profile)\n\n{report}", t.backend);
+
+    // Dashboard bandwidth for one hour of the apartment robot (spat-lab's §7.4.2 visit
+    // schedule): polling GET …/search for each item every second vs the SSE stream.
+    let visits: Vec<_> = spat_lab::sim::robot_visits(7, b"bench", 0, 1).into_iter().take_while(|v| v.0 - spat_lab::sim::robot_visits(7, b"bench", 0, 1)[0].0 < 3_600_000).collect();
+    let poll_body = body_of(&t, &format!("/api/v1/environments/{env}/search?item=keys"), None).await.len();
+    let poll_bytes_per_s = ITEMS.len() * (poll_body + 200 + 120); // response + ~headers + request
+    let sse_per_snapshot = {
+        let snap = body_of(&t, &format!("/api/v1/environments/{env}/snapshots?limit=1"), None).await.len();
+        let sugg = poll_body;
+        // one snapshot event, and at most one suggestion event per item
+        snap + 40 + ITEMS.len() * (sugg + 40)
+    };
+    let sse = visits.len() * sse_per_snapshot + (3600 / 15) * 3 + 300;
+    let polling = 3600 * poll_bytes_per_s;
+    println!("\n### Dashboard following one environment for an hour\n\nrobot visits in the hour: {}\npolling every 1 s: {:.1} KB\nSSE (worst case, every item's suggestion resent per snapshot): {:.1} KB\nsaving: {:.1} %\n",
+        visits.len(), polling as f64 / 1024.0, sse as f64 / 1024.0, 100.0 * (1.0 - sse as f64 / polling as f64));
+}

@@ -6,6 +6,7 @@
 pub mod compression; // transport: Accept-Encoding compression
 pub mod environments;
 pub mod error;
+pub mod events; // transport: SSE
 pub mod openapi;
 pub use openapi::openapi;
 pub mod pins;
@@ -312,7 +313,7 @@ pub fn app(state: AppState) -> Router {
         .merge(placement::routes())
         .merge(pins::routes())
         .layer(DefaultBodyLimit::max(state.config.body_limit));
-    let api = api.merge(sweeps::routes()); // transport: sweeps and bulk upload
+    let api = api.merge(sweeps::routes()).merge(events::routes()); // transport
     let import = Router::new()
         .route("/api/v1/tasks/{id}/import", post(tasks::import))
         .layer(DefaultBodyLimit::max(state.config.import_body_limit));

@@ -15,6 +15,7 @@
 pub mod auth;
 pub mod environments;
 pub mod error;
+pub mod events; // transport: change feeds
 pub mod persistence;
 pub mod placement;
 pub mod search;

@@ -99,19 +99,7 @@ impl SuggestionFilter {
     }
 }
 
-/// True when `new` differs from `old` enough to republish: another ranking, or a P that
-/// moved by more than `delta`.
-pub fn changed(old: &Suggestion, new: &Suggestion, delta: f64) -> bool {
-    if old.surfaces.len() != new.surfaces.len() {
-        return true;
-    }
-    old.surfaces.iter().zip(&new.surfaces).any(|(a, b)| {
-        a.surface != b.surface
-            || a.present != b.present
-            || (a.probability - b.probability).abs() > delta
-            || (delta == 0.0 && a.probability != b.probability)
-    })
-}
+pub use crate::app::events::suggestion_changed as changed;
 
 /// A message published on `/spat/snapshots`: one surface, or a whole sweep (one time,
 /// many surfaces, surfaces seen empty included).

@@ -45,3 +45,85 @@ impl Store {
         })
     }
 }
+
+#[derive(sqlx::FromRow)]
+struct SnapshotEventRow {
+    id: i64,
+    environment_id: i64,
+    surface: String,
+    observed_at: i64,
+    items: String,
+    kind: String,
+    out_of_order: i64,
+    created_at: i64,
+}
+
+impl Store {
+    /// A task's template versions stored after row `after_id`, oldest first.
+    #[tracing::instrument(skip_all)]
+    pub async fn task_versions_after(
+        &self,
+        task_id: i64,
+        after_id: i64,
+        limit: i64,
+    ) -> Result<Vec<TemplateVersionEvent>, StoreError> {
+        const SQL: &str = "SELECT id, task_id, version, etag, placements, trained_at \
+             FROM template_versions WHERE task_id = $1 AND id > $2 ORDER BY id LIMIT $3";
+        with_pool!(&self.pool, |p| {
+            Ok(sqlx::query_as(SQL)
+                .bind(task_id)
+                .bind(after_id)
+                .bind(limit)
+                .fetch_all(p)
+                .await?)
+        })
+    }
+
+    /// An environment's snapshots stored after row `after_id`, in storage order.
+    #[tracing::instrument(skip_all)]
+    pub async fn snapshots_after(
+        &self,
+        environment_id: i64,
+        after_id: i64,
+        limit: i64,
+    ) -> Result<Vec<super::SnapshotRecord>, StoreError> {
+        const SQL: &str = "SELECT id, environment_id, surface, observed_at, items, kind, \
+             out_of_order, created_at FROM snapshots \
+             WHERE environment_id = $1 AND id > $2 ORDER BY id LIMIT $3";
+        let rows: Vec<SnapshotEventRow> = with_pool!(&self.pool, |p| {
+            sqlx::query_as(SQL)
+                .bind(environment_id)
+                .bind(after_id)
+                .bind(limit)
+                .fetch_all(p)
+                .await?
+        });
+        rows.into_iter()
+            .map(|r| {
+                Ok(super::SnapshotRecord {
+                    id: r.id,
+                    environment_id: r.environment_id,
+                    surface: r.surface,
+                    observed_at: r.observed_at,
+                    items: serde_json::from_str(&r.items)?,
+                    kind: r.kind,
+                    out_of_order: r.out_of_order != 0,
+                    created_at: r.created_at,
+                })
+            })
+            .collect()
+    }
+
+    /// The newest snapshot row id of an environment (0 when none).
+    #[tracing::instrument(skip_all)]
+    pub async fn snapshots_cursor(&self, environment_id: i64) -> Result<i64, StoreError> {
+        const SQL: &str = "SELECT COALESCE(MAX(id), 0) FROM snapshots WHERE environment_id = $1";
+        with_pool!(&self.pool, |p| {
+            let v: i64 = sqlx::query_scalar(SQL)
+                .bind(environment_id)
+                .fetch_one(p)
+                .await?;
+            Ok(v)
+        })
+    }
+}
