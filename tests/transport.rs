@@ -697,3 +697,54 @@ async fn bench_transport() {
     println!("\n### Dashboard following one environment for an hour\n\nrobot visits in the hour: {}\npolling every 1 s: {:.1} KB\nSSE (worst case, every item's suggestion resent per snapshot): {:.1} KB\nsaving: {:.1} %\n",
         visits.len(), polling as f64 / 1024.0, sse as f64 / 1024.0, 100.0 * (1.0 - sse as f64 / polling as f64));
 }
+
+/// roslibjs (npm `roslib` 2.x) as a browser dashboard: `authenticate()` with the robot
+/// token in `mac`, every service, a sweep seen on a CBOR subscription, a template update
+/// decoded from PNG. Needs `npm ci` in tests/rosbridge (CI does it).
+#[tokio::test(flavor = "multi_thread", worker_threads = 4)]
+async fn roslibjs_follows_suggestions_as_cbor_and_templates_as_png() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/rosbridge");
+    if !have("node", "roslibjs") {
+        return;
+    }
+    if !std::path::Path::new(dir).join("node_modules/roslib").exists() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "tests/rosbridge/node_modules is missing: run npm ci there"
+        );
+        eprintln!("SKIPPED roslibjs: run `npm ci` in tests/rosbridge");
+        return;
+    }
+    let w = world().await;
+    // The browser path: the bridge on the main port at /rosbridge (api::app mounts it).
+    let state = spat::api::AppState::for_app(
+        App::new(w._t.store.clone(), spat::api::support::hash_token(ADMIN)),
+        common::config(),
+    );
+    let main_port = serve(spat::api::app(state)).await;
+    let second = tempfile::NamedTempFile::new().unwrap();
+    let world_id = w._t.store.list_configurations(1).await.unwrap();
+    let ids: Vec<i64> = world_id.iter().map(|c| c.id).collect();
+    std::fs::write(second.path(), common::napkin_sessions(&ids, 20, 8, "c").to_string()).unwrap();
+    let mut env = client_env(&w);
+    env.retain(|(k, _)| *k != "SPAT_WS_PORT");
+    env.push(("SPAT_WS_PORT", main_port.to_string()));
+    env.push(("SPAT_IMPORT_FILE2", second.path().display().to_string()));
+    let script = format!("{dir}/roslibjs_client.mjs");
+    let out = run_client("node".into(), vec![script], env).await;
+    eprintln!("{out}");
+    assert_eq!(out["template_version"], 1, "{out}");
+    assert_eq!(out["plan_version"], 1, "{out}");
+    assert!(out["bad_args"].as_str().unwrap().ends_with("invalid-field"), "{out}");
+    let seen = out["cbor_suggestions"].as_array().unwrap();
+    assert_eq!(seen.last().unwrap(), "counter", "{out}");
+    assert_eq!(out["import_status"], 201, "{out}");
+    assert!(
+        out["png_updates"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|u| u["task_id"] == w.task && u["version"].as_i64() >= Some(2)),
+        "{out}"
+    );
+}

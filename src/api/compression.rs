@@ -7,7 +7,7 @@ use tower_http::compression::predicate::{NotForContentType, Predicate, SizeAbove
 use tower_http::compression::{CompressionLayer, CompressionLevel};
 
 /// Bodies smaller than this (bytes) are sent uncompressed.
-pub const MIN_SIZE: u16 = 1024;
+pub const MIN_SIZE: u64 = 1024;
 
 /// The compression layer of the HTTP API.
 pub fn compression_layer() -> CompressionLayer<impl Predicate + Clone> {

@@ -11,6 +11,7 @@
 use super::protocol::{self, Compression, Frame};
 use crate::app::environments::SnapshotInput;
 use crate::app::search::SearchQuery;
+use crate::app::sweeps::{SweepInput, SweepSurface};
 use crate::app::{App, AppError, AppResult};
 use serde::Deserialize;
 use serde_json::{Map, Value, json};
@@ -116,7 +117,7 @@ pub struct SnapshotMessage {
     pub items: Option<Vec<String>>,
     /// A sweep.
     #[serde(default)]
-    pub surfaces: Option<Vec<SweepSurface>>,
+    pub surfaces: Option<Vec<SweepPart>>,
     /// Retries with the same key do not duplicate (per surface for a sweep).
     #[serde(default)]
     pub idempotency_key: Option<String>,
@@ -124,55 +125,46 @@ pub struct SnapshotMessage {
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct SweepSurface {
+pub struct SweepPart {
     pub surface: String,
     pub items: Vec<String>,
 }
 
-/// Ingests a published snapshot or sweep with the connection's robot token; returns how
-/// many surfaces were stored.
+/// Ingests a published snapshot or sweep with the connection's robot token (a sweep in
+/// one transaction, as `POST …/sweeps`); returns how many surfaces were stored.
 pub async fn ingest(app: &App, token: Option<&str>, msg: Value) -> AppResult<usize> {
     let m: SnapshotMessage =
         serde_json::from_value(msg).map_err(|e| AppError::BadRequest(e.to_string()))?;
-    let parts: Vec<(String, Vec<String>)> = match (m.surface, m.items, m.surfaces) {
-        (Some(s), Some(items), None) => vec![(s, items)],
-        (None, None, Some(list)) if !list.is_empty() && list.len() <= 1000 => {
-            list.into_iter().map(|s| (s.surface, s.items)).collect()
-        }
-        _ => {
-            return Err(AppError::invalid(
-                "",
-                "give either surface + items, or surfaces (1 to 1000 entries)",
-            ));
-        }
-    };
-    let observed_at = Some(m.observed_at.unwrap_or_else(crate::store::now_ms));
-    let n = parts.len();
-    for (i, (surface, items)) in parts.into_iter().enumerate() {
-        let key = m
-            .idempotency_key
-            .as_ref()
-            .map(|k| if n == 1 { k.clone() } else { format!("{k}:{i}") });
-        app.ingest_snapshot(
-            token,
-            m.environment_id,
-            key.as_deref().map(str::as_bytes),
-            SnapshotInput {
+    let key = m.idempotency_key.as_deref().map(str::as_bytes);
+    match (m.surface, m.items, m.surfaces) {
+        (Some(surface), Some(items), None) => {
+            let s = SnapshotInput {
                 surface,
-                observed_at,
+                observed_at: m.observed_at,
                 items,
-            },
-        )
-        .await
-        .map_err(|e| match e {
-            AppError::Invalid { field, detail } if n > 1 => AppError::Invalid {
-                field: format!("surfaces[{i}].{field}"),
-                detail,
-            },
-            other => other,
-        })?;
+            };
+            app.ingest_snapshot(token, m.environment_id, key, s).await?;
+            Ok(1)
+        }
+        (None, None, Some(list)) => {
+            let sweep = SweepInput {
+                observed_at: m.observed_at,
+                surfaces: list
+                    .into_iter()
+                    .map(|s| SweepSurface {
+                        surface: s.surface,
+                        items: s.items,
+                    })
+                    .collect(),
+            };
+            let r = app.ingest_sweep(token, m.environment_id, key, sweep).await?;
+            Ok(r.snapshots.len())
+        }
+        _ => Err(AppError::invalid(
+            "",
+            "give either surface + items, or surfaces",
+        )),
     }
-    Ok(n)
 }
 
 /// How one subscription is delivered.

@@ -48,7 +48,10 @@ impl Store {
                 .await?;
             let mut stats =
                 stats.ok_or_else(|| super::error::not_found("environment", environment_id))?;
-            if let Some(key) = snapshots.first().and_then(|s| s.0.idempotency_key.clone()) {
+            // The updates are `Send` but not `Sync`: no borrow of them is held across awaits.
+            let keys: Vec<Option<String>> =
+                snapshots.iter().map(|s| s.0.idempotency_key.clone()).collect();
+            if let Some(key) = keys.first().cloned().flatten() {
                 let prior: Option<KeyedSnapshot> = sqlx::query_as(BY_KEY)
                     .bind(environment_id)
                     .bind(&key)
@@ -56,8 +59,7 @@ impl Store {
                     .await?;
                 if prior.is_some() {
                     let mut out = Vec::new();
-                    for (s, _) in &snapshots {
-                        let Some(k) = &s.idempotency_key else { continue };
+                    for k in keys.iter().flatten() {
                         let row: Option<KeyedSnapshot> = sqlx::query_as(BY_KEY)
                             .bind(environment_id)
                             .bind(k)
