@@ -88,6 +88,8 @@ async fn world() -> World {
         .admin_post(&format!("/api/v1/tasks/{task}/import"), first)
         .await;
     assert_eq!(r.status, 201, "{}", r.text);
+    let r = t.admin_post(&format!("/api/v1/tasks/{task}/train"), json!({})).await;
+    assert!(r.status.is_success(), "{}", r.text);
     app_wait_version(&t, task, 1).await;
     let import_file = tempfile::NamedTempFile::new().unwrap();
     std::fs::write(
@@ -182,7 +184,7 @@ async fn roslibpy_reads_templates_posts_sweeps_and_follows_suggestions() {
     let out = run_client(python, vec![script.into()], client_env(&w)).await;
     eprintln!("{out}");
     assert_eq!(out["template_version"], 1, "{out}");
-    for k in ["items", "version", "etag"] {
+    for k in ["items", "version", "plans", "models"] {
         assert!(out["template_keys"].as_array().unwrap().iter().any(|x| x == k), "{out}");
     }
     assert!(out["plan_keys"].as_array().unwrap().iter().any(|x| x == "plan"), "{out}");
@@ -471,16 +473,18 @@ async fn sse_streams_are_correct_across_nodes() {
     let text = reader.await.unwrap();
     assert!(text.contains("text/event-stream"), "{text}");
     assert!(text.contains("event: suggestion"), "{text}");
-    let ids: Vec<i64> = text
-        .lines()
-        .filter_map(|l| l.strip_prefix("id: ").or_else(|| l.strip_prefix("id:")))
-        .filter_map(|v| v.trim().parse().ok())
+    let lines: Vec<&str> = text.lines().collect();
+    let ids: Vec<i64> = lines
+        .windows(2)
+        .filter(|w| w[0] == "event: snapshot")
+        .filter_map(|w| w[1].strip_prefix("id: ")?.trim().parse().ok())
         .collect();
+    assert_eq!(ids.len(), 2, "{text}");
     let first = *ids.first().unwrap();
     // Resuming after the first snapshot replays the second one from the database.
     let again = read_sse(port_b, &path, Some(first), "event: snapshot", 1).await;
-    assert!(again.contains("\"surface\":\"shelf\""), "{again}");
-    assert!(!again.contains("\"surface\":\"table\""), "{again}");
+    assert!(again.contains("\"surface\":\"shelf\",\"observed_at\""), "{again}");
+    assert!(!again.contains("\"surface\":\"table\",\"observed_at\""), "{again}");
     // A malformed Last-Event-ID is a problem, not a stream.
     let r = a
         .raw(

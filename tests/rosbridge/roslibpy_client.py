@@ -140,7 +140,7 @@ snapshots.publish(roslibpy.Message({"environment_id": envid, "surface": "roof", 
 # Unknown op and a malformed frame: status errors, the connection stays.
 ros.send_on_ready(roslibpy.Message({"op": "teleport", "id": "t1"}))
 proto.send_message(b"{not json")
-wait_until(lambda: len(statuses) >= 3, 10)
+wait_until(lambda: len(statuses) >= 5, 10)
 out["statuses"] = [(s.get("problem") or {}).get("type") for s in statuses]
 
 # PNG-compressed subscription and a fragmented service answer.
