@@ -225,7 +225,8 @@ fn main() -> anyhow::Result<()> {
                 trust_forwarded_for,
                 ..ApiConfig::default()
             };
-            tokio::runtime::Runtime::new()?.block_on(serve(db, bind, demo, config, workers, rosbridge))
+            tokio::runtime::Runtime::new()?
+                .block_on(serve(db, bind, demo, config, workers, rosbridge))
         }
         Command::Demo { db, seed } => {
             init_tracing();

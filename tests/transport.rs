@@ -88,7 +88,9 @@ async fn world() -> World {
         .admin_post(&format!("/api/v1/tasks/{task}/import"), first)
         .await;
     assert_eq!(r.status, 201, "{}", r.text);
-    let r = t.admin_post(&format!("/api/v1/tasks/{task}/train"), json!({})).await;
+    let r = t
+        .admin_post(&format!("/api/v1/tasks/{task}/train"), json!({}))
+        .await;
     assert!(r.status.is_success(), "{}", r.text);
     app_wait_version(&t, task, 1).await;
     let import_file = tempfile::NamedTempFile::new().unwrap();
@@ -123,7 +125,11 @@ async fn app_wait_version(t: &common::TestApp, task: i64, version: i64) {
         if r.status == 200 && r.body["version"].as_i64() >= Some(version) {
             return;
         }
-        assert!(start.elapsed() < Duration::from_secs(90), "no template: {}", r.text);
+        assert!(
+            start.elapsed() < Duration::from_secs(90),
+            "no template: {}",
+            r.text
+        );
         tokio::time::sleep(Duration::from_millis(50)).await;
     }
 }
@@ -160,9 +166,11 @@ async fn run_client(program: String, args: Vec<String>, env: Vec<(&'static str, 
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "client failed:\n{stdout}\n{stderr}");
-    let line = stdout.lines().rev().find(|l| l.starts_with('{')).unwrap_or_else(|| {
-        panic!("no JSON from the client:\n{stdout}\n{stderr}")
-    });
+    let line = stdout
+        .lines()
+        .rev()
+        .find(|l| l.starts_with('{'))
+        .unwrap_or_else(|| panic!("no JSON from the client:\n{stdout}\n{stderr}"));
     serde_json::from_str(line).unwrap()
 }
 
@@ -175,22 +183,51 @@ async fn roslibpy_reads_templates_posts_sweeps_and_follows_suggestions() {
             .output()
             .is_ok_and(|o| o.status.success());
     if !has_roslibpy {
-        assert!(std::env::var_os("CI").is_none(), "roslibpy is not installed for {python}");
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "roslibpy is not installed for {python}"
+        );
         eprintln!("SKIPPED roslibpy: not importable by {python} (set SPAT_PYTHON)");
         return;
     }
     let w = world().await;
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/rosbridge/roslibpy_client.py");
+    let script = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/rosbridge/roslibpy_client.py"
+    );
     let out = run_client(python, vec![script.into()], client_env(&w)).await;
     eprintln!("{out}");
     assert_eq!(out["template_version"], 1, "{out}");
     for k in ["items", "version", "plans", "models"] {
-        assert!(out["template_keys"].as_array().unwrap().iter().any(|x| x == k), "{out}");
+        assert!(
+            out["template_keys"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|x| x == k),
+            "{out}"
+        );
     }
-    assert!(out["plan_keys"].as_array().unwrap().iter().any(|x| x == "plan"), "{out}");
+    assert!(
+        out["plan_keys"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|x| x == "plan"),
+        "{out}"
+    );
     assert!(out["placement_keys"].as_array().unwrap().len() > 2, "{out}");
-    assert!(out["missing_task"].as_str().unwrap().contains("not-found"), "{out}");
-    assert!(out["unknown_service"].as_str().unwrap().contains("not-found"), "{out}");
+    assert!(
+        out["missing_task"].as_str().unwrap().contains("not-found"),
+        "{out}"
+    );
+    assert!(
+        out["unknown_service"]
+            .as_str()
+            .unwrap()
+            .contains("not-found"),
+        "{out}"
+    );
     let seen: Vec<&str> = out["suggestions_seen"]
         .as_array()
         .unwrap()
@@ -230,11 +267,21 @@ async fn set_seed(url: &str, env: i64, seed: i64) {
     const SQL: &str = "UPDATE environments SET seed = $1 WHERE id = $2";
     if url.starts_with("sqlite") {
         let p = sqlx::SqlitePool::connect(url).await.unwrap();
-        sqlx::query(SQL).bind(seed).bind(env).execute(&p).await.unwrap();
+        sqlx::query(SQL)
+            .bind(seed)
+            .bind(env)
+            .execute(&p)
+            .await
+            .unwrap();
         p.close().await;
     } else {
         let p = sqlx::PgPool::connect(url).await.unwrap();
-        sqlx::query(SQL).bind(seed).bind(env).execute(&p).await.unwrap();
+        sqlx::query(SQL)
+            .bind(seed)
+            .bind(env)
+            .execute(&p)
+            .await
+            .unwrap();
         p.close().await;
     }
 }
@@ -255,8 +302,10 @@ fn history(n: usize) -> Vec<(i64, Vec<(String, Vec<String>)>)> {
     let t0 = 1_700_000_000_000i64;
     (0..n)
         .map(|k| {
-            let mut on: Vec<(String, Vec<String>)> =
-                SURFACES.iter().map(|s| (s.to_string(), Vec::new())).collect();
+            let mut on: Vec<(String, Vec<String>)> = SURFACES
+                .iter()
+                .map(|s| (s.to_string(), Vec::new()))
+                .collect();
             for it in ITEMS {
                 let r = (next() % 6) as usize;
                 if r < SURFACES.len() {
@@ -294,7 +343,10 @@ async fn answers(t: &common::TestApp, env: i64, at: i64) -> Vec<Value> {
             out.push(r.body);
         }
     }
-    let mut m = t.get(&format!("/api/v1/environments/{env}/models")).await.body;
+    let mut m = t
+        .get(&format!("/api/v1/environments/{env}/models"))
+        .await
+        .body;
     m["environment_id"] = json!(null);
     out.push(m);
     out
@@ -339,7 +391,10 @@ async fn sweeps_replay_single_snapshots(t: &common::TestApp) {
         };
         let r = t.raw(req(format!("sweep-{k}"))).await;
         assert_eq!(r.status, 201, "{}", r.text);
-        assert_eq!(r.body["snapshots"].as_array().unwrap().len(), SURFACES.len());
+        assert_eq!(
+            r.body["snapshots"].as_array().unwrap().len(),
+            SURFACES.len()
+        );
         if k % 10 == 0 {
             let again = t.raw(req(format!("sweep-{k}"))).await;
             assert_eq!(again.status, 200, "{}", again.text);
@@ -366,8 +421,16 @@ async fn sweeps_replay_single_snapshots(t: &common::TestApp) {
 
     let at = h.last().unwrap().0 + 3_600_000;
     let a = answers(t, single, at).await;
-    assert_eq!(a, answers(t, swept, at).await, "sweeps differ from single snapshots");
-    assert_eq!(a, answers(t, bulk, at).await, "bulk differs from single snapshots");
+    assert_eq!(
+        a,
+        answers(t, swept, at).await,
+        "sweeps differ from single snapshots"
+    );
+    assert_eq!(
+        a,
+        answers(t, bulk, at).await,
+        "bulk differs from single snapshots"
+    );
     for env in [single, swept, bulk] {
         let r = t.get(&format!("/api/v1/environments/{env}")).await;
         assert_eq!(r.body["snapshots"], h.len() * SURFACES.len(), "{}", r.text);
@@ -414,9 +477,17 @@ async fn sweeps_replay_single_snapshots_postgres() {
 
 /// Reads an SSE response from `port` until `needle` has appeared `times` times (or fails
 /// after `within`); returns the text read.
-async fn read_sse(port: u16, path: &str, last_id: Option<i64>, needle: &str, times: usize) -> String {
+async fn read_sse(
+    port: u16,
+    path: &str,
+    last_id: Option<i64>,
+    needle: &str,
+    times: usize,
+) -> String {
     use tokio::io::{AsyncReadExt, AsyncWriteExt};
-    let mut s = tokio::net::TcpStream::connect(("127.0.0.1", port)).await.unwrap();
+    let mut s = tokio::net::TcpStream::connect(("127.0.0.1", port))
+        .await
+        .unwrap();
     let resume = last_id.map_or(String::new(), |i| format!("Last-Event-ID: {i}\r\n"));
     s.write_all(
         format!("GET {path} HTTP/1.1\r\nHost: x\r\nAccept: text/event-stream\r\n{resume}\r\n")
@@ -483,8 +554,14 @@ async fn sse_streams_are_correct_across_nodes() {
     let first = *ids.first().unwrap();
     // Resuming after the first snapshot replays the second one from the database.
     let again = read_sse(port_b, &path, Some(first), "event: snapshot", 1).await;
-    assert!(again.contains("\"surface\":\"shelf\",\"observed_at\""), "{again}");
-    assert!(!again.contains("\"surface\":\"table\",\"observed_at\""), "{again}");
+    assert!(
+        again.contains("\"surface\":\"shelf\",\"observed_at\""),
+        "{again}"
+    );
+    assert!(
+        !again.contains("\"surface\":\"table\",\"observed_at\""),
+        "{again}"
+    );
     // A malformed Last-Event-ID is a problem, not a stream.
     let r = a
         .raw(
@@ -571,7 +648,10 @@ fn compress_table(rows: &[(&str, Vec<u8>)], wire: &[(usize, usize, usize)]) -> S
         let zs_ms = median_ms(|| drop(zstd::encode_all(&raw[..], 3).unwrap()), 15);
         let text = String::from_utf8_lossy(raw).to_string();
         let png = spat::rosbridge::protocol::png_pack(text.as_bytes());
-        let png_ms = median_ms(|| drop(spat::rosbridge::protocol::png_pack(text.as_bytes())), 15);
+        let png_ms = median_ms(
+            || drop(spat::rosbridge::protocol::png_pack(text.as_bytes())),
+            15,
+        );
         let best = [*gz_wire, *br_wire, *zs_wire].into_iter().min().unwrap();
         out.push_str(&format!(
             "| {name} | {:.1} | {:.1} ({gz_ms:.2}) | {:.1} ({br_ms:.2}) | {:.1} ({zs_ms:.2}) | {:.1} ({png_ms:.2}) | {:.1} |\n",
@@ -593,15 +673,29 @@ async fn bench_transport() {
     let t = common::sqlite().await;
     // Messages: the napkin template trained on 180 users, its datasets, placements,
     // a page of 500 snapshots, the OpenAPI document.
-    let s = spat::demo_load::load_with(t.store.as_ref(), 7, false).await.unwrap();
+    let s = spat::demo_load::load_with(t.store.as_ref(), 7, false)
+        .await
+        .unwrap();
     let task = s.tasks["napkin"];
     let world = t.get(&format!("/api/v1/worlds/{}", s.world_id)).await.body;
-    let ids: Vec<i64> = world["configurations"].as_array().unwrap().iter().map(|c| c["id"].as_i64().unwrap()).collect();
-    let r = t.admin_post(&format!("/api/v1/tasks/{task}/import"), common::napkin_sessions(&ids, 180, 3, "u")).await;
+    let ids: Vec<i64> = world["configurations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["id"].as_i64().unwrap())
+        .collect();
+    let r = t
+        .admin_post(
+            &format!("/api/v1/tasks/{task}/import"),
+            common::napkin_sessions(&ids, 180, 3, "u"),
+        )
+        .await;
     assert_eq!(r.status, 201);
     let cfg = fast_workers();
     let _w = spawn_workers(t.store.clone(), &cfg, 1);
-    let r = t.admin_post(&format!("/api/v1/tasks/{task}/train"), json!({})).await;
+    let r = t
+        .admin_post(&format!("/api/v1/tasks/{task}/train"), json!({}))
+        .await;
     assert!(r.status.is_success(), "{}", r.text);
     app_wait_version(&t, task, 1).await;
     let (env, tok) = new_env(&t, "bench").await;
@@ -613,16 +707,27 @@ async fn bench_transport() {
             nd.push('\n');
         }
     }
-    let req = axum::http::Request::builder().method(Method::POST)
+    let req = axum::http::Request::builder()
+        .method(Method::POST)
         .uri(format!("/api/v1/environments/{env}/snapshots/bulk"))
         .header("authorization", format!("Bearer {tok}"))
-        .body(axum::body::Body::from(nd)).unwrap();
+        .body(axum::body::Body::from(nd))
+        .unwrap();
     assert_eq!(t.raw(req).await.status, 200);
     let uris = [
-        ("template (all hypotheses)", format!("/api/v1/tasks/{task}/template")),
-        ("datasets", format!("/api/v1/tasks/{task}/template/datasets")),
+        (
+            "template (all hypotheses)",
+            format!("/api/v1/tasks/{task}/template"),
+        ),
+        (
+            "datasets",
+            format!("/api/v1/tasks/{task}/template/datasets"),
+        ),
         ("placements", format!("/api/v1/tasks/{task}/placements")),
-        ("500 snapshots", format!("/api/v1/environments/{env}/snapshots?limit=500")),
+        (
+            "500 snapshots",
+            format!("/api/v1/environments/{env}/snapshots?limit=500"),
+        ),
         ("/openapi.json", "/openapi.json".to_string()),
     ];
     let mut rows = Vec::new();
@@ -640,66 +745,129 @@ async fn bench_transport() {
 
     // Ingest: single snapshots, sweeps of 7 surfaces, NDJSON bulk; wall and CPU time.
     let surfaces7 = ["s1", "s2", "s3", "s4", "s5", "s6", "s7"];
-    let mk = |name: &str| json!({"name": name, "surfaces": surfaces7, "items": ["a", "b", "c", "d"]});
-    let mut report = String::from("| path | snapshots | wall s | snapshots/s | CPU ms per snapshot |\n|---|---:|---:|---:|---:|\n");
+    let mk =
+        |name: &str| json!({"name": name, "surfaces": surfaces7, "items": ["a", "b", "c", "d"]});
+    let mut report = String::from(
+        "| path | snapshots | wall s | snapshots/s | CPU ms per snapshot |\n|---|---:|---:|---:|---:|\n",
+    );
     let t0 = 1_600_000_000_000i64;
     for mode in ["single", "sweep", "bulk"] {
         let r = t.admin_post("/api/v1/environments", mk(mode)).await;
         let id = r.body["environment"]["id"].as_i64().unwrap();
         let tok = r.body["robot_token"].as_str().unwrap().to_string();
-        let n_sweeps = match mode { "bulk" => 20_000, _ => 300 };
+        let n_sweeps = match mode {
+            "bulk" => 20_000,
+            _ => 300,
+        };
         let (w0, c0) = (Instant::now(), cpu_seconds());
         match mode {
-            "single" => for k in 0..n_sweeps { for (j, s) in surfaces7.iter().enumerate() {
-                let items: Vec<&str> = ["a", "b", "c", "d"].into_iter().filter(|_| (k + j) % 3 == 0).collect();
-                let r = t.call(Method::POST, &format!("/api/v1/environments/{id}/snapshots"), Some(&tok),
+            "single" => {
+                for k in 0..n_sweeps {
+                    for (j, s) in surfaces7.iter().enumerate() {
+                        let items: Vec<&str> = ["a", "b", "c", "d"]
+                            .into_iter()
+                            .filter(|_| (k + j) % 3 == 0)
+                            .collect();
+                        let r = t.call(Method::POST, &format!("/api/v1/environments/{id}/snapshots"), Some(&tok),
                     Some(json!({"surface": s, "observed_at": t0 + k as i64 * 60_000, "items": items}))).await;
-                assert_eq!(r.status, 201);
-            }},
-            "sweep" => for k in 0..n_sweeps {
-                let sf: Vec<Value> = surfaces7.iter().enumerate().map(|(j, s)| {
-                    let items: Vec<&str> = ["a", "b", "c", "d"].into_iter().filter(|_| (k + j) % 3 == 0).collect();
-                    json!({"surface": s, "items": items})}).collect();
-                let r = t.call(Method::POST, &format!("/api/v1/environments/{id}/sweeps"), Some(&tok),
-                    Some(json!({"observed_at": t0 + k as i64 * 60_000, "surfaces": sf}))).await;
-                assert_eq!(r.status, 201, "{}", r.text);
-            },
+                        assert_eq!(r.status, 201);
+                    }
+                }
+            }
+            "sweep" => {
+                for k in 0..n_sweeps {
+                    let sf: Vec<Value> = surfaces7
+                        .iter()
+                        .enumerate()
+                        .map(|(j, s)| {
+                            let items: Vec<&str> = ["a", "b", "c", "d"]
+                                .into_iter()
+                                .filter(|_| (k + j) % 3 == 0)
+                                .collect();
+                            json!({"surface": s, "items": items})
+                        })
+                        .collect();
+                    let r = t
+                        .call(
+                            Method::POST,
+                            &format!("/api/v1/environments/{id}/sweeps"),
+                            Some(&tok),
+                            Some(json!({"observed_at": t0 + k as i64 * 60_000, "surfaces": sf})),
+                        )
+                        .await;
+                    assert_eq!(r.status, 201, "{}", r.text);
+                }
+            }
             _ => {
                 let mut nd = String::new();
-                for k in 0..n_sweeps { for (j, s) in surfaces7.iter().enumerate() {
-                    let items: Vec<&str> = ["a", "b", "c", "d"].into_iter().filter(|_| (k + j) % 3 == 0).collect();
-                    nd.push_str(&json!({"surface": s, "observed_at": t0 + k as i64 * 60_000, "items": items}).to_string());
-                    nd.push('\n');
-                }}
-                let req = axum::http::Request::builder().method(Method::POST)
+                for k in 0..n_sweeps {
+                    for (j, s) in surfaces7.iter().enumerate() {
+                        let items: Vec<&str> = ["a", "b", "c", "d"]
+                            .into_iter()
+                            .filter(|_| (k + j) % 3 == 0)
+                            .collect();
+                        nd.push_str(&json!({"surface": s, "observed_at": t0 + k as i64 * 60_000, "items": items}).to_string());
+                        nd.push('\n');
+                    }
+                }
+                let req = axum::http::Request::builder()
+                    .method(Method::POST)
                     .uri(format!("/api/v1/environments/{id}/snapshots/bulk"))
                     .header("authorization", format!("Bearer {tok}"))
-                    .body(axum::body::Body::from(nd)).unwrap();
+                    .body(axum::body::Body::from(nd))
+                    .unwrap();
                 let r = t.raw(req).await;
                 assert_eq!(r.status, 200, "{}", r.text);
             }
         }
         let n = n_sweeps * 7;
         let (wall, cpu) = (w0.elapsed().as_secs_f64(), cpu_seconds() - c0);
-        report.push_str(&format!("| {mode} | {n} | {wall:.2} | {:.0} | {:.3} |\n", n as f64 / wall, cpu * 1000.0 / n as f64));
+        report.push_str(&format!(
+            "| {mode} | {n} | {wall:.2} | {:.0} | {:.3} |\n",
+            n as f64 / wall,
+            cpu * 1000.0 / n as f64
+        ));
     }
-    println!("\n### Ingest ({} backend, in-process, this build's profile)\n\n{report}", t.backend);
+    println!(
+        "\n### Ingest ({} backend, in-process, this build's profile)\n\n{report}",
+        t.backend
+    );
 
     // Dashboard bandwidth for one hour of the apartment robot (spat-lab's §7.4.2 visit
     // schedule): polling GET …/search for each item every second vs the SSE stream.
-    let visits: Vec<_> = spat_lab::sim::robot_visits(7, b"bench", 0, 1).into_iter().take_while(|v| v.0 - spat_lab::sim::robot_visits(7, b"bench", 0, 1)[0].0 < 3_600_000).collect();
-    let poll_body = body_of(&t, &format!("/api/v1/environments/{env}/search?item=keys"), None).await.len();
+    let visits: Vec<_> = spat_lab::sim::robot_visits(7, b"bench", 0, 1)
+        .into_iter()
+        .take_while(|v| v.0 - spat_lab::sim::robot_visits(7, b"bench", 0, 1)[0].0 < 3_600_000)
+        .collect();
+    let poll_body = body_of(
+        &t,
+        &format!("/api/v1/environments/{env}/search?item=keys"),
+        None,
+    )
+    .await
+    .len();
     let poll_bytes_per_s = ITEMS.len() * (poll_body + 200 + 120); // response + ~headers + request
     let sse_per_snapshot = {
-        let snap = body_of(&t, &format!("/api/v1/environments/{env}/snapshots?limit=1"), None).await.len();
+        let snap = body_of(
+            &t,
+            &format!("/api/v1/environments/{env}/snapshots?limit=1"),
+            None,
+        )
+        .await
+        .len();
         let sugg = poll_body;
         // one snapshot event, and at most one suggestion event per item
         snap + 40 + ITEMS.len() * (sugg + 40)
     };
     let sse = visits.len() * sse_per_snapshot + (3600 / 15) * 3 + 300;
     let polling = 3600 * poll_bytes_per_s;
-    println!("\n### Dashboard following one environment for an hour\n\nrobot visits in the hour: {}\npolling every 1 s: {:.1} KB\nSSE (worst case, every item's suggestion resent per snapshot): {:.1} KB\nsaving: {:.1} %\n",
-        visits.len(), polling as f64 / 1024.0, sse as f64 / 1024.0, 100.0 * (1.0 - sse as f64 / polling as f64));
+    println!(
+        "\n### Dashboard following one environment for an hour\n\nrobot visits in the hour: {}\npolling every 1 s: {:.1} KB\nSSE (worst case, every item's suggestion resent per snapshot): {:.1} KB\nsaving: {:.1} %\n",
+        visits.len(),
+        polling as f64 / 1024.0,
+        sse as f64 / 1024.0,
+        100.0 * (1.0 - sse as f64 / polling as f64)
+    );
 }
 
 /// roslibjs (npm `roslib` 2.x) as a browser dashboard: `authenticate()` with the robot
@@ -711,7 +879,10 @@ async fn roslibjs_follows_suggestions_as_cbor_and_templates_as_png() {
     if !have("node", "roslibjs") {
         return;
     }
-    if !std::path::Path::new(dir).join("node_modules/roslib").exists() {
+    if !std::path::Path::new(dir)
+        .join("node_modules/roslib")
+        .exists()
+    {
         assert!(
             std::env::var_os("CI").is_none(),
             "tests/rosbridge/node_modules is missing: run npm ci there"
@@ -729,7 +900,11 @@ async fn roslibjs_follows_suggestions_as_cbor_and_templates_as_png() {
     let second = tempfile::NamedTempFile::new().unwrap();
     let world_id = w._t.store.list_configurations(1).await.unwrap();
     let ids: Vec<i64> = world_id.iter().map(|c| c.id).collect();
-    std::fs::write(second.path(), common::napkin_sessions(&ids, 20, 8, "c").to_string()).unwrap();
+    std::fs::write(
+        second.path(),
+        common::napkin_sessions(&ids, 20, 8, "c").to_string(),
+    )
+    .unwrap();
     let mut env = client_env(&w);
     env.retain(|(k, _)| *k != "SPAT_WS_PORT");
     env.push(("SPAT_WS_PORT", main_port.to_string()));
@@ -739,7 +914,10 @@ async fn roslibjs_follows_suggestions_as_cbor_and_templates_as_png() {
     eprintln!("{out}");
     assert_eq!(out["template_version"], 1, "{out}");
     assert_eq!(out["plan_version"], 1, "{out}");
-    assert!(out["bad_args"].as_str().unwrap().ends_with("invalid-field"), "{out}");
+    assert!(
+        out["bad_args"].as_str().unwrap().ends_with("invalid-field"),
+        "{out}"
+    );
     let seen = out["cbor_suggestions"].as_array().unwrap();
     assert_eq!(seen.last().unwrap(), "counter", "{out}");
     assert_eq!(out["import_status"], 201, "{out}");

@@ -39,7 +39,9 @@ fn last_event_id(headers: &HeaderMap) -> ApiResult<Option<i64>> {
             .and_then(|s| s.trim().parse::<i64>().ok())
             .filter(|n| *n >= 0)
             .map(Some)
-            .ok_or_else(|| ApiError::invalid("Last-Event-ID", "must be an event id of this stream")),
+            .ok_or_else(|| {
+                ApiError::invalid("Last-Event-ID", "must be an event id of this stream")
+            }),
     }
 }
 
@@ -83,9 +85,15 @@ pub async fn template_events(
                 match st.app.template_events(id, Some(cursor)).await {
                     Ok((rows, next)) => {
                         cursor = next;
-                        queue.extend(rows.iter().map(|r| json_event("version", r.id, &serde_json::json!({
+                        queue.extend(rows.iter().map(|r| {
+                            json_event(
+                                "version",
+                                r.id,
+                                &serde_json::json!({
                             "task_id": r.task_id, "version": r.version, "etag": r.etag,
-                            "placements": r.placements, "trained_at": r.trained_at}))));
+                            "placements": r.placements, "trained_at": r.trained_at}),
+                            )
+                        }));
                     }
                     Err(e) => queue.push_back(error_event(e.into())),
                 }
@@ -139,7 +147,10 @@ pub async fn environment_events(
                 match st.app.all_suggestions(id).await {
                     Ok(all) => {
                         for s in all {
-                            if last.get(&s.item).is_none_or(|o| ranking_changed(o, &s, 0.01)) {
+                            if last
+                                .get(&s.item)
+                                .is_none_or(|o| ranking_changed(o, &s, 0.01))
+                            {
                                 queue.push_back(json_event("suggestion", cursor, &s));
                                 last.insert(s.item.clone(), s);
                             }

@@ -42,10 +42,16 @@ impl App {
             Some(a) => a,
             None => {
                 self.store.get_environment(environment_id).await?;
-                return Ok((Vec::new(), self.store.snapshots_cursor(environment_id).await?));
+                return Ok((
+                    Vec::new(),
+                    self.store.snapshots_cursor(environment_id).await?,
+                ));
             }
         };
-        let rows = self.store.snapshots_after(environment_id, after, PAGE).await?;
+        let rows = self
+            .store
+            .snapshots_after(environment_id, after, PAGE)
+            .await?;
         let next = rows.last().map_or(after, |r| r.id);
         Ok((rows, next))
     }
@@ -79,6 +85,9 @@ pub fn suggestion_changed(old: &Suggestion, new: &Suggestion, delta: f64) -> boo
     }
     old.surfaces.iter().zip(&new.surfaces).any(|(a, b)| {
         let moved = (a.probability - b.probability).abs();
-        a.surface != b.surface || a.present != b.present || moved > delta || (delta == 0.0 && moved > 0.0)
+        a.surface != b.surface
+            || a.present != b.present
+            || moved > delta
+            || (delta == 0.0 && moved > 0.0)
     })
 }

@@ -118,7 +118,10 @@ impl Conn {
         };
         match parsed {
             Ok(v) if v.is_object() => Box::pin(self.op(v)).await,
-            Ok(_) => self.error("bad-request", 400, None, "a message must be a JSON object").await,
+            Ok(_) => {
+                self.error("bad-request", 400, None, "a message must be a JSON object")
+                    .await
+            }
             Err(e) => self.error("bad-request", 400, None, &e).await,
         }
     }
@@ -127,7 +130,9 @@ impl Conn {
         let id = str_field(&v, "id").map(str::to_string);
         let id = id.as_deref();
         let Some(op) = str_field(&v, "op") else {
-            return self.error("bad-request", 400, id, "the message has no op").await;
+            return self
+                .error("bad-request", 400, id, "the message has no op")
+                .await;
         };
         match op {
             "auth" => match str_field(&v, "mac") {
@@ -143,10 +148,16 @@ impl Conn {
                     self.advertised.insert(topics::SNAPSHOTS.into());
                 }
                 Some(t) => {
-                    let d = format!("{t:?} cannot be published to; publish on {}", topics::SNAPSHOTS);
+                    let d = format!(
+                        "{t:?} cannot be published to; publish on {}",
+                        topics::SNAPSHOTS
+                    );
                     self.error("not-found", 404, id, &d).await
                 }
-                None => self.error("bad-request", 400, id, "advertise needs a topic").await,
+                None => {
+                    self.error("bad-request", 400, id, "advertise needs a topic")
+                        .await
+                }
             },
             "unadvertise" => {
                 if let Some(t) = str_field(&v, "topic") {
@@ -156,12 +167,20 @@ impl Conn {
             "publish" => self.publish(&v, id).await,
             "subscribe" => self.subscribe(&v, id).await,
             "unsubscribe" => {
-                let key = id.or(str_field(&v, "topic")).unwrap_or_default().to_string();
+                let key = id
+                    .or(str_field(&v, "topic"))
+                    .unwrap_or_default()
+                    .to_string();
                 if let Some(h) = self.subs.remove(&key) {
                     h.abort();
                 } else if let Some(t) = str_field(&v, "topic") {
                     // roslibpy unsubscribes by its subscribe id, others by topic only.
-                    let keys: Vec<String> = self.subs.keys().filter(|k| k.starts_with(&format!("{t}#"))).cloned().collect();
+                    let keys: Vec<String> = self
+                        .subs
+                        .keys()
+                        .filter(|k| k.starts_with(&format!("{t}#")))
+                        .cloned()
+                        .collect();
                     for k in keys {
                         if let Some(h) = self.subs.remove(&k) {
                             h.abort();
@@ -172,7 +191,10 @@ impl Conn {
             "fragment" => self.fragment(&v, id).await,
             "png" => match str_field(&v, "data").map(protocol::png_unpack) {
                 Some(Ok(text)) => Box::pin(self.frame(text.trim_end().as_bytes(), false)).await,
-                _ => self.error("bad-request", 400, id, "png data is not a base64 PNG").await,
+                _ => {
+                    self.error("bad-request", 400, id, "png data is not a base64 PNG")
+                        .await
+                }
             },
             "set_level" | "status" => {}
             other => {
@@ -184,13 +206,18 @@ impl Conn {
 
     async fn call_service(&mut self, v: &Value, id: Option<&str>) {
         let Some(service) = str_field(v, "service") else {
-            return self.error("bad-request", 400, id, "call_service needs a service").await;
+            return self
+                .error("bad-request", 400, id, "call_service needs a service")
+                .await;
         };
         let compression = match Compression::parse(v.get("compression")) {
             Ok(c) => c,
             Err(e) => return self.error("bad-request", 400, id, &e).await,
         };
-        let fragment_size = v.get("fragment_size").and_then(Value::as_u64).map(|n| n as usize);
+        let fragment_size = v
+            .get("fragment_size")
+            .and_then(Value::as_u64)
+            .map(|n| n as usize);
         let outcome = services::call(&self.b.app, service, v.get("args").cloned()).await;
         let mut res = json!({"op": "service_response", "service": service});
         if let Some(id) = id {
@@ -222,13 +249,22 @@ impl Conn {
         match str_field(v, "topic") {
             Some(topics::SNAPSHOTS) => {}
             Some(t) => {
-                let d = format!("{t:?} cannot be published to; publish on {}", topics::SNAPSHOTS);
+                let d = format!(
+                    "{t:?} cannot be published to; publish on {}",
+                    topics::SNAPSHOTS
+                );
                 return self.error("not-found", 404, id, &d).await;
             }
-            None => return self.error("bad-request", 400, id, "publish needs a topic").await,
+            None => {
+                return self
+                    .error("bad-request", 400, id, "publish needs a topic")
+                    .await;
+            }
         }
         let Some(msg) = v.get("msg").cloned() else {
-            return self.error("bad-request", 400, id, "publish needs a msg").await;
+            return self
+                .error("bad-request", 400, id, "publish needs a msg")
+                .await;
         };
         if let Err(e) = topics::ingest(&self.b.app, self.token.as_deref(), msg).await {
             self.send(status_of(&e, id)).await;
@@ -237,7 +273,9 @@ impl Conn {
 
     async fn subscribe(&mut self, v: &Value, id: Option<&str>) {
         let Some(topic) = str_field(v, "topic") else {
-            return self.error("bad-request", 400, id, "subscribe needs a topic").await;
+            return self
+                .error("bad-request", 400, id, "subscribe needs a topic")
+                .await;
         };
         let compression = match Compression::parse(v.get("compression")) {
             Ok(c) => c,
@@ -279,9 +317,18 @@ impl Conn {
             id: id.map(str::to_string),
             topic: topic.to_string(),
             compression,
-            fragment_size: v.get("fragment_size").and_then(Value::as_u64).map(|n| n as usize),
-            throttle: Duration::from_millis(v.get("throttle_rate").and_then(Value::as_u64).unwrap_or(0)),
-            queue_length: v.get("queue_length").and_then(Value::as_u64).unwrap_or(100).clamp(1, 1000) as usize,
+            fragment_size: v
+                .get("fragment_size")
+                .and_then(Value::as_u64)
+                .map(|n| n as usize),
+            throttle: Duration::from_millis(
+                v.get("throttle_rate").and_then(Value::as_u64).unwrap_or(0),
+            ),
+            queue_length: v
+                .get("queue_length")
+                .and_then(Value::as_u64)
+                .unwrap_or(100)
+                .clamp(1, 1000) as usize,
         };
         let h = tokio::spawn(topics::run(
             self.b.app.clone(),
@@ -303,12 +350,21 @@ impl Conn {
             v.get("num").and_then(Value::as_u64),
             v.get("total").and_then(Value::as_u64),
         ) else {
-            return self.error("bad-request", 400, id, "a fragment needs id, data, num and total").await;
+            return self
+                .error(
+                    "bad-request",
+                    400,
+                    id,
+                    "a fragment needs id, data, num and total",
+                )
+                .await;
         };
         let (num, total) = (num as usize, total as usize);
         let max = self.b.config.max_message;
         if total == 0 || num >= total || total > max || self.partial.len() > 16 {
-            return self.error("bad-request", 400, id, "fragment num/total out of range").await;
+            return self
+                .error("bad-request", 400, id, "fragment num/total out of range")
+                .await;
         }
         let entry = self
             .partial
@@ -316,7 +372,9 @@ impl Conn {
             .or_insert_with(|| (vec![None; total], 0));
         if entry.0.len() != total {
             self.partial.remove(mid);
-            return self.error("bad-request", 400, id, "fragments disagree on total").await;
+            return self
+                .error("bad-request", 400, id, "fragments disagree on total")
+                .await;
         }
         entry.1 += data.len();
         if entry.1 > max {

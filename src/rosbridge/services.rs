@@ -50,7 +50,10 @@ fn take_id(args: &mut Map<String, Value>, key: &str) -> AppResult<i64> {
 /// Refuses arguments outside `allowed`.
 fn only(args: &Map<String, Value>, allowed: &[&str]) -> AppResult<()> {
     match args.keys().find(|k| !allowed.contains(&k.as_str())) {
-        Some(k) => Err(AppError::invalid(k.as_str(), "is not an argument of this service")),
+        Some(k) => Err(AppError::invalid(
+            k.as_str(),
+            "is not an argument of this service",
+        )),
         None => Ok(()),
     }
 }

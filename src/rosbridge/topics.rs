@@ -157,7 +157,9 @@ pub async fn ingest(app: &App, token: Option<&str>, msg: Value) -> AppResult<usi
                     })
                     .collect(),
             };
-            let r = app.ingest_sweep(token, m.environment_id, key, sweep).await?;
+            let r = app
+                .ingest_sweep(token, m.environment_id, key, sweep)
+                .await?;
             Ok(r.snapshots.len())
         }
         _ => Err(AppError::invalid(
@@ -182,8 +184,13 @@ pub struct Delivery {
 
 /// What a subscription publishes.
 pub enum Source {
-    Templates { after_id: i64 },
-    Suggestions { filter: SuggestionFilter, last: HashMap<String, Suggestion> },
+    Templates {
+        after_id: i64,
+    },
+    Suggestions {
+        filter: SuggestionFilter,
+        last: HashMap<String, Suggestion>,
+    },
 }
 
 impl Source {
@@ -195,8 +202,10 @@ impl Source {
                 let mut out = Vec::with_capacity(rows.len());
                 for r in rows {
                     *after_id = r.id;
-                    out.push(json!({"task_id": r.task_id, "version": r.version, "etag": r.etag,
-                        "placements": r.placements, "trained_at": r.trained_at}));
+                    out.push(
+                        json!({"task_id": r.task_id, "version": r.version, "etag": r.etag,
+                        "placements": r.placements, "trained_at": r.trained_at}),
+                    );
                 }
                 Ok(out)
             }

@@ -49,8 +49,10 @@ impl Store {
             let mut stats =
                 stats.ok_or_else(|| super::error::not_found("environment", environment_id))?;
             // The updates are `Send` but not `Sync`: no borrow of them is held across awaits.
-            let keys: Vec<Option<String>> =
-                snapshots.iter().map(|s| s.0.idempotency_key.clone()).collect();
+            let keys: Vec<Option<String>> = snapshots
+                .iter()
+                .map(|s| s.0.idempotency_key.clone())
+                .collect();
             if let Some(key) = keys.first().cloned().flatten() {
                 let prior: Option<KeyedSnapshot> = sqlx::query_as(BY_KEY)
                     .bind(environment_id)
