@@ -291,7 +291,10 @@ const ITEMS: [&str; 3] = ["keys", "mug", "remote"];
 
 /// A deterministic robot history: `n` sweeps a minute apart, each item on one surface
 /// or away, some surfaces seen empty.
-fn history(n: usize) -> Vec<(i64, Vec<(String, Vec<String>)>)> {
+/// One sweep: its time and (surface, items seen) for every surface.
+type Sweep = (i64, Vec<(String, Vec<String>)>);
+
+fn history(n: usize) -> Vec<Sweep> {
     let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
     let mut next = || {
         x ^= x << 13;

@@ -10,7 +10,7 @@ use tower_http::compression::{CompressionLayer, CompressionLevel};
 pub const MIN_SIZE: u64 = 1024;
 
 /// The compression layer of the HTTP API.
-pub fn compression_layer() -> CompressionLayer<impl Predicate + Clone> {
+pub fn compression_layer() -> CompressionLayer<impl Predicate> {
     let predicate = SizeAbove::new(MIN_SIZE)
         .and(NotForContentType::GRPC)
         .and(NotForContentType::IMAGES)
