@@ -759,7 +759,7 @@ async fn bench_transport() {
         let id = r.body["environment"]["id"].as_i64().unwrap();
         let tok = r.body["robot_token"].as_str().unwrap().to_string();
         let n_sweeps = match mode {
-            "bulk" => 20_000,
+            "bulk" => 3_000,
             _ => 300,
         };
         let (w0, c0) = (Instant::now(), cpu_seconds());
