@@ -98,6 +98,9 @@ enum Command {
         /// to finish before the process exits anyway.
         #[arg(long, env = "SPAT_SHUTDOWN_GRACE_MS", default_value_t = 20000)]
         shutdown_grace_ms: u64,
+        /// transport: also serve rosbridge v2 (WebSocket, root path) on this address.
+        #[arg(long, env = "SPAT_ROSBRIDGE")]
+        rosbridge: Option<SocketAddr>,
         #[command(flatten)]
         workers: WorkerArgs,
     },
@@ -184,6 +187,7 @@ async fn serve(
     config: ApiConfig,
     workers: WorkerArgs,
     grace: Duration,
+    rosbridge: Option<SocketAddr>,
 ) -> anyhow::Result<()> {
     let store = db.connect().await?;
     tracing::info!(backend = store.backend(), "database ready");
@@ -228,6 +232,13 @@ async fn serve(
         }
     }
     tracing::info!(workers = workers.workers, "retrain workers started");
+    if let Some(addr) = rosbridge {
+        // transport: rosbridge v2 at the root path of its own listener
+        let l = tokio::net::TcpListener::bind(addr).await?;
+        tracing::info!("rosbridge on ws://{}", l.local_addr()?);
+        let r: axum::Router = spat::rosbridge::routes(app.clone(), Default::default(), "/");
+        tokio::spawn(async move { axum::serve(l, r).await });
+    }
     let router = api::app(AppState::for_app(app, config));
     let listener = tokio::net::TcpListener::bind(bind).await?;
     tracing::info!("listening on http://{}", listener.local_addr()?);
@@ -344,6 +355,7 @@ fn main() -> anyhow::Result<()> {
             token_rate,
             shutdown_grace_ms,
             workers,
+            rosbridge,
         } => {
             init_tracing();
             let config = ApiConfig {
@@ -356,7 +368,9 @@ fn main() -> anyhow::Result<()> {
                 ..ApiConfig::default()
             };
             let grace = Duration::from_millis(shutdown_grace_ms);
-            tokio::runtime::Runtime::new()?.block_on(serve(db, bind, demo, config, workers, grace))
+            tokio::runtime::Runtime::new()?.block_on(serve(
+                db, bind, demo, config, workers, grace, rosbridge,
+            ))
         }
         Command::Healthcheck { bind, timeout_ms } => {
             let ok = tokio::runtime::Builder::new_current_thread()

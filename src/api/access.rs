@@ -79,6 +79,7 @@ pub const RULES: &[Rule] = &[
     rule("POST", "/api/v1/sessions/{id}/complete", Session(Write)),
     // Templates, plans, placement answers: public (thesis §8.3 serving); raw data is not.
     rule("GET", "/api/v1/tasks/{id}/template", Public),
+    rule("GET", "/api/v1/tasks/{id}/template/events", Public),
     rule("GET", "/api/v1/tasks/{id}/template/versions", Public),
     rule(
         "GET",
@@ -104,6 +105,9 @@ pub const RULES: &[Rule] = &[
     rule("GET", "/api/v1/environments/{id}/models", Env(Read)),
     rule("GET", "/api/v1/environments/{id}/curve", Env(Read)),
     rule("POST", "/api/v1/environments/{id}/moves", Env(Write)),
+    rule("POST", "/api/v1/environments/{id}/sweeps", Env(Write)),
+    rule("POST", "/api/v1/environments/{id}/snapshots/bulk", Env(Write)),
+    rule("GET", "/api/v1/environments/{id}/events", Env(Read)),
     // Scoped tokens.
     rule("POST", "/api/v1/tokens", Admin),
     rule("GET", "/api/v1/tokens", Admin),

@@ -4,14 +4,17 @@
 //! [`app`], the router factory tests drive without a socket.
 
 pub mod access;
+pub mod compression; // transport: Accept-Encoding compression
 pub mod environments;
 pub mod error;
+pub mod events; // transport: SSE
 pub mod openapi;
 pub use openapi::openapi;
 pub mod pins;
 pub mod placement;
 pub mod search;
 pub mod support;
+pub mod sweeps; // transport: sweeps and bulk upload
 pub mod tasks;
 pub mod templates;
 pub mod tokens;
@@ -404,6 +407,7 @@ pub fn app(state: AppState) -> Router {
         .merge(pins::routes())
         .merge(tokens::routes())
         .layer(DefaultBodyLimit::max(state.config.body_limit));
+    let api = api.merge(sweeps::routes()).merge(events::routes()); // transport
     let import = Router::new()
         .route("/api/v1/tasks/{id}/import", post(tasks::import))
         .layer(DefaultBodyLimit::max(state.config.import_body_limit));
@@ -417,6 +421,12 @@ pub fn app(state: AppState) -> Router {
         .route("/metrics", get(metrics))
         .merge(utoipa_swagger_ui::SwaggerUi::new("/docs").url("/openapi.json", openapi()))
         .merge(crate::pages::router())
+        // transport: rosbridge v2 on the main port
+        .merge(crate::rosbridge::routes(
+            state.app.clone(),
+            crate::rosbridge::BridgeConfig::default(),
+            "/rosbridge",
+        ))
         .layer(middleware::from_fn_with_state(
             state.clone(),
             access::enforce,
@@ -434,5 +444,8 @@ pub fn app(state: AppState) -> Router {
             security_headers,
         ))
         .layer(middleware::from_fn(request_id))
+        // Outermost: zstd/br/gzip by Accept-Encoding over the final body (not SSE, not
+        // tiny answers).
+        .layer(compression::compression_layer())
         .with_state(state)
 }

@@ -59,6 +59,8 @@ pub fn openapi() -> utoipa::openapi::OpenApi {
     doc.merge(placement::PlacementApi::openapi());
     doc.merge(pins::PinsApi::openapi());
     doc.merge(super::tokens::TokensApi::openapi());
+    doc.merge(super::sweeps::SweepsApi::openapi());
+    doc.merge(super::events::EventsApi::openapi());
     // Security schemes and per-operation requirements come from the access rule table.
     super::access::document(&mut doc);
     doc

@@ -15,9 +15,11 @@
 pub mod auth;
 pub mod environments;
 pub mod error;
+pub mod events; // transport: change feeds
 pub mod persistence;
 pub mod placement;
 pub mod search;
+pub mod sweeps; // transport: sweeps and bulk upload
 pub mod tasks;
 pub mod templates;
 pub mod tokens;

@@ -11,12 +11,15 @@
 
 pub mod backend;
 mod crowd;
+mod events; // rosbridge + SSE change feeds
+pub use events::TemplateVersionEvent;
 mod error;
 mod jobs;
 mod query;
 mod records;
 mod robots;
 mod settings;
+mod sweeps; // sweeps and bulk snapshot upload
 mod templates;
 mod tokens;
 mod worlds;

@@ -228,7 +228,7 @@ export default async function crowd() {
     assertEq(got.map((p) => [p.seq, p.item, p.surface]), [[0, 'Plate', SURFACE], [1, 'Fork', SURFACE], [2, 'Spoon', SURFACE], [3, 'Cup', SURFACE]], 'stored placements');
     assertEq(data.remaining, [], 'nothing remains');
     assertEq(data.session.completion_code, code, 'the code shown is the stored one');
-    const all = await http(server.base, `/api/v1/tasks/${task.id}/placements`);
+    const all = await http(server.base, `/api/v1/tasks/${task.id}/placements`, { token: ADMIN });
     assertEq(all.data.filter((p) => p.session_id === saved0.sessionId).length, 4, 'no duplicate placement after the retry');
     // Poses: where we clicked (±2 cm), turned as asked.
     for (const [i, p] of got.entries()) {

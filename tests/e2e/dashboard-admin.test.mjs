@@ -6,7 +6,7 @@
 // `Authorization: Bearer` on every dashboard API call; "Train now" retrains a task through
 // POST /api/v1/tasks/{id}/train and follows GET /api/v1/jobs/{id} until the new version is
 // live. Screenshots of each step go to the screenshot folder (and docs/screenshots).
-import { ADMIN, startServer, launch, http, watchConsole, checkA11y, checkTargets, shot, taskByName, assert, assertEq } from './lib.mjs';
+import { ADMIN, asAdmin, startServer, launch, http, watchConsole, checkA11y, checkTargets, shot, taskByName, assert, assertEq } from './lib.mjs';
 
 const VIEWPORTS = [
   { name: 'phone', viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true },
@@ -29,14 +29,17 @@ export default async function dashboardAdmin() {
   try {
     const tasks = (await http(server.base, '/api/v1/tasks?limit=500')).data.items;
     await waitTrained(server.base, tasks);
-    const envs = (await http(server.base, '/api/v1/environments?limit=500')).data.items;
+    const envs = (await http(server.base, '/api/v1/environments?limit=500', { token: ADMIN })).data.items;
     assert(envs.length >= 1, 'the demo has an environment');
     const table = await taskByName(server.base, 'table');
 
     for (const vp of VIEWPORTS) {
       const context = await browser.newContext({ viewport: vp.viewport, deviceScaleFactor: 1, hasTouch: vp.hasTouch, isMobile: vp.isMobile });
-      const page = await context.newPage();
-      const con = watchConsole(page);
+      // The pages and the environment view as an operator who has entered the admin token
+      // (environment data is private); the token box itself is tested in a fresh tab below.
+      const operator = await asAdmin(await browser.newContext({ viewport: vp.viewport, deviceScaleFactor: 1, hasTouch: vp.hasTouch, isMobile: vp.isMobile }));
+      let page = await operator.newPage();
+      let con = watchConsole(page);
       con.allow(/status of (404|409)/);
       const pages = ['/dashboard', `/dashboard/task?id=${table.id}`, `/dashboard/task?id=${(await taskByName(server.base, 'napkin')).id}`, ...envs.map((e) => `/dashboard/environment?id=${e.id}`)];
       for (const url of pages) {
@@ -61,7 +64,7 @@ export default async function dashboardAdmin() {
       await page.waitForSelector('svg[data-chart="persistence-curves"]');
       const item = await page.inputValue('#item-select');
       const at = await page.evaluate(() => new Date(document.getElementById('at').value).getTime());
-      const tpm = (await http(server.base, `/api/v1/environments/${env.id}/search?item=${encodeURIComponent(item)}&at=${at}&strategy=tpm`)).data;
+      const tpm = (await http(server.base, `/api/v1/environments/${env.id}/search?item=${encodeURIComponent(item)}&at=${at}&strategy=tpm`, { token: ADMIN })).data;
       assert(tpm.surfaces.some((s) => s.mu !== null && s.mu > 0 && s.last_seen !== null), `${vp.name}: the default item ${item} has a finite μ somewhere`);
       const legend = await page.locator('svg[data-chart="persistence-curves"] .legend text').allTextContents();
       assert(legend.some((t) => /μ \d/.test(t)), `${vp.name}: the curves' legend gives a finite μ (${legend.join(' | ')})`);
@@ -69,7 +72,7 @@ export default async function dashboardAdmin() {
       // An item seen but never seen leaving: μ = ∞, and the page says so.
       let flatItem = null;
       for (const it of env.items) {
-        const r = (await http(server.base, `/api/v1/environments/${env.id}/search?item=${encodeURIComponent(it)}&at=${at}&strategy=tpm`)).data;
+        const r = (await http(server.base, `/api/v1/environments/${env.id}/search?item=${encodeURIComponent(it)}&at=${at}&strategy=tpm`, { token: ADMIN })).data;
         if (r.surfaces.some((s) => s.last_seen !== null && s.mu === null)) { flatItem = it; break; }
       }
       if (flatItem) {
@@ -79,6 +82,12 @@ export default async function dashboardAdmin() {
         assert(/never seen leaving/.test(note), `${vp.name}: the flat curve of ${flatItem} is explained (${note})`);
         assert((await page.locator('svg[data-chart="persistence-curves"] .legend text').allTextContents()).some((t) => /never seen leaving/.test(t)), `${vp.name}: the legend marks μ = ∞`);
       }
+
+      con.check(`the dashboards as an operator (${vp.name})`);
+      await operator.close();
+      page = await context.newPage();
+      con = watchConsole(page);
+      con.allow(/status of (404|409)/);
 
       // The admin token box and Train now, on the task page.
       const sent = [];

@@ -1,7 +1,7 @@
 // The dashboards end to end (issue 6): open each page against the demo and assert that the
 // charts exist and hold the expected number of marks, that the pages pass axe-core without
 // serious violations and log no console errors. Screenshots go to the screenshot folder.
-import { ADMIN, startServer, launch, http, watchConsole, checkA11y, shot, shotOf, taskByName, assert, assertEq } from './lib.mjs';
+import { ADMIN, asAdmin, startServer, launch, http, watchConsole, checkA11y, shot, shotOf, taskByName, assert, assertEq } from './lib.mjs';
 
 const marks = (page, chart) => page.locator(`svg[data-chart="${chart}"] .mark`).count();
 
@@ -9,7 +9,7 @@ export default async function dashboards() {
   const server = await startServer();
   const { browser, close } = await launch();
   try {
-    const context = await browser.newContext({ viewport: { width: 1280, height: 900 }, deviceScaleFactor: 1 });
+    const context = await asAdmin(await browser.newContext({ viewport: { width: 1280, height: 900 }, deviceScaleFactor: 1 }));
     const page = await context.newPage();
     const con = watchConsole(page);
     // A task that is not trained answers 404/409 on its template: that is the "not trained
@@ -41,7 +41,7 @@ export default async function dashboards() {
         }
       }
     }
-    const envs = (await http(server.base, '/api/v1/environments?limit=500')).data.items;
+    const envs = (await http(server.base, '/api/v1/environments?limit=500', { token: ADMIN })).data.items;
 
     // /dashboard
     await page.goto(server.base + '/dashboard');
@@ -59,7 +59,7 @@ export default async function dashboards() {
     // /dashboard/task for the table task and the napkin task.
     for (const name of ['table', 'napkin']) {
       const task = await taskByName(server.base, name);
-      const placements = (await http(server.base, `/api/v1/tasks/${task.id}/placements`)).data;
+      const placements = (await http(server.base, `/api/v1/tasks/${task.id}/placements`, { token: ADMIN })).data;
       await page.goto(`${server.base}/dashboard/task?id=${task.id}`);
       await page.waitForSelector('svg[data-chart="placements-map"]');
       await page.waitForSelector('#datasets .card');
@@ -103,7 +103,7 @@ export default async function dashboards() {
     // /dashboard/environment for every environment.
     for (const e of envs) {
       const env = e.environment || e;
-      const snaps = (await http(server.base, `/api/v1/environments/${env.id}/snapshots?limit=500`)).data;
+      const snaps = (await http(server.base, `/api/v1/environments/${env.id}/snapshots?limit=500`, { token: ADMIN })).data;
       await page.goto(`${server.base}/dashboard/environment?id=${env.id}`);
       if (snaps.total > 0) {
         await page.waitForSelector('svg[data-chart="snapshot-timeline"]');

@@ -206,3 +206,12 @@ export async function taskByName(base, name) {
   assert(t, `task ${name} exists in the demo`);
   return t;
 }
+
+/** An operator's tab: the admin token is already in this context's sessionStorage, as if
+ *  typed into the token box once (environment data is private without a token). */
+export async function asAdmin(context) {
+  await context.addInitScript((token) => {
+    try { sessionStorage.setItem('spat.admin.token', token); } catch (_) { /* opaque origin */ }
+  }, ADMIN);
+  return context;
+}

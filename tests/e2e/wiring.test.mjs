@@ -4,7 +4,7 @@
 // When the server itself lists an endpoint in /openapi.json, the real one is used instead
 // and dashboard.test.mjs checks it.
 import path from 'node:path';
-import { SHOTS, startServer, launch, http, watchConsole, checkA11y, shot, taskByName, assert, assertEq, ADMIN } from './lib.mjs';
+import { SHOTS, asAdmin, startServer, launch, http, watchConsole, checkA11y, shot, taskByName, assert, assertEq, ADMIN } from './lib.mjs';
 
 const ref = (kind, name) => ({ kind, name });
 const pose = (x, y, theta = 0) => ({ x, y, theta });
@@ -70,7 +70,7 @@ export default async function wiring() {
       return { item: 'Plate', at: t0 + 3 * HOUR, strategy, seed: strategy.includes('random') ? 7 : null, suggestion: surfaces[0].surface, surfaces };
     };
 
-    const context = await browser.newContext({ viewport: { width: 1280, height: 900 }, deviceScaleFactor: 1 });
+    const context = await asAdmin(await browser.newContext({ viewport: { width: 1280, height: 900 }, deviceScaleFactor: 1 }));
     const page = await context.newPage();
     const con = watchConsole(page);
     const seen = { plan: [] };
