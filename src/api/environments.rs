@@ -16,7 +16,7 @@ use axum::http::{HeaderMap, StatusCode};
 /// Create a robot environment (admin).
 #[utoipa::path(post, path = "/api/v1/environments", tag = "environments", request_body = NewEnvironment,
     security(("admin" = [])),
-    responses((status = 201, body = CreatedEnvironment), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 201, body = CreatedEnvironment)))]
 pub async fn create_environment(
     State(st): State<AppState>,
     Admin(g): Admin,
@@ -30,7 +30,7 @@ pub async fn create_environment(
 
 /// List environments.
 #[utoipa::path(get, path = "/api/v1/environments", tag = "environments", params(PageQuery),
-    responses((status = 200, body = Paged<EnvironmentView>), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 200, body = Paged<EnvironmentView>)))]
 pub async fn list_environments(
     State(st): State<AppState>,
     Query(q): Query<PageQuery>,
@@ -40,7 +40,7 @@ pub async fn list_environments(
 
 /// Read an environment.
 #[utoipa::path(get, path = "/api/v1/environments/{id}", tag = "environments", params(("id" = i64, Path)),
-    responses((status = 200, body = EnvironmentView), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 200, body = EnvironmentView)))]
 pub async fn get_environment(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -54,8 +54,7 @@ pub async fn get_environment(
 #[utoipa::path(post, path = "/api/v1/environments/{id}/snapshots", tag = "environments",
     params(("id" = i64, Path), ("Idempotency-Key" = Option<String>, Header, description = "retries with the same key do not duplicate")),
     request_body = SnapshotInput, security(("robot" = [])),
-    responses((status = 201, body = SnapshotRecord), (status = 200, body = SnapshotRecord, description = "replayed"),
-        (status = "4XX", body = super::error::Problem)))]
+    responses((status = 201, body = SnapshotRecord), (status = 200, body = SnapshotRecord, description = "replayed")))]
 pub async fn post_snapshot(
     State(st): State<AppState>,
     token: Bearer,
@@ -73,7 +72,7 @@ pub async fn post_snapshot(
 /// Snapshots of an environment in time order.
 #[utoipa::path(get, path = "/api/v1/environments/{id}/snapshots", tag = "environments",
     params(("id" = i64, Path), SnapshotQuery),
-    responses((status = 200, body = Paged<SnapshotRecord>), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 200, body = Paged<SnapshotRecord>)))]
 pub async fn list_snapshots(
     State(st): State<AppState>,
     Path(id): Path<i64>,

@@ -2,6 +2,7 @@
 //! schemes. `openapi/openapi.json` is this document, committed; a test fails on drift.
 
 use super::{environments, pins, placement, search, tasks, templates, worlds};
+use serde_json::{Value, json};
 use utoipa::OpenApi;
 use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
 
@@ -58,5 +59,161 @@ pub fn openapi() -> utoipa::openapi::OpenApi {
     doc.merge(templates::TemplatesApi::openapi());
     doc.merge(placement::PlacementApi::openapi());
     doc.merge(pins::PinsApi::openapi());
-    doc
+    let mut v = serde_json::to_value(&doc).expect("the document serializes");
+    complete(&mut v);
+    serde_json::from_value(v).expect("the completed document is an OpenAPI document")
 }
+
+/// The error responses every operation documents, one status at a time (no `4XX`
+/// wildcard), all as `application/problem+json` with the shared `Problem` schema. The
+/// statuses follow from what the operation takes (docs/design.md: `api/error.rs` maps each
+/// `AppError` and HTTP failure to one status):
+/// - 400: a path or query parameter that does not parse, a malformed JSON body;
+/// - 401/403: a missing or wrong bearer token, where the operation needs one;
+/// - 404: the addressed resource (or a referenced one) does not exist;
+/// - 409: a write that collides with stored state (unique names, finished sessions);
+/// - 413/415: a body too large or not JSON; 422: a value outside what a field may hold;
+/// - 429: the crowd rate limits; 503: the database does not answer.
+fn error_statuses(method: &str, path: &str, op: &Value) -> Vec<u16> {
+    let has_path = path.contains('{');
+    let params = op["parameters"].as_array().map_or(0, |p| p.len());
+    let has_query = op["parameters"]
+        .as_array()
+        .is_some_and(|p| p.iter().any(|p| p["in"] == "query"));
+    let has_body = op.get("requestBody").is_some();
+    let secured = op.get("security").is_some();
+    let write = method != "get";
+    let api = path.starts_with("/api/");
+    let mut s = Vec::new();
+    if params > 0 || has_body {
+        s.push(400);
+    }
+    if secured {
+        s.extend([401, 403]);
+    }
+    if has_path {
+        s.push(404);
+    }
+    if write && api {
+        s.push(409);
+    }
+    if has_body {
+        s.extend([413, 415]);
+    }
+    if has_body || has_query || has_path {
+        s.push(422);
+    }
+    if matches!(
+        path,
+        "/api/v1/tasks/{id}/sessions" | "/api/v1/sessions/{id}/placements"
+    ) {
+        s.push(429);
+    }
+    if api || path == "/readyz" {
+        s.push(503);
+    }
+    s
+}
+
+fn reason(status: u16) -> &'static str {
+    match status {
+        400 => "a parameter or the body could not be parsed",
+        401 => "no bearer token, or a token this operation does not accept",
+        403 => "the token is valid but may not do this",
+        404 => "the resource (or one the request names) does not exist",
+        409 => "the request conflicts with what is stored",
+        412 => "the precondition (If-Match) does not hold",
+        413 => "the body exceeds the size limit",
+        415 => "the body is not JSON",
+        422 => "a field holds a value it may not hold; `field` names it as a JSON pointer",
+        429 => "rate limited; retry later",
+        503 => "the database does not answer; retry later",
+        _ => "error",
+    }
+}
+
+fn problem_response(description: &str) -> Value {
+    json!({
+        "description": description,
+        "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}}
+    })
+}
+
+/// Fills what is uniform across operations: the error responses, response descriptions,
+/// the Problem schema's extension members, and request schemas that flatten a
+/// `WorldInput` (utoipa writes those as an `allOf` with a closed `WorldInput`, which no
+/// body can satisfy; the merged object says what the server accepts).
+fn complete(doc: &mut Value) {
+    if let Some(paths) = doc["paths"].as_object_mut() {
+        for (path, item) in paths.iter_mut() {
+            let Some(item) = item.as_object_mut() else {
+                continue;
+            };
+            for (method, op) in item.iter_mut() {
+                let statuses = error_statuses(method, path, op);
+                let responses = op["responses"].as_object_mut().expect("responses");
+                for (code, r) in responses.iter_mut() {
+                    let n: u16 = code.parse().unwrap_or(0);
+                    if n >= 400 {
+                        let d = r["description"].as_str().unwrap_or("").to_string();
+                        *r = problem_response(if d.is_empty() { reason(n) } else { &d });
+                    } else if r["description"].as_str().unwrap_or("").is_empty() {
+                        r["description"] = json!(match n {
+                            201 => "created",
+                            202 => "accepted",
+                            204 => "done; no body",
+                            304 => "not modified (the ETag matches)",
+                            _ => "success",
+                        });
+                    }
+                }
+                for s in statuses {
+                    responses
+                        .entry(s.to_string())
+                        .or_insert_with(|| problem_response(reason(s)));
+                }
+            }
+        }
+    }
+    let schemas = &mut doc["components"]["schemas"];
+    schemas["Problem"] = json!({
+        "type": "object",
+        "description": "An RFC 9457 problem document. Members beyond the listed ones (extensions) may appear.",
+        "required": ["type", "title", "status", "detail"],
+        "properties": {
+            "type": {"type": "string", "format": "uri", "description": "A URI naming the problem type.",
+                "example": "https://spat.dev/problems/invalid-field"},
+            "title": {"type": "string", "description": "The HTTP reason phrase of the status."},
+            "status": {"type": "integer", "format": "int32", "minimum": 100, "maximum": 599},
+            "detail": {"type": "string", "description": "What went wrong, for a human."},
+            "field": {"type": ["string", "null"],
+                "description": "The request field the problem is about, as a JSON pointer into the body or the name of the parameter, when known.",
+                "example": "/rooms/0/surfaces/1/name"},
+            "request_id": {"type": ["string", "null"], "description": "The request id (the `X-Request-Id` response header), when one was assigned."}
+        },
+        "additionalProperties": true
+    });
+    let world = schemas["WorldInput"].clone();
+    for name in ["PlaceRequest", "PlanRequest"] {
+        let s = &mut schemas[name];
+        let Some(parts) = s["allOf"].as_array().cloned() else {
+            continue;
+        };
+        let mut merged = json!({"type": "object", "properties": {}, "additionalProperties": false});
+        for part in parts {
+            let part = if part.get("$ref").is_some() { world.clone() } else { part };
+            for (k, v) in part["properties"].as_object().into_iter().flatten() {
+                merged["properties"][k] = v.clone();
+            }
+            if let Some(req) = part["required"].as_array() {
+                merged["required"] = json!(req);
+            }
+        }
+        merged["description"] = s["description"].clone();
+        if let Some(ex) = s.get("example") {
+            merged["example"] = ex.clone();
+        }
+        *s = merged;
+    }
+}
+

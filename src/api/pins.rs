@@ -1,6 +1,6 @@
 //! Pinned hypotheses (thesis §8.3) over HTTP: handlers over `crate::app::templates`.
 
-use super::error::{ApiJson, ApiResult, Problem};
+use super::error::{ApiJson, ApiResult};
 use super::{Admin, AppState};
 use crate::app::templates::PinInput;
 use crate::store::Pin;
@@ -13,7 +13,7 @@ use utoipa::OpenApi;
 /// Pin the hypothesis plans and placement answers use for an item (admin).
 #[utoipa::path(put, path = "/api/v1/tasks/{id}/pins/{item}", tag = "templates",
     params(("id" = i64, Path), ("item" = String, Path)), request_body = PinInput, security(("admin" = [])),
-    responses((status = 200, body = Pin), (status = "4XX", body = Problem)))]
+    responses((status = 200, body = Pin)))]
 pub async fn put_pin(
     State(st): State<AppState>,
     Admin(g): Admin,
@@ -26,7 +26,7 @@ pub async fn put_pin(
 /// Remove a pin (admin).
 #[utoipa::path(delete, path = "/api/v1/tasks/{id}/pins/{item}", tag = "templates",
     params(("id" = i64, Path), ("item" = String, Path)), security(("admin" = [])),
-    responses((status = 204), (status = "4XX", body = Problem)))]
+    responses((status = 204)))]
 pub async fn delete_pin(
     State(st): State<AppState>,
     Admin(g): Admin,
@@ -38,7 +38,7 @@ pub async fn delete_pin(
 
 /// The pins of a task.
 #[utoipa::path(get, path = "/api/v1/tasks/{id}/pins", tag = "templates", params(("id" = i64, Path)),
-    responses((status = 200, body = Vec<Pin>), (status = "4XX", body = Problem)))]
+    responses((status = 200, body = Vec<Pin>)))]
 pub async fn list_pins(
     State(st): State<AppState>,
     Path(id): Path<i64>,

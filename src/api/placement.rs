@@ -2,7 +2,7 @@
 //! `crate::app::placement`, which serves what `spat_core::learn::grounding` computes.
 
 use super::AppState;
-use super::error::{ApiJson, ApiResult, Problem};
+use super::error::{ApiJson, ApiResult};
 use crate::app::placement::{PlaceRequest, PlaceResponse, PlanQuery, PlanRequest, PlanView};
 use axum::Json;
 use axum::extract::{Path, Query, State};
@@ -12,7 +12,7 @@ use utoipa::OpenApi;
 /// Where should the robot put this item? (Eq. 5.1)
 #[utoipa::path(post, path = "/api/v1/tasks/{id}/place", tag = "templates", params(("id" = i64, Path)),
     request_body = PlaceRequest,
-    responses((status = 200, body = PlaceResponse), (status = "4XX", body = Problem)))]
+    responses((status = 200, body = PlaceResponse)))]
 pub async fn place(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -23,7 +23,7 @@ pub async fn place(
 
 /// The execution order (Alg. 3 greedy or Alg. 4 optimal) with cost and fallback flag.
 #[utoipa::path(get, path = "/api/v1/tasks/{id}/plan", tag = "templates", params(("id" = i64, Path), PlanQuery),
-    responses((status = 200, body = PlanView), (status = "4XX", body = Problem)))]
+    responses((status = 200, body = PlanView)))]
 pub async fn get_plan(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -35,7 +35,7 @@ pub async fn get_plan(
 /// The execution order grounded in a configuration or the robot's own layout.
 #[utoipa::path(post, path = "/api/v1/tasks/{id}/plan", tag = "templates", params(("id" = i64, Path)),
     request_body = PlanRequest,
-    responses((status = 200, body = PlanView), (status = "4XX", body = Problem)))]
+    responses((status = 200, body = PlanView)))]
 pub async fn post_plan(
     State(st): State<AppState>,
     Path(id): Path<i64>,

@@ -31,7 +31,7 @@ pub fn routes() -> Router<AppState> {
 /// `suggestion` is the argmax.
 #[utoipa::path(get, path = "/api/v1/environments/{id}/search", tag = "search",
     params(("id" = i64, Path), SearchQuery),
-    responses((status = 200, body = Suggestion), (status = "4XX", body = Problem)))]
+    responses((status = 200, body = Suggestion)))]
 pub async fn search(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -43,7 +43,7 @@ pub async fn search(
 /// Pair models (first/last seen, presence, μ and its history) of an environment.
 #[utoipa::path(get, path = "/api/v1/environments/{id}/models", tag = "search",
     params(("id" = i64, Path), ModelsQuery),
-    responses((status = 200, body = ModelsView), (status = "4XX", body = Problem)))]
+    responses((status = 200, body = ModelsView)))]
 pub async fn models(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -56,8 +56,7 @@ pub async fn models(
 /// points (thesis Fig. 7.1).
 #[utoipa::path(get, path = "/api/v1/environments/{id}/curve", tag = "search",
     params(("id" = i64, Path), CurveQuery),
-    responses((status = 200, body = Curve), (status = 404, body = Problem, description = "the item was never seen on the surface"),
-        (status = "4XX", body = Problem)))]
+    responses((status = 200, body = Curve), (status = 404, body = Problem, description = "the item was never seen on the surface")))]
 pub async fn curve(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -72,8 +71,7 @@ pub async fn curve(
 #[utoipa::path(post, path = "/api/v1/environments/{id}/moves", tag = "search",
     params(("id" = i64, Path), ("Idempotency-Key" = Option<String>, Header, description = "retries with the same key do not duplicate")),
     request_body = MoveInput, security(("robot" = [])),
-    responses((status = 201, body = MoveResult), (status = 200, body = MoveResult, description = "replayed"),
-        (status = "4XX", body = Problem)))]
+    responses((status = 201, body = MoveResult), (status = 200, body = MoveResult, description = "replayed")))]
 pub async fn post_move(
     State(st): State<AppState>,
     token: Bearer,

@@ -25,7 +25,7 @@ pub(super) fn created_or_ok(created: bool) -> StatusCode {
 
 /// Create a task over a world's configurations.
 #[utoipa::path(post, path = "/api/v1/tasks", tag = "tasks", request_body = NewTask, security(("admin" = [])),
-    responses((status = 201, body = TaskView), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 201, body = TaskView)))]
 pub async fn create_task(
     State(st): State<AppState>,
     Admin(g): Admin,
@@ -36,7 +36,7 @@ pub async fn create_task(
 
 /// List tasks with their counts.
 #[utoipa::path(get, path = "/api/v1/tasks", tag = "tasks", params(PageQuery),
-    responses((status = 200, body = Paged<TaskView>), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 200, body = Paged<TaskView>)))]
 pub async fn list_tasks(
     State(st): State<AppState>,
     Query(q): Query<PageQuery>,
@@ -46,7 +46,7 @@ pub async fn list_tasks(
 
 /// Read a task.
 #[utoipa::path(get, path = "/api/v1/tasks/{id}", tag = "tasks", params(("id" = i64, Path)),
-    responses((status = 200, body = TaskView), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 200, body = TaskView)))]
 pub async fn get_task(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -56,7 +56,7 @@ pub async fn get_task(
 
 /// Delete a task and its demonstrations.
 #[utoipa::path(delete, path = "/api/v1/tasks/{id}", tag = "tasks", params(("id" = i64, Path)),
-    security(("admin" = [])), responses((status = 204), (status = "4XX", body = super::error::Problem)))]
+    security(("admin" = [])), responses((status = 204)))]
 pub async fn delete_task(
     State(st): State<AppState>,
     Admin(g): Admin,
@@ -67,7 +67,7 @@ pub async fn delete_task(
 }
 
 #[utoipa::path(get, path = "/api/v1/tasks/{id}/placements", tag = "tasks", params(("id" = i64, Path)),
-    responses((status = 200, body = Vec<TaskPlacement>), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 200, body = Vec<TaskPlacement>)))]
 pub async fn task_placements(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -77,7 +77,7 @@ pub async fn task_placements(
 
 /// Start a crowd session: the server assigns one of the task's world configurations at random.
 #[utoipa::path(post, path = "/api/v1/tasks/{id}/sessions", tag = "crowd", params(("id" = i64, Path)),
-    responses((status = 201, body = StartedSession), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 201, body = StartedSession)))]
 pub async fn start_session(
     State(st): State<AppState>,
     ClientAddr(client): ClientAddr,
@@ -94,7 +94,7 @@ pub async fn start_session(
 /// Read a crowd session (needs the session token).
 #[utoipa::path(get, path = "/api/v1/sessions/{id}", tag = "crowd", params(("id" = i64, Path)),
     security(("session" = [])),
-    responses((status = 200, body = SessionView), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 200, body = SessionView)))]
 pub async fn get_session(
     State(st): State<AppState>,
     token: Bearer,
@@ -107,8 +107,7 @@ pub async fn get_session(
 #[utoipa::path(post, path = "/api/v1/sessions/{id}/placements", tag = "crowd", params(("id" = i64, Path)),
     request_body = PlacementInput, security(("session" = [])),
     responses((status = 201, body = PlacementRecord, description = "stored"),
-        (status = 200, body = PlacementRecord, description = "a retry: the placement stored before"),
-        (status = "4XX", body = super::error::Problem)))]
+        (status = 200, body = PlacementRecord, description = "a retry: the placement stored before")))]
 pub async fn post_placement(
     State(st): State<AppState>,
     ClientAddr(client): ClientAddr,
@@ -131,7 +130,7 @@ pub async fn post_placement(
 /// Complete a session once every item is placed (needs the session token).
 #[utoipa::path(post, path = "/api/v1/sessions/{id}/complete", tag = "crowd", params(("id" = i64, Path)),
     security(("session" = [])),
-    responses((status = 200, body = Completion), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 200, body = Completion)))]
 pub async fn complete_session(
     State(st): State<AppState>,
     token: Bearer,
@@ -147,8 +146,7 @@ pub async fn complete_session(
         ("Idempotency-Key" = Option<String>, Header, description = "retries with the same key do not duplicate")),
     request_body(content = Vec<ImportSessionInput>, content_type = "application/json", description = "a JSON array of sessions, or NDJSON (Content-Type: application/x-ndjson) with one session per line"),
     security(("admin" = [])),
-    responses((status = 201, body = ImportOutcome), (status = 200, body = ImportOutcome, description = "replayed"),
-        (status = "4XX", body = super::error::Problem)))]
+    responses((status = 201, body = ImportOutcome), (status = 200, body = ImportOutcome, description = "replayed")))]
 pub async fn import(
     State(st): State<AppState>,
     Admin(g): Admin,

@@ -1,7 +1,7 @@
 //! Serving learned templates (thesis Ch. 5–6): versioned templates with ETags, their
 //! datasets, forced retrains and job records. HTTP handlers over `crate::app::templates`.
 
-use super::error::{ApiResult, Problem};
+use super::error::ApiResult;
 use super::support::{PageQuery, Paged};
 use super::{Admin, AppState};
 use crate::app::templates::{Rendered, TemplateQuery, TemplateView, VersionQuery, VersionSummary};
@@ -37,8 +37,7 @@ fn json_with_etag(r: &Rendered, headers: &HeaderMap) -> Response {
 /// The newest template of a task (or `?version=N`), with `ETag`; honours `If-None-Match`.
 #[utoipa::path(get, path = "/api/v1/tasks/{id}/template", tag = "templates",
     params(("id" = i64, Path), TemplateQuery),
-    responses((status = 200, body = TemplateView), (status = 304, description = "not modified"),
-        (status = "4XX", body = Problem)))]
+    responses((status = 200, body = TemplateView), (status = 304, description = "not modified")))]
 pub async fn get_template(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -51,7 +50,7 @@ pub async fn get_template(
 
 /// Every template version of a task, newest first.
 #[utoipa::path(get, path = "/api/v1/tasks/{id}/template/versions", tag = "templates", params(("id" = i64, Path)),
-    responses((status = 200, body = Vec<VersionSummary>), (status = "4XX", body = Problem)))]
+    responses((status = 200, body = Vec<VersionSummary>)))]
 pub async fn list_versions(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -64,8 +63,7 @@ pub async fn list_versions(
 /// datasets.
 #[utoipa::path(get, path = "/api/v1/tasks/{id}/template/datasets", tag = "templates",
     params(("id" = i64, Path), VersionQuery),
-    responses((status = 200, description = "`{datasets: [FittedDataset], pruned: [Dataset]}`", body = Object),
-        (status = "4XX", body = Problem)))]
+    responses((status = 200, description = "`{datasets: [FittedDataset], pruned: [Dataset]}`", body = Object)))]
 pub async fn get_datasets(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -81,7 +79,7 @@ pub async fn get_datasets(
 /// Force a retrain now (admin). A pending retrain of the task is brought forward.
 #[utoipa::path(post, path = "/api/v1/tasks/{id}/train", tag = "templates", params(("id" = i64, Path)),
     security(("admin" = [])),
-    responses((status = 202, body = JobRecord), (status = "4XX", body = Problem)))]
+    responses((status = 202, body = JobRecord)))]
 pub async fn train(
     State(st): State<AppState>,
     Admin(g): Admin,
@@ -92,7 +90,7 @@ pub async fn train(
 
 /// A job: state, attempts, lease, progress, outcome.
 #[utoipa::path(get, path = "/api/v1/jobs/{id}", tag = "templates", params(("id" = i64, Path)),
-    responses((status = 200, body = JobRecord), (status = "4XX", body = Problem)))]
+    responses((status = 200, body = JobRecord)))]
 pub async fn get_job(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -102,7 +100,7 @@ pub async fn get_job(
 
 /// Jobs of a task, newest first.
 #[utoipa::path(get, path = "/api/v1/tasks/{id}/jobs", tag = "templates", params(("id" = i64, Path), PageQuery),
-    responses((status = 200, body = Paged<JobRecord>), (status = "4XX", body = Problem)))]
+    responses((status = 200, body = Paged<JobRecord>)))]
 pub async fn list_jobs(
     State(st): State<AppState>,
     Path(id): Path<i64>,

@@ -13,7 +13,7 @@ use axum::http::StatusCode;
 /// Create a world with its configurations.
 #[utoipa::path(post, path = "/api/v1/worlds", tag = "worlds", request_body = NewWorld,
     security(("admin" = [])),
-    responses((status = 201, body = WorldRecord), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 201, body = WorldRecord)))]
 pub async fn create_world(
     State(st): State<AppState>,
     Admin(g): Admin,
@@ -24,7 +24,7 @@ pub async fn create_world(
 
 /// List worlds.
 #[utoipa::path(get, path = "/api/v1/worlds", tag = "worlds", params(PageQuery),
-    responses((status = 200, body = Paged<WorldRecord>), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 200, body = Paged<WorldRecord>)))]
 pub async fn list_worlds(
     State(st): State<AppState>,
     Query(q): Query<PageQuery>,
@@ -34,7 +34,7 @@ pub async fn list_worlds(
 
 /// Read a world.
 #[utoipa::path(get, path = "/api/v1/worlds/{id}", tag = "worlds", params(("id" = i64, Path)),
-    responses((status = 200, body = WorldRecord), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 200, body = WorldRecord)))]
 pub async fn get_world(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -45,7 +45,7 @@ pub async fn get_world(
 /// Delete a world, its configurations, tasks and their placements.
 #[utoipa::path(delete, path = "/api/v1/worlds/{id}", tag = "worlds", params(("id" = i64, Path)),
     security(("admin" = [])),
-    responses((status = 204), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 204)))]
 pub async fn delete_world(
     State(st): State<AppState>,
     Admin(g): Admin,
@@ -58,7 +58,7 @@ pub async fn delete_world(
 /// Add a configuration to a world.
 #[utoipa::path(post, path = "/api/v1/worlds/{id}/configurations", tag = "worlds", params(("id" = i64, Path)),
     request_body = NewConfiguration, security(("admin" = [])),
-    responses((status = 201, body = ConfigurationRecord), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 201, body = ConfigurationRecord)))]
 pub async fn add_configuration(
     State(st): State<AppState>,
     Admin(g): Admin,
@@ -73,7 +73,7 @@ pub async fn add_configuration(
 
 /// List a world's configurations with their layouts.
 #[utoipa::path(get, path = "/api/v1/worlds/{id}/configurations", tag = "worlds", params(("id" = i64, Path)),
-    responses((status = 200, body = Vec<ConfigurationRecord>), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 200, body = Vec<ConfigurationRecord>)))]
 pub async fn list_configurations(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -83,7 +83,7 @@ pub async fn list_configurations(
 
 /// Read one configuration.
 #[utoipa::path(get, path = "/api/v1/configurations/{id}", tag = "worlds", params(("id" = i64, Path)),
-    responses((status = 200, body = ConfigurationRecord), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 200, body = ConfigurationRecord)))]
 pub async fn get_configuration(
     State(st): State<AppState>,
     Path(id): Path<i64>,
@@ -93,7 +93,7 @@ pub async fn get_configuration(
 
 /// Add an item type to the catalogue.
 #[utoipa::path(post, path = "/api/v1/items", tag = "worlds", request_body = NewItem, security(("admin" = [])),
-    responses((status = 201, body = ItemRecord), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 201, body = ItemRecord)))]
 pub async fn create_item(
     State(st): State<AppState>,
     Admin(g): Admin,
@@ -104,7 +104,7 @@ pub async fn create_item(
 
 /// List the item catalogue.
 #[utoipa::path(get, path = "/api/v1/items", tag = "worlds", params(PageQuery),
-    responses((status = 200, body = Paged<ItemRecord>), (status = "4XX", body = super::error::Problem)))]
+    responses((status = 200, body = Paged<ItemRecord>)))]
 pub async fn list_items(
     State(st): State<AppState>,
     Query(q): Query<PageQuery>,

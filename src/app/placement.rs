@@ -47,6 +47,7 @@ pub struct PlaceRequest {
     pub world: WorldInput,
     /// Poses to sample from the chosen Gaussian (0–1000), for a collision-free spot.
     #[serde(default)]
+    #[schema(maximum = 1000)]
     pub samples: usize,
     #[serde(default)]
     pub seed: u64,
@@ -75,8 +76,10 @@ pub struct PlaceResponse {
     pub alternatives: Vec<Model>,
 }
 
+/// Which planner orders the steps.
 #[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, ToSchema, PartialEq)]
 #[serde(rename_all = "snake_case")]
+#[schema(as = PlanStrategy)]
 pub enum Strategy {
     /// Alg. 4: cheapest total Φ over the subset graph.
     #[default]
