@@ -150,6 +150,7 @@ fn complete(doc: &mut Value) {
                 continue;
             };
             for (method, op) in item.iter_mut() {
+                constrain_parameters(op);
                 let statuses = error_statuses(method, path, op);
                 let responses = op["responses"].as_object_mut().expect("responses");
                 for (code, r) in responses.iter_mut() {
@@ -193,6 +194,15 @@ fn complete(doc: &mut Value) {
         },
         "additionalProperties": true
     });
+    // Names follow `app/validate.rs::name`: 1–200 characters, not blank, no control
+    // characters.
+    for (k, v) in schemas.as_object_mut().into_iter().flatten() {
+        if k.starts_with("New") && v["properties"]["name"]["type"] == "string" {
+            v["properties"]["name"]["minLength"] = json!(1);
+            v["properties"]["name"]["maxLength"] = json!(200);
+            v["properties"]["name"]["pattern"] = json!(NAME_PATTERN);
+        }
+    }
     let world = schemas["WorldInput"].clone();
     for name in ["PlaceRequest", "PlanRequest"] {
         let s = &mut schemas[name];
@@ -217,3 +227,31 @@ fn complete(doc: &mut Value) {
     }
 }
 
+
+/// `app/validate.rs::name` as a regular expression: no control character, at least one
+/// character that is not white space.
+const NAME_PATTERN: &str = r"^[^\u0000-\u001f\u007f-\u009f]*[^\s\u0000-\u001f\u007f-\u009f][^\u0000-\u001f\u007f-\u009f]*$";
+
+/// The ranges `app/validate.rs` enforces on the shared query and header parameters
+/// (`page`, template versions, `idempotency_key`).
+fn constrain_parameters(op: &mut Value) {
+    for p in op["parameters"].as_array_mut().into_iter().flatten() {
+        let name = p["name"].as_str().unwrap_or("").to_string();
+        let schema = &mut p["schema"];
+        match name.as_str() {
+            "offset" => schema["minimum"] = json!(0),
+            "limit" => {
+                schema["minimum"] = json!(1);
+                schema["maximum"] = json!(500);
+                p["description"] = json!("Rows to return, 1–500 (default 50).");
+            }
+            "version" => schema["minimum"] = json!(1),
+            "Idempotency-Key" => {
+                schema["minLength"] = json!(1);
+                schema["maxLength"] = json!(200);
+                schema["pattern"] = json!("^[\\t -~]+$");
+            }
+            _ => {}
+        }
+    }
+}

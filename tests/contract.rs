@@ -1,0 +1,208 @@
+//! The API contract as tools consume it: the OpenAPI document validates with
+//! `openapi-spec-validator`, and schemathesis (every check, stateful phase included) finds
+//! nothing against a live `spat serve` on SQLite and on PostgreSQL.
+//!
+//! The Python tools come from the interpreter in `SPAT_PYTHON` (default `python3`; CI
+//! makes a venv from `tests/python/requirements.txt`). A missing tool skips the test with
+//! a loud message, except when `CI` is set: then it fails.
+
+mod common;
+
+use common::ADMIN;
+use common::process::Server;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::process::Command;
+
+fn python() -> String {
+    std::env::var("SPAT_PYTHON").unwrap_or_else(|_| "python3".to_string())
+}
+
+/// True when `module` imports; otherwise skips loudly (or panics under `CI`).
+fn have(module: &str) -> bool {
+    let ok = Command::new(python())
+        .args(["-c", &format!("import {module}")])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !ok {
+        let msg = format!(
+            "{} cannot import {module}; install tests/python/requirements.txt into a venv and set SPAT_PYTHON",
+            python()
+        );
+        if std::env::var_os("CI").is_some() {
+            panic!("{msg}\n(CI is set, so this is a failure)");
+        }
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr(),
+            "\n==================== SKIPPED ====================\n{msg}\n=================================================\n"
+        );
+    }
+    ok
+}
+
+fn document_file() -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("openapi.json");
+    std::fs::write(&path, spat::api::openapi().to_pretty_json().unwrap()).unwrap();
+    (dir, path)
+}
+
+#[test]
+fn openapi_document_validates() {
+    if !have("openapi_spec_validator") {
+        return;
+    }
+    let (_dir, path) = document_file();
+    let out = Command::new(python())
+        .args([
+            "-c",
+            "import sys, json\n\
+             from openapi_spec_validator import validate, OpenAPIV31SpecValidator\n\
+             d = json.load(open(sys.argv[1]))\n\
+             assert d['openapi'].startswith('3.1'), d['openapi']\n\
+             validate(d, cls=OpenAPIV31SpecValidator)\n\
+             print('valid')",
+        ])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "openapi-spec-validator rejects the document:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn every_error_is_a_listed_problem() {
+    let doc: serde_json::Value = serde_json::to_value(spat::api::openapi()).unwrap();
+    let mut ops = 0;
+    for (path, item) in doc["paths"].as_object().unwrap() {
+        for (method, op) in item.as_object().unwrap() {
+            ops += 1;
+            for (code, r) in op["responses"].as_object().unwrap() {
+                let n: u16 = code
+                    .parse()
+                    .unwrap_or_else(|_| panic!("{method} {path}: status {code:?} is not one code"));
+                assert!(
+                    r["description"].as_str().is_some_and(|d| !d.is_empty()),
+                    "{method} {path} {code}: no description"
+                );
+                if n >= 400 {
+                    let content = r["content"].as_object().unwrap();
+                    assert_eq!(
+                        content.keys().collect::<Vec<_>>(),
+                        ["application/problem+json"],
+                        "{method} {path} {code}"
+                    );
+                    assert_eq!(
+                        content["application/problem+json"]["schema"]["$ref"],
+                        "#/components/schemas/Problem"
+                    );
+                }
+            }
+        }
+    }
+    assert!(ops > 40);
+    let strategy = &doc["components"]["schemas"]["PlanStrategy"]["enum"];
+    assert_eq!(strategy, &serde_json::json!(["optimal", "greedy"]));
+}
+
+/// Counts the 2xx answers per write operation from the server's own request metrics.
+async fn write_successes(server: &Server) -> BTreeMap<String, u64> {
+    let (status, body) = server.call("GET", "/metrics", None, None).await;
+    assert_eq!(status, 200);
+    let text = body.as_str().unwrap_or_default().to_string();
+    let mut out = BTreeMap::new();
+    for line in text.lines() {
+        let Some(rest) = line.strip_prefix("spat_http_requests_total{") else {
+            continue;
+        };
+        let Some((labels, n)) = rest.split_once("} ") else {
+            continue;
+        };
+        let label = |k: &str| {
+            labels
+                .split(',')
+                .find_map(|kv| kv.strip_prefix(&format!("{k}=\"")))
+                .map(|v| v.trim_end_matches('"').to_string())
+                .unwrap_or_default()
+        };
+        let (method, route, status) = (label("method"), label("route"), label("status"));
+        if method == "GET" || !route.starts_with("/api/") {
+            continue;
+        }
+        let e = out.entry(format!("{method} {route}")).or_insert(0);
+        if status.starts_with('2') {
+            *e += n.trim().parse::<u64>().unwrap_or(0);
+        }
+    }
+    out
+}
+
+/// Runs schemathesis against a live server on `url` (demo data loaded first, so ids and
+/// names in the document's examples exist) and fails on any finding.
+async fn fuzz(url: &str, backend: &str) {
+    let store = spat::store::connect(url).await.unwrap();
+    spat::demo_load::load_with(store.as_ref(), 7, false)
+        .await
+        .unwrap();
+    drop(store);
+    let server = Server::start(
+        url,
+        &["--workers", "0", "--placement-rate", "10000"],
+    )
+    .await;
+    let base = format!("http://127.0.0.1:{}", server.port);
+    let (_dir, doc) = document_file();
+    let out = Command::new(python())
+        .args(["-m", "schemathesis.cli", "run"])
+        .arg(&doc)
+        .args(["--url", &base])
+        .args(["--checks", "all"])
+        // Schema-valid bodies that break a rule no JSON Schema can state (a snapshot
+        // naming a surface the environment lacks, a name used twice in a layout) are
+        // rightly a 422; that check would call them failures.
+        .args(["--exclude-checks", "positive_data_acceptance"])
+        .args(["--phases", "examples,coverage,fuzzing,stateful"])
+        .args(["--max-examples", "8", "--max-time", "90", "--seed", "7"])
+        .args(["--request-timeout", "20", "--warnings", "off"])
+        .args(["-H", &format!("Authorization: Bearer {ADMIN}")])
+        .output()
+        .expect("run schemathesis");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let counts = write_successes(&server).await;
+    eprintln!("schemathesis on {backend}:\n{stdout}");
+    eprintln!("2xx per write operation on {backend}:");
+    for (op, n) in &counts {
+        eprintln!("  {n:>6}  {op}");
+    }
+    assert!(
+        out.status.success(),
+        "schemathesis found failures on {backend} (see above)\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn schemathesis_finds_nothing_on_sqlite() {
+    if !have("schemathesis") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let url = format!("sqlite://{}", dir.path().join("spat.db").display());
+    fuzz(&url, "sqlite").await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn schemathesis_finds_nothing_on_postgres() {
+    if !have("schemathesis") {
+        return;
+    }
+    let Some(db) = common::fresh_pg().await else {
+        return;
+    };
+    fuzz(&db.url, "postgres").await;
+}
