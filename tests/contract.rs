@@ -134,7 +134,11 @@ async fn write_successes(server: &Server) -> BTreeMap<String, u64> {
         if method == "GET" || !route.starts_with("/api/") {
             continue;
         }
-        let e = out.entry(format!("{method} {route}")).or_insert(0);
+        let op = format!("{method} {route}");
+        if !WRITES.contains(&op.as_str()) {
+            continue;
+        }
+        let e = out.entry(op).or_insert(0);
         if status.starts_with('2') {
             *e += n.trim().parse::<u64>().unwrap_or(0);
         }
@@ -152,13 +156,30 @@ async fn fuzz(url: &str, backend: &str) {
     drop(store);
     let server = Server::start(
         url,
-        &["--workers", "0", "--placement-rate", "10000"],
+        &["--workers", "1", "--debounce-ms", "100", "--placement-rate", "10000"],
     )
     .await;
     let base = format!("http://127.0.0.1:{}", server.port);
-    let (_dir, doc) = document_file();
+    let (dir, doc) = document_file();
+    // The admin token on every operation except the robot's and a crowd session's, which
+    // carry their own token (tests/python/contract_hooks.py makes those requests).
+    let config = dir.path().join("schemathesis.toml");
+    std::fs::write(
+        &config,
+        format!(
+            "[[operations]]\nexclude-path-regex = '^/api/v1/(sessions/|environments/\\{{id\\}}/(snapshots|moves)$)'\nheaders = {{ Authorization = \"Bearer {ADMIN}\" }}\n"
+        ),
+    )
+    .unwrap();
+    let hooks = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/python");
     let out = Command::new(python())
-        .args(["-m", "schemathesis.cli", "run"])
+        .env("PYTHONPATH", &hooks)
+        .env("SCHEMATHESIS_HOOKS", "contract_hooks")
+        .env("SPAT_BASE", &base)
+        .env("SPAT_ADMIN", ADMIN)
+        .args(["-m", "schemathesis.cli", "--config-file"])
+        .arg(&config)
+        .arg("run")
         .arg(&doc)
         .args(["--url", &base])
         .args(["--checks", "all"])
@@ -169,7 +190,6 @@ async fn fuzz(url: &str, backend: &str) {
         .args(["--phases", "examples,coverage,fuzzing,stateful"])
         .args(["--max-examples", "8", "--max-time", "90", "--seed", "7"])
         .args(["--request-timeout", "20", "--warnings", "off"])
-        .args(["-H", &format!("Authorization: Bearer {ADMIN}")])
         .output()
         .expect("run schemathesis");
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -184,7 +204,33 @@ async fn fuzz(url: &str, backend: &str) {
         "schemathesis found failures on {backend} (see above)\n{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    for op in WRITES {
+        assert!(
+            counts.get(*op).copied().unwrap_or(0) > 0,
+            "schemathesis never got a 2xx from {op} on {backend}"
+        );
+    }
 }
+
+/// The write operations the fuzzer must get past validation at least once.
+const WRITES: &[&str] = &[
+    "POST /api/v1/worlds",
+    "POST /api/v1/worlds/{id}/configurations",
+    "DELETE /api/v1/worlds/{id}",
+    "POST /api/v1/items",
+    "POST /api/v1/tasks",
+    "DELETE /api/v1/tasks/{id}",
+    "POST /api/v1/tasks/{id}/sessions",
+    "POST /api/v1/sessions/{id}/placements",
+    "POST /api/v1/sessions/{id}/complete",
+    "POST /api/v1/tasks/{id}/import",
+    "POST /api/v1/tasks/{id}/train",
+    "PUT /api/v1/tasks/{id}/pins/{item}",
+    "DELETE /api/v1/tasks/{id}/pins/{item}",
+    "POST /api/v1/environments",
+    "POST /api/v1/environments/{id}/snapshots",
+    "POST /api/v1/environments/{id}/moves",
+];
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn schemathesis_finds_nothing_on_sqlite() {
