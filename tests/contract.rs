@@ -10,6 +10,7 @@ mod common;
 
 use common::ADMIN;
 use common::process::Server;
+use serde_json::json;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::process::Command;
@@ -146,37 +147,130 @@ async fn write_successes(server: &Server) -> BTreeMap<String, u64> {
     out
 }
 
+/// The fixtures whose tokens the schemathesis configuration names: an environment (robot
+/// token), a crowd session to post into, and one with every item placed, to complete.
+async fn bearer_fixtures(server: &Server) -> serde_json::Value {
+    let (_, tasks) = server
+        .call("GET", "/api/v1/tasks?limit=1", None, None)
+        .await;
+    let task = &tasks["items"][0];
+    let (_, configs) = server
+        .call(
+            "GET",
+            &format!("/api/v1/worlds/{}/configurations", task["world_id"]),
+            None,
+            None,
+        )
+        .await;
+    let surfaces: Vec<_> = configs[0]["layout"]["rooms"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|r| {
+            r["surface"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|s| s["name"].clone())
+        })
+        .take(3)
+        .collect();
+    let items: Vec<_> = task["items"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|i| i["item"].clone())
+        .take(3)
+        .collect();
+    let (status, env) = server
+        .call(
+            "POST",
+            "/api/v1/environments",
+            Some(ADMIN),
+            Some(&json!({"name": "Contract flat", "surfaces": surfaces, "items": items})),
+        )
+        .await;
+    assert_eq!(status, 201, "{env}");
+    let start = format!("/api/v1/tasks/{}/sessions", task["id"]);
+    let (_, s1) = server.call("POST", &start, None, None).await;
+    let (status, s2) = server.call("POST", &start, None, None).await;
+    assert_eq!(status, 201, "{s2}");
+    let surface = &s2["configuration"]["layout"]["rooms"][0]["surface"][0]["name"];
+    let mut seq = 0;
+    for it in s2["items"].as_array().unwrap() {
+        for _ in 0..it["count"].as_i64().unwrap() {
+            let p = json!({"item": it["item"], "surface": surface,
+                "pose": {"x": 0.0, "y": 0.0, "theta": 0.0}, "seq": seq});
+            let path = format!("/api/v1/sessions/{}/placements", s2["session"]["id"]);
+            let (status, body) = server
+                .call("POST", &path, s2["token"].as_str(), Some(&p))
+                .await;
+            assert_eq!(status, 201, "{body}");
+            seq += 1;
+        }
+    }
+    json!({"env": env, "s1": s1, "s2": s2})
+}
+
 /// Runs schemathesis against a live server on `url` (demo data loaded first, so ids and
 /// names in the document's examples exist) and fails on any finding.
 async fn fuzz(url: &str, backend: &str) {
     let store = spat::store::connect(url).await.unwrap();
-    spat::demo_load::load_with(store.as_ref(), 7, false)
-        .await
-        .unwrap();
+    // The demo with its crowd, so the fixtures can train a template and pin a model of it.
+    spat::demo_load::load(store.as_ref(), 7).await.unwrap();
     drop(store);
     let server = Server::start(
         url,
-        &["--workers", "1", "--debounce-ms", "100", "--placement-rate", "10000"],
+        &[
+            "--workers",
+            "1",
+            "--debounce-ms",
+            "100",
+            "--placement-rate",
+            "10000",
+        ],
     )
     .await;
     let base = format!("http://127.0.0.1:{}", server.port);
     let (dir, doc) = document_file();
-    // The admin token on every operation except the robot's and a crowd session's, which
-    // carry their own token (tests/python/contract_hooks.py makes those requests).
-    let config = dir.path().join("schemathesis.toml");
-    std::fs::write(
-        &config,
-        format!(
-            "[[operations]]\nexclude-path-regex = '^/api/v1/(sessions/|environments/\\{{id\\}}/(snapshots|moves)$)'\nheaders = {{ Authorization = \"Bearer {ADMIN}\" }}\n"
+    let fixtures = bearer_fixtures(&server).await;
+    let before = write_successes(&server).await;
+    // Each operation gets the token it needs through the configuration, so schemathesis's
+    // auth checks can take it away: the robot's on its calls, each crowd session's on its
+    // own, the admin token everywhere else (tests/python/contract_hooks.py makes the
+    // valid requests).
+    let robot = fixtures["env"]["robot_token"].as_str().unwrap();
+    let s1 = fixtures["s1"]["token"].as_str().unwrap();
+    let s2 = fixtures["s2"]["token"].as_str().unwrap();
+    let rules = [
+        (
+            "exclude",
+            r"^/api/v1/(sessions/|environments/\{id\}/(snapshots|moves)$)",
+            ADMIN,
         ),
-    )
-    .unwrap();
+        (
+            "include",
+            r"^/api/v1/environments/\{id\}/(snapshots|moves)$",
+            robot,
+        ),
+        ("include", r"^/api/v1/sessions/\{id\}(/placements)?$", s1),
+        ("include", r"^/api/v1/sessions/\{id\}/complete$", s2),
+    ];
+    let config = dir.path().join("schemathesis.toml");
+    let text: String = rules
+        .iter()
+        .map(|(how, re, token)| {
+            format!("[[operations]]\n{how}-path-regex = '{re}'\nheaders = {{ Authorization = \"Bearer {token}\" }}\n")
+        })
+        .collect();
+    std::fs::write(&config, text).unwrap();
     let hooks = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/python");
     let out = Command::new(python())
         .env("PYTHONPATH", &hooks)
         .env("SCHEMATHESIS_HOOKS", "contract_hooks")
         .env("SPAT_BASE", &base)
         .env("SPAT_ADMIN", ADMIN)
+        .env("SPAT_FIXTURES", fixtures.to_string())
         .args(["-m", "schemathesis.cli", "--config-file"])
         .arg(&config)
         .arg("run")
@@ -193,7 +287,13 @@ async fn fuzz(url: &str, backend: &str) {
         .output()
         .expect("run schemathesis");
     let stdout = String::from_utf8_lossy(&out.stdout);
-    let counts = write_successes(&server).await;
+    // What the run got, less what the fixtures above wrote.
+    let mut counts = write_successes(&server).await;
+    for (op, n) in &before {
+        if let Some(c) = counts.get_mut(op) {
+            *c -= n;
+        }
+    }
     eprintln!("schemathesis on {backend}:\n{stdout}");
     eprintln!("2xx per write operation on {backend}:");
     for (op, n) in &counts {

@@ -211,7 +211,11 @@ fn complete(doc: &mut Value) {
         };
         let mut merged = json!({"type": "object", "properties": {}, "additionalProperties": false});
         for part in parts {
-            let part = if part.get("$ref").is_some() { world.clone() } else { part };
+            let part = if part.get("$ref").is_some() {
+                world.clone()
+            } else {
+                part
+            };
             for (k, v) in part["properties"].as_object().into_iter().flatten() {
                 merged["properties"][k] = v.clone();
             }
@@ -226,7 +230,6 @@ fn complete(doc: &mut Value) {
         *s = merged;
     }
 }
-
 
 /// `app/validate.rs::name` as a regular expression: no control character, at least one
 /// character that is not white space.

@@ -56,14 +56,10 @@ def fixtures():
     task = call("GET", "/api/v1/tasks?limit=1")["items"][0]
     surfaces = [s["name"] for room in config["layout"]["rooms"] for s in room["surface"]]
     items = [i["item"] for i in task["items"]]
-    env = call("POST", "/api/v1/environments",
-               {"name": unique("Contract flat"), "surfaces": surfaces[:3], "items": items[:3]})
-    # One session to post a placement into, one filled to completion.
-    s1 = call("POST", f"/api/v1/tasks/{task['id']}/sessions", token=None)
-    s2 = call("POST", f"/api/v1/tasks/{task['id']}/sessions", token=None)
-    s2_surface = s2["configuration"]["layout"]["rooms"][0]["surface"][0]["name"]
-    for p in all_placements(s2["items"], s2_surface):
-        call("POST", f"/api/v1/sessions/{s2['session']['id']}/placements", p, token=s2["token"])
+    # The robot's environment and the two crowd sessions come from the test, which puts
+    # their tokens in the schemathesis configuration.
+    made = json.loads(os.environ["SPAT_FIXTURES"])
+    env, s1, s2 = made["env"], made["s1"], made["s2"]
     doomed_world = call("POST", "/api/v1/worlds", {
         "name": unique("Doomed world"),
         "configurations": [{"name": "only", "rooms": config["layout"]["rooms"]}]})
@@ -87,10 +83,6 @@ def fixtures():
     return _fixtures
 
 
-def robot(f):
-    return {"Authorization": "Bearer " + f["env"]["robot_token"]}
-
-
 def examples_for(method, path, f):
     """(path parameters, headers, body) of valid requests for one operation."""
     task_id, world_id, env_id = f["task"]["id"], f["world"]["id"], f["env"]["environment"]["id"]
@@ -112,10 +104,10 @@ def examples_for(method, path, f):
         ("DELETE", "/api/v1/tasks/{id}"): [({"id": f["doomed_task"]["id"]}, {}, None)],
         ("POST", "/api/v1/tasks/{id}/sessions"): [({"id": task_id}, {}, None)],
         ("POST", "/api/v1/sessions/{id}/placements"): [(
-            {"id": s1["session"]["id"]}, {"Authorization": "Bearer " + s1["token"]},
+            {"id": s1["session"]["id"]}, {},
             all_placements(s1["items"], f["s1_surface"])[0])],
         ("POST", "/api/v1/sessions/{id}/complete"): [(
-            {"id": s2["session"]["id"]}, {"Authorization": "Bearer " + s2["token"]}, None)],
+            {"id": s2["session"]["id"]}, {}, None)],
         ("POST", "/api/v1/tasks/{id}/import"): [(
             {"id": task_id}, {"Idempotency-Key": uuid.uuid4().hex},
             [{"configuration_id": s2["configuration"]["id"], "external_id": unique("lab"),
@@ -128,9 +120,9 @@ def examples_for(method, path, f):
         ("POST", "/api/v1/environments"): [({}, {}, {
             "name": unique("Flat of a robot"), "surfaces": surfaces[:2], "items": items[:2]})],
         ("POST", "/api/v1/environments/{id}/snapshots"): [(
-            {"id": env_id}, robot(f), {"surface": surfaces[0], "items": items[:1]})],
+            {"id": env_id}, {}, {"surface": surfaces[0], "items": items[:1]})],
         ("POST", "/api/v1/environments/{id}/moves"): [(
-            {"id": env_id}, robot(f), {"item": items[0], "from": surfaces[0], "to": surfaces[1]})],
+            {"id": env_id}, {}, {"item": items[0], "from": surfaces[0], "to": surfaces[1]})],
     }
     return table.get((method, path), [])
 
