@@ -352,3 +352,113 @@ async fn schemathesis_finds_nothing_on_postgres() {
     };
     fuzz(&db.url, "postgres").await;
 }
+
+/// Every file under `dir`, relative path → contents.
+fn tree(dir: &std::path::Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                if p.file_name().is_some_and(|n| n != "__pycache__") {
+                    stack.push(p);
+                }
+            } else {
+                out.insert(
+                    p.strip_prefix(dir).unwrap().to_path_buf(),
+                    std::fs::read(&p).unwrap(),
+                );
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn python_client_is_generated_from_the_document() {
+    if !have("openapi_python_client") {
+        return;
+    }
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("spat-client");
+    let run = Command::new("bash")
+        .arg(root.join("clients/python/generate.sh"))
+        .arg(&out)
+        .env("PYTHON", python())
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let fresh = tree(&out);
+    let committed = tree(&root.join("clients/python/spat-client"));
+    let differ: Vec<_> = fresh
+        .keys()
+        .chain(committed.keys())
+        .filter(|k| fresh.get(*k) != committed.get(*k))
+        .collect();
+    assert!(
+        differ.is_empty(),
+        "clients/python/spat-client differs from what openapi/openapi.json generates ({differ:?}); run clients/python/generate.sh and commit it"
+    );
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn robot_example_runs_against_a_live_server() {
+    if !have("httpx") || !have("attrs") {
+        return;
+    }
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    let url = format!("sqlite://{}", dir.path().join("spat.db").display());
+    let store = spat::store::connect(&url).await.unwrap();
+    let demo = spat::demo_load::load(store.as_ref(), 7).await.unwrap();
+    drop(store);
+    let server = Server::start(&url, &[]).await;
+    // The example reads the napkin task's template: train it first.
+    let napkin = demo.tasks["napkin"];
+    let (status, job) = server
+        .call(
+            "POST",
+            &format!("/api/v1/tasks/{napkin}/train"),
+            Some(ADMIN),
+            None,
+        )
+        .await;
+    assert_eq!(status, 202, "{job}");
+    let started = std::time::Instant::now();
+    loop {
+        let (_, j) = server
+            .call("GET", &format!("/api/v1/jobs/{}", job["id"]), None, None)
+            .await;
+        if j["state"] == "succeeded" {
+            break;
+        }
+        assert!(j["state"] != "failed", "{j}");
+        assert!(
+            started.elapsed().as_secs() < 120,
+            "training did not finish: {j}"
+        );
+        tokio::time::sleep(std::time::Duration::from_millis(100)).await;
+    }
+    let out = Command::new(python())
+        .arg(root.join("clients/python/examples/robot.py"))
+        .arg(format!("http://127.0.0.1:{}", server.port))
+        .arg(ADMIN)
+        .env("PYTHONPATH", root.join("clients/python/spat-client"))
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    eprintln!("{stdout}");
+    assert!(
+        out.status.success(),
+        "the robot example failed:\n{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("where is"), "{stdout}");
+    assert!(stdout.contains("plan: "), "{stdout}");
+}

@@ -1,0 +1,132 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar, BinaryIO, TextIO, TYPE_CHECKING, Generator
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+from ..types import UNSET, Unset
+
+from typing import cast
+
+
+
+
+
+
+T = TypeVar("T", bound="PagedEnvironmentViewItemsItem")
+
+
+
+@_attrs_define
+class PagedEnvironmentViewItemsItem:
+    """ An environment with its snapshot count.
+
+        Attributes:
+            created_at (int):
+            id (int):
+            items (list[str]):
+            name (str):
+            seed (int): Seed of the environment's removal-time samples (Alg. 5), so replays are exact.
+            surfaces (list[str]):
+            snapshots (int):
+     """
+
+    created_at: int
+    id: int
+    items: list[str]
+    name: str
+    seed: int
+    surfaces: list[str]
+    snapshots: int
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+
+
+
+
+    def to_dict(self) -> dict[str, Any]:
+        created_at = self.created_at
+
+        id = self.id
+
+        items = self.items
+
+
+
+        name = self.name
+
+        seed = self.seed
+
+        surfaces = self.surfaces
+
+
+
+        snapshots = self.snapshots
+
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update({
+            "created_at": created_at,
+            "id": id,
+            "items": items,
+            "name": name,
+            "seed": seed,
+            "surfaces": surfaces,
+            "snapshots": snapshots,
+        })
+
+        return field_dict
+
+
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        d = dict(src_dict)
+        created_at = d.pop("created_at")
+
+        id = d.pop("id")
+
+        items = cast(list[str], d.pop("items"))
+
+
+        name = d.pop("name")
+
+        seed = d.pop("seed")
+
+        surfaces = cast(list[str], d.pop("surfaces"))
+
+
+        snapshots = d.pop("snapshots")
+
+        paged_environment_view_items_item = cls(
+            created_at=created_at,
+            id=id,
+            items=items,
+            name=name,
+            seed=seed,
+            surfaces=surfaces,
+            snapshots=snapshots,
+        )
+
+
+        paged_environment_view_items_item.additional_properties = d
+        return paged_environment_view_items_item
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties

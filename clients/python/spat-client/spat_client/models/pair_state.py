@@ -1,0 +1,174 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar, BinaryIO, TextIO, TYPE_CHECKING, Generator
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+from ..types import UNSET, Unset
+
+from ..types import UNSET, Unset
+from typing import cast
+
+
+
+
+
+
+T = TypeVar("T", bound="PairState")
+
+
+
+@_attrs_define
+class PairState:
+    """ The persistence model of one (item, surface) pair.
+
+        Attributes:
+            first_seen (int):
+            item (str):
+            last_seen (int):
+            mu_history (list[float]): Every μ estimate so far, oldest first (ms). The last one is `mu`.
+            observations (int): Number of observations in which the item was seen on the surface.
+            present (bool): Marked present (seen at the latest applied observation of the surface).
+            removals (int): Number of removals (sampled or exact) folded into μ.
+            surface (str):
+            mu (float | None | Unset): Current μ in ms; `null` in JSON means ∞ (never seen to leave, P = 1).
+            tod (list[int] | Unset): Sightings per 15-minute time-of-day bin (UTC), for the context model; empty until
+                the first sighting.
+     """
+
+    first_seen: int
+    item: str
+    last_seen: int
+    mu_history: list[float]
+    observations: int
+    present: bool
+    removals: int
+    surface: str
+    mu: float | None | Unset = UNSET
+    tod: list[int] | Unset = UNSET
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+
+
+
+
+    def to_dict(self) -> dict[str, Any]:
+        first_seen = self.first_seen
+
+        item = self.item
+
+        last_seen = self.last_seen
+
+        mu_history = self.mu_history
+
+
+
+        observations = self.observations
+
+        present = self.present
+
+        removals = self.removals
+
+        surface = self.surface
+
+        mu: float | None | Unset
+        if isinstance(self.mu, Unset):
+            mu = UNSET
+        else:
+            mu = self.mu
+
+        tod: list[int] | Unset = UNSET
+        if not isinstance(self.tod, Unset):
+            tod = self.tod
+
+
+
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update({
+            "first_seen": first_seen,
+            "item": item,
+            "last_seen": last_seen,
+            "mu_history": mu_history,
+            "observations": observations,
+            "present": present,
+            "removals": removals,
+            "surface": surface,
+        })
+        if mu is not UNSET:
+            field_dict["mu"] = mu
+        if tod is not UNSET:
+            field_dict["tod"] = tod
+
+        return field_dict
+
+
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        d = dict(src_dict)
+        first_seen = d.pop("first_seen")
+
+        item = d.pop("item")
+
+        last_seen = d.pop("last_seen")
+
+        mu_history = cast(list[float], d.pop("mu_history"))
+
+
+        observations = d.pop("observations")
+
+        present = d.pop("present")
+
+        removals = d.pop("removals")
+
+        surface = d.pop("surface")
+
+        def _parse_mu(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        mu = _parse_mu(d.pop("mu", UNSET))
+
+
+        tod = cast(list[int], d.pop("tod", UNSET))
+
+
+        pair_state = cls(
+            first_seen=first_seen,
+            item=item,
+            last_seen=last_seen,
+            mu_history=mu_history,
+            observations=observations,
+            present=present,
+            removals=removals,
+            surface=surface,
+            mu=mu,
+            tod=tod,
+        )
+
+
+        pair_state.additional_properties = d
+        return pair_state
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties

@@ -1,0 +1,93 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar, BinaryIO, TextIO, TYPE_CHECKING, Generator
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+from ..types import UNSET, Unset
+
+from ..types import UNSET, Unset
+from typing import cast
+
+
+
+
+
+
+T = TypeVar("T", bound="SnapshotInput")
+
+
+
+@_attrs_define
+class SnapshotInput:
+    """ What a robot saw on one surface.
+
+        Attributes:
+            items (list[str]): Items seen on the surface (may be empty).
+            surface (str):
+            observed_at (int | None | Unset): When the robot looked, epoch milliseconds (default: now).
+     """
+
+    items: list[str]
+    surface: str
+    observed_at: int | None | Unset = UNSET
+
+
+
+
+
+    def to_dict(self) -> dict[str, Any]:
+        items = self.items
+
+
+
+        surface = self.surface
+
+        observed_at: int | None | Unset
+        if isinstance(self.observed_at, Unset):
+            observed_at = UNSET
+        else:
+            observed_at = self.observed_at
+
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update({
+            "items": items,
+            "surface": surface,
+        })
+        if observed_at is not UNSET:
+            field_dict["observed_at"] = observed_at
+
+        return field_dict
+
+
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        d = dict(src_dict)
+        items = cast(list[str], d.pop("items"))
+
+
+        surface = d.pop("surface")
+
+        def _parse_observed_at(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        observed_at = _parse_observed_at(d.pop("observed_at", UNSET))
+
+
+        snapshot_input = cls(
+            items=items,
+            surface=surface,
+            observed_at=observed_at,
+        )
+
+        return snapshot_input
+
