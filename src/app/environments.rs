@@ -40,9 +40,10 @@ pub struct EnvironmentView {
 #[serde(deny_unknown_fields)]
 pub struct SnapshotInput {
     pub surface: String,
-    /// When the robot looked, epoch milliseconds (default: now).
+    /// When the robot looked: epoch milliseconds or RFC 3339 (default: now). Stored and
+    /// answered as epoch milliseconds.
     #[serde(default)]
-    pub observed_at: Option<i64>,
+    pub observed_at: Option<validate::TimeInput>,
     /// Items seen on the surface (may be empty).
     pub items: Vec<String>,
 }
@@ -160,7 +161,10 @@ impl App {
                 ));
             }
         }
-        let observed_at = check_time("observed_at", s.observed_at.unwrap_or_else(now_ms))?;
+        let observed_at = match &s.observed_at {
+            Some(t) => validate::time("observed_at", t)?,
+            None => check_time("observed_at", now_ms())?,
+        };
         let snap = NewSnapshot {
             surface: s.surface,
             observed_at,

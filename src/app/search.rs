@@ -8,7 +8,7 @@ use crate::store::{EnvironmentRecord, SnapshotRecord, now_ms};
 use serde::{Deserialize, Serialize};
 use spat_core::search::{
     Curve, GapStats, PairState, QueryContext, Removal, Strategy, Suggestion, SurfaceClock,
-    default_window, millis_from_f64, persistence_curve, suggest,
+    default_window, persistence_curve, suggest,
 };
 use utoipa::{IntoParams, ToSchema};
 
@@ -17,7 +17,8 @@ use utoipa::{IntoParams, ToSchema};
 pub struct SearchQuery {
     /// The item to look for (one of the environment's items).
     pub item: Option<String>,
-    /// Query time, epoch milliseconds (default: now).
+    /// Query time: epoch milliseconds or RFC 3339 (default: now).
+    #[param(value_type = Option<validate::TimeInput>)]
     pub at: Option<String>,
     /// `tpm` (default), `last_seen`, `most_frequent`, `random`, `tp_random` or `context`.
     pub strategy: Option<String>,
@@ -51,9 +52,12 @@ pub struct ModelsView {
 pub struct CurveQuery {
     pub item: Option<String>,
     pub surface: Option<String>,
-    /// Window start, epoch ms (default: the last sighting).
+    /// Window start: epoch milliseconds or RFC 3339 (default: the last sighting).
+    #[param(value_type = Option<validate::TimeInput>)]
     pub from: Option<String>,
-    /// Window end, epoch ms (default: 5 μ after the last sighting; 1 day if μ = ∞).
+    /// Window end: epoch milliseconds or RFC 3339 (default: 5 μ after the last
+    /// sighting; 1 day if μ = ∞).
+    #[param(value_type = Option<validate::TimeInput>)]
     pub to: Option<String>,
     /// Number of points, 2–10000 (default 100).
     pub points: Option<String>,
@@ -68,9 +72,9 @@ pub struct MoveInput {
     pub from: String,
     /// The surface it put the item on.
     pub to: String,
-    /// When, epoch milliseconds (default: now).
+    /// When: epoch milliseconds or RFC 3339 (default: now).
     #[serde(default)]
-    pub at: Option<i64>,
+    pub at: Option<validate::TimeInput>,
 }
 
 /// What a robot move did.
@@ -88,15 +92,9 @@ pub struct MoveResult {
     pub pairs: Vec<PairState>,
 }
 
-/// A client time: a finite number of epoch milliseconds between 1970 and 2500.
+/// A query-string time: epoch milliseconds or RFC 3339 (`validate::time_text`).
 fn parse_time(field: &str, v: Option<&str>) -> AppResult<Option<i64>> {
-    let Some(v) = v else { return Ok(None) };
-    let x: f64 = v
-        .trim()
-        .parse()
-        .map_err(|_| AppError::invalid(field, "must be a number of epoch milliseconds"))?;
-    let t = millis_from_f64(x).map_err(|e| AppError::invalid(field, e.to_string()))?;
-    check_time(field, t).map(Some)
+    v.map(|v| validate::time_text(field, v)).transpose()
 }
 
 fn known_item(env: &EnvironmentRecord, field: &str, item: Option<&str>) -> AppResult<String> {
@@ -247,7 +245,10 @@ impl App {
         if from == to {
             return Err(AppError::invalid("to", "must differ from `from`"));
         }
-        let at = check_time("at", m.at.unwrap_or_else(now_ms))?;
+        let at = match &m.at {
+            Some(t) => validate::time("at", t)?,
+            None => check_time("at", now_ms())?,
+        };
         let snap = persistence::move_snapshot(&item, &from, &to, at, key);
         let slot = MoveSlot::default();
         let update = persistence::move_update(&item, &from, &to, at, slot.clone());

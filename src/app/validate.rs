@@ -177,3 +177,185 @@ pub fn names(field: &str, v: &[String]) -> AppResult<()> {
     }
     Ok(())
 }
+
+/// A client time as sent in a body: epoch milliseconds (a JSON integer; an integral
+/// number such as `1.7e12` is the same integer) or an RFC 3339 date-time string
+/// (`2026-12-16T09:30:00Z`, `…+01:00`, at most millisecond precision). [`time`] turns it
+/// into epoch milliseconds or a 422 naming the field.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(untagged)]
+pub enum TimeInput {
+    Millis(i64),
+    Number(f64),
+    Text(String),
+}
+
+impl utoipa::PartialSchema for TimeInput {
+    fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+        serde_json::from_value(serde_json::json!({
+            "description": "Epoch milliseconds (an integer, 1970–2500) or an RFC 3339 date-time string with at most millisecond precision.",
+            "oneOf": [
+                {"type": "integer", "format": "int64", "minimum": 0, "maximum": MAX_TIME_MS},
+                {"type": "string", "format": "date-time"}
+            ],
+            "example": 1_797_400_000_000i64
+        }))
+        .expect("a schema")
+    }
+}
+
+impl utoipa::ToSchema for TimeInput {}
+
+const MAX_TIME_MS: i64 = 16_725_225_600_000;
+const TIME_RULE: &str =
+    "must be epoch milliseconds (an integer) or an RFC 3339 date-time, between 1970 and 2500";
+
+/// Epoch milliseconds of a body time (see [`TimeInput`]).
+pub fn time(field: &str, v: &TimeInput) -> AppResult<i64> {
+    let t = match v {
+        TimeInput::Millis(t) => *t,
+        TimeInput::Number(x) if x.is_finite() && x.fract() == 0.0 && x.abs() < 9.0e15 => *x as i64,
+        TimeInput::Number(x) if x.is_finite() && x.fract() != 0.0 => {
+            return Err(AppError::invalid(
+                field,
+                format!("{x} has a fraction of a millisecond; {TIME_RULE}"),
+            ));
+        }
+        TimeInput::Number(_) => return Err(AppError::invalid(field, TIME_RULE)),
+        TimeInput::Text(s) => return time_text(field, s),
+    };
+    check_time(field, t).map_err(|_| AppError::invalid(field, TIME_RULE))
+}
+
+/// Epoch milliseconds of a query-string time: digits (epoch ms) or RFC 3339.
+pub fn time_text(field: &str, s: &str) -> AppResult<i64> {
+    let s = s.trim();
+    let t = if !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit()) {
+        s.parse::<i64>().ok()
+    } else {
+        rfc3339_ms(s)
+    };
+    match t {
+        Some(t) if (0..=MAX_TIME_MS).contains(&t) => Ok(t),
+        _ => Err(AppError::invalid(field, TIME_RULE)),
+    }
+}
+
+/// Parses `YYYY-MM-DDTHH:MM:SS[.fff]` followed by `Z` or `±HH:MM` (RFC 3339 §5.6) into
+/// epoch milliseconds; None when malformed or finer than a millisecond.
+fn rfc3339_ms(s: &str) -> Option<i64> {
+    let b = s.as_bytes();
+    if b.len() < 20 || b[4] != b'-' || b[7] != b'-' || !matches!(b[10], b'T' | b't' | b' ') {
+        return None;
+    }
+    if b[13] != b':' || b[16] != b':' {
+        return None;
+    }
+    let num = |r: std::ops::Range<usize>| -> Option<i64> {
+        let part = s.get(r)?;
+        part.bytes()
+            .all(|c| c.is_ascii_digit())
+            .then(|| part.parse().ok())?
+    };
+    let (y, mo, d) = (num(0..4)?, num(5..7)?, num(8..10)?);
+    let (h, mi, sec) = (num(11..13)?, num(14..16)?, num(17..19)?);
+    let mut i = 19;
+    let mut ms = 0;
+    if b.get(i) == Some(&b'.') {
+        let start = i + 1;
+        let mut end = start;
+        while end < b.len() && b[end].is_ascii_digit() {
+            end += 1;
+        }
+        let frac = &s[start..end];
+        if frac.is_empty() || frac.bytes().skip(3).any(|c| c != b'0') {
+            return None;
+        }
+        let digits: String = frac.chars().chain("000".chars()).take(3).collect();
+        ms = digits.parse::<i64>().ok()?;
+        i = end;
+    }
+    let offset_min = match b.get(i)? {
+        b'Z' | b'z' if i + 1 == b.len() => 0,
+        sign @ (b'+' | b'-') if i + 6 == b.len() && b[i + 3] == b':' => {
+            let v = num(i + 1..i + 3)? * 60 + num(i + 4..i + 6)?;
+            if *sign == b'-' { -v } else { v }
+        }
+        _ => return None,
+    };
+    let leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+    let days_in = [
+        31,
+        if leap { 29 } else { 28 },
+        31,
+        30,
+        31,
+        30,
+        31,
+        31,
+        30,
+        31,
+        30,
+        31,
+    ];
+    if !(1..=12).contains(&mo) || d < 1 || d > days_in[(mo - 1) as usize] {
+        return None;
+    }
+    if h > 23 || mi > 59 || sec > 60 {
+        return None;
+    }
+    // Days from the civil date (proleptic Gregorian), 1970-01-01 = 0.
+    let (yy, mm) = if mo <= 2 {
+        (y - 1, mo + 9)
+    } else {
+        (y, mo - 3)
+    };
+    let era = yy.div_euclid(400);
+    let yoe = yy - era * 400;
+    let doy = (153 * mm + 2) / 5 + d - 1;
+    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+    let days = era * 146_097 + doe - 719_468;
+    let secs = days * 86_400 + h * 3600 + mi * 60 + sec.min(59) - offset_min * 60;
+    Some(secs * 1000 + ms)
+}
+
+#[cfg(test)]
+mod time_tests {
+    use super::*;
+
+    #[test]
+    fn accepts_millis_and_rfc3339() {
+        assert_eq!(rfc3339_ms("1970-01-01T00:00:00Z"), Some(0));
+        assert_eq!(
+            rfc3339_ms("2026-12-16T09:30:00.250Z"),
+            Some(1_797_413_400_250)
+        );
+        assert_eq!(
+            rfc3339_ms("2026-12-16T10:30:00.250+01:00"),
+            Some(1_797_413_400_250)
+        );
+        assert_eq!(
+            time("at", &TimeInput::Number(1.5e12)).unwrap(),
+            1_500_000_000_000
+        );
+        assert_eq!(time("at", &TimeInput::Millis(5)).unwrap(), 5);
+        assert_eq!(time_text("at", "1797413400250").unwrap(), 1_797_413_400_250);
+    }
+
+    #[test]
+    fn rejects_the_rest_naming_the_field() {
+        for bad in [
+            TimeInput::Number(1.5),
+            TimeInput::Millis(-1),
+            TimeInput::Text("yesterday".into()),
+            TimeInput::Text("2026-02-30T00:00:00Z".into()),
+            TimeInput::Text("2026-12-16T09:30:00.0001Z".into()),
+            TimeInput::Text("2026-12-16T09:30:00".into()),
+        ] {
+            match time("observed_at", &bad) {
+                Err(AppError::Invalid { field, .. }) => assert_eq!(field, "observed_at"),
+                other => panic!("{bad:?}: {other:?}"),
+            }
+        }
+    }
+}

@@ -10,6 +10,7 @@ from ..types import UNSET, Unset
 
 from ..types import UNSET, Unset
 from typing import cast
+import datetime
 
 
 
@@ -28,13 +29,13 @@ class MoveInput:
             from_ (str): The surface it took the item from.
             item (str):
             to (str): The surface it put the item on.
-            at (int | None | Unset): When, epoch milliseconds (default: now).
+            at (datetime.datetime | int | None | Unset):
      """
 
     from_: str
     item: str
     to: str
-    at: int | None | Unset = UNSET
+    at: datetime.datetime | int | None | Unset = UNSET
 
 
 
@@ -47,9 +48,11 @@ class MoveInput:
 
         to = self.to
 
-        at: int | None | Unset
+        at: int | None | str | Unset
         if isinstance(self.at, Unset):
             at = UNSET
+        elif isinstance(self.at, datetime.datetime):
+            at = self.at.isoformat()
         else:
             at = self.at
 
@@ -77,12 +80,22 @@ class MoveInput:
 
         to = d.pop("to")
 
-        def _parse_at(data: object) -> int | None | Unset:
+        def _parse_at(data: object) -> datetime.datetime | int | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
                 return data
-            return cast(int | None | Unset, data)
+            try:
+                if not isinstance(data, str):
+                    raise TypeError()
+                componentsschemas_time_input_type_1 = datetime.datetime.fromisoformat(data)
+
+
+
+                return componentsschemas_time_input_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(datetime.datetime | int | None | Unset, data)
 
         at = _parse_at(d.pop("at", UNSET))
 

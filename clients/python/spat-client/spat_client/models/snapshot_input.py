@@ -10,6 +10,7 @@ from ..types import UNSET, Unset
 
 from ..types import UNSET, Unset
 from typing import cast
+import datetime
 
 
 
@@ -27,12 +28,12 @@ class SnapshotInput:
         Attributes:
             items (list[str]): Items seen on the surface (may be empty).
             surface (str):
-            observed_at (int | None | Unset): When the robot looked, epoch milliseconds (default: now).
+            observed_at (datetime.datetime | int | None | Unset):
      """
 
     items: list[str]
     surface: str
-    observed_at: int | None | Unset = UNSET
+    observed_at: datetime.datetime | int | None | Unset = UNSET
 
 
 
@@ -45,9 +46,11 @@ class SnapshotInput:
 
         surface = self.surface
 
-        observed_at: int | None | Unset
+        observed_at: int | None | str | Unset
         if isinstance(self.observed_at, Unset):
             observed_at = UNSET
+        elif isinstance(self.observed_at, datetime.datetime):
+            observed_at = self.observed_at.isoformat()
         else:
             observed_at = self.observed_at
 
@@ -73,12 +76,22 @@ class SnapshotInput:
 
         surface = d.pop("surface")
 
-        def _parse_observed_at(data: object) -> int | None | Unset:
+        def _parse_observed_at(data: object) -> datetime.datetime | int | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
                 return data
-            return cast(int | None | Unset, data)
+            try:
+                if not isinstance(data, str):
+                    raise TypeError()
+                componentsschemas_time_input_type_1 = datetime.datetime.fromisoformat(data)
+
+
+
+                return componentsschemas_time_input_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(datetime.datetime | int | None | Unset, data)
 
         observed_at = _parse_observed_at(d.pop("observed_at", UNSET))
 

@@ -12,6 +12,7 @@ from ...models.curve import Curve
 from ...models.problem import Problem
 from ...types import UNSET, Unset
 from typing import cast
+import datetime
 
 
 
@@ -20,8 +21,8 @@ def _get_kwargs(
     *,
     item: str | Unset = UNSET,
     surface: str | Unset = UNSET,
-    from_: str | Unset = UNSET,
-    to: str | Unset = UNSET,
+    from_: datetime.datetime | int | Unset = UNSET,
+    to: datetime.datetime | int | Unset = UNSET,
     points: str | Unset = UNSET,
 
 ) -> dict[str, Any]:
@@ -35,9 +36,23 @@ def _get_kwargs(
 
     params["surface"] = surface
 
-    params["from"] = from_
+    json_from_: int | str | Unset
+    if isinstance(from_, Unset):
+        json_from_ = UNSET
+    elif isinstance(from_, datetime.datetime):
+        json_from_ = from_.isoformat()
+    else:
+        json_from_ = from_
+    params["from"] = json_from_
 
-    params["to"] = to
+    json_to: int | str | Unset
+    if isinstance(to, Unset):
+        json_to = UNSET
+    elif isinstance(to, datetime.datetime):
+        json_to = to.isoformat()
+    else:
+        json_to = to
+    params["to"] = json_to
 
     params["points"] = points
 
@@ -113,8 +128,8 @@ def sync_detailed(
     client: AuthenticatedClient | Client,
     item: str | Unset = UNSET,
     surface: str | Unset = UNSET,
-    from_: str | Unset = UNSET,
-    to: str | Unset = UNSET,
+    from_: datetime.datetime | int | Unset = UNSET,
+    to: datetime.datetime | int | Unset = UNSET,
     points: str | Unset = UNSET,
 
 ) -> Response[Curve | Problem]:
@@ -125,8 +140,10 @@ def sync_detailed(
         id (int):
         item (str | Unset):
         surface (str | Unset):
-        from_ (str | Unset):
-        to (str | Unset):
+        from_ (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an
+            RFC 3339 date-time string with at most millisecond precision. Example: 1797400000000.
+        to (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
+            3339 date-time string with at most millisecond precision. Example: 1797400000000.
         points (str | Unset):
 
     Raises:
@@ -160,8 +177,8 @@ def sync(
     client: AuthenticatedClient | Client,
     item: str | Unset = UNSET,
     surface: str | Unset = UNSET,
-    from_: str | Unset = UNSET,
-    to: str | Unset = UNSET,
+    from_: datetime.datetime | int | Unset = UNSET,
+    to: datetime.datetime | int | Unset = UNSET,
     points: str | Unset = UNSET,
 
 ) -> Curve | Problem | None:
@@ -172,8 +189,10 @@ def sync(
         id (int):
         item (str | Unset):
         surface (str | Unset):
-        from_ (str | Unset):
-        to (str | Unset):
+        from_ (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an
+            RFC 3339 date-time string with at most millisecond precision. Example: 1797400000000.
+        to (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
+            3339 date-time string with at most millisecond precision. Example: 1797400000000.
         points (str | Unset):
 
     Raises:
@@ -202,8 +221,8 @@ async def asyncio_detailed(
     client: AuthenticatedClient | Client,
     item: str | Unset = UNSET,
     surface: str | Unset = UNSET,
-    from_: str | Unset = UNSET,
-    to: str | Unset = UNSET,
+    from_: datetime.datetime | int | Unset = UNSET,
+    to: datetime.datetime | int | Unset = UNSET,
     points: str | Unset = UNSET,
 
 ) -> Response[Curve | Problem]:
@@ -214,8 +233,10 @@ async def asyncio_detailed(
         id (int):
         item (str | Unset):
         surface (str | Unset):
-        from_ (str | Unset):
-        to (str | Unset):
+        from_ (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an
+            RFC 3339 date-time string with at most millisecond precision. Example: 1797400000000.
+        to (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
+            3339 date-time string with at most millisecond precision. Example: 1797400000000.
         points (str | Unset):
 
     Raises:
@@ -249,8 +270,8 @@ async def asyncio(
     client: AuthenticatedClient | Client,
     item: str | Unset = UNSET,
     surface: str | Unset = UNSET,
-    from_: str | Unset = UNSET,
-    to: str | Unset = UNSET,
+    from_: datetime.datetime | int | Unset = UNSET,
+    to: datetime.datetime | int | Unset = UNSET,
     points: str | Unset = UNSET,
 
 ) -> Curve | Problem | None:
@@ -261,8 +282,10 @@ async def asyncio(
         id (int):
         item (str | Unset):
         surface (str | Unset):
-        from_ (str | Unset):
-        to (str | Unset):
+        from_ (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an
+            RFC 3339 date-time string with at most millisecond precision. Example: 1797400000000.
+        to (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
+            3339 date-time string with at most millisecond precision. Example: 1797400000000.
         points (str | Unset):
 
     Raises:

@@ -12,6 +12,7 @@ from ...models.problem import Problem
 from ...models.suggestion import Suggestion
 from ...types import UNSET, Unset
 from typing import cast
+import datetime
 
 
 
@@ -19,7 +20,7 @@ def _get_kwargs(
     id: int,
     *,
     item: str | Unset = UNSET,
-    at: str | Unset = UNSET,
+    at: datetime.datetime | int | Unset = UNSET,
     strategy: str | Unset = UNSET,
     seed: str | Unset = UNSET,
 
@@ -32,7 +33,14 @@ def _get_kwargs(
 
     params["item"] = item
 
-    params["at"] = at
+    json_at: int | str | Unset
+    if isinstance(at, Unset):
+        json_at = UNSET
+    elif isinstance(at, datetime.datetime):
+        json_at = at.isoformat()
+    else:
+        json_at = at
+    params["at"] = json_at
 
     params["strategy"] = strategy
 
@@ -109,7 +117,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
     item: str | Unset = UNSET,
-    at: str | Unset = UNSET,
+    at: datetime.datetime | int | Unset = UNSET,
     strategy: str | Unset = UNSET,
     seed: str | Unset = UNSET,
 
@@ -121,7 +129,8 @@ def sync_detailed(
     Args:
         id (int):
         item (str | Unset):
-        at (str | Unset):
+        at (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
+            3339 date-time string with at most millisecond precision. Example: 1797400000000.
         strategy (str | Unset):
         seed (str | Unset):
 
@@ -154,7 +163,7 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
     item: str | Unset = UNSET,
-    at: str | Unset = UNSET,
+    at: datetime.datetime | int | Unset = UNSET,
     strategy: str | Unset = UNSET,
     seed: str | Unset = UNSET,
 
@@ -166,7 +175,8 @@ def sync(
     Args:
         id (int):
         item (str | Unset):
-        at (str | Unset):
+        at (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
+            3339 date-time string with at most millisecond precision. Example: 1797400000000.
         strategy (str | Unset):
         seed (str | Unset):
 
@@ -194,7 +204,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
     item: str | Unset = UNSET,
-    at: str | Unset = UNSET,
+    at: datetime.datetime | int | Unset = UNSET,
     strategy: str | Unset = UNSET,
     seed: str | Unset = UNSET,
 
@@ -206,7 +216,8 @@ async def asyncio_detailed(
     Args:
         id (int):
         item (str | Unset):
-        at (str | Unset):
+        at (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
+            3339 date-time string with at most millisecond precision. Example: 1797400000000.
         strategy (str | Unset):
         seed (str | Unset):
 
@@ -239,7 +250,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
     item: str | Unset = UNSET,
-    at: str | Unset = UNSET,
+    at: datetime.datetime | int | Unset = UNSET,
     strategy: str | Unset = UNSET,
     seed: str | Unset = UNSET,
 
@@ -251,7 +262,8 @@ async def asyncio(
     Args:
         id (int):
         item (str | Unset):
-        at (str | Unset):
+        at (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
+            3339 date-time string with at most millisecond precision. Example: 1797400000000.
         strategy (str | Unset):
         seed (str | Unset):
 
