@@ -266,6 +266,8 @@ async fn fuzz(url: &str, backend: &str) {
     std::fs::write(&config, text).unwrap();
     let hooks = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/python");
     let out = Command::new(python())
+        // Schemathesis keeps a cache in its working directory: the temporary one.
+        .current_dir(dir.path())
         .env("PYTHONPATH", &hooks)
         .env("SCHEMATHESIS_HOOKS", "contract_hooks")
         .env("SPAT_BASE", &base)
