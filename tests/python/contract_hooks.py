@@ -120,9 +120,11 @@ def examples_for(method, path, f):
         ("POST", "/api/v1/environments"): [({}, {}, {
             "name": unique("Flat of a robot"), "surfaces": surfaces[:2], "items": items[:2]})],
         ("POST", "/api/v1/environments/{id}/snapshots"): [(
-            {"id": env_id}, {}, {"surface": surfaces[0], "items": items[:1]})],
+            {"id": env_id}, {"Idempotency-Key": uuid.uuid4().hex},
+            {"surface": surfaces[0], "items": items[:1]})],
         ("POST", "/api/v1/environments/{id}/moves"): [(
-            {"id": env_id}, {}, {"item": items[0], "from": surfaces[0], "to": surfaces[1]})],
+            {"id": env_id}, {"Idempotency-Key": uuid.uuid4().hex},
+            {"item": items[0], "from": surfaces[0], "to": surfaces[1]})],
     }
     return table.get((method, path), [])
 
