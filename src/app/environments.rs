@@ -187,6 +187,10 @@ impl App {
         q: SnapshotQuery,
     ) -> AppResult<Paged<SnapshotRecord>> {
         let page = validate::page(q.offset, q.limit)?;
+        // A surface name never holds control characters; PostgreSQL text cannot hold NUL.
+        if let Some(surface) = &q.surface {
+            name("surface", surface)?;
+        }
         self.store.get_environment(id).await?;
         let (items, total) = self
             .store
