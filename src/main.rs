@@ -368,9 +368,8 @@ fn main() -> anyhow::Result<()> {
                 ..ApiConfig::default()
             };
             let grace = Duration::from_millis(shutdown_grace_ms);
-            tokio::runtime::Runtime::new()?.block_on(serve(
-                db, bind, demo, config, workers, grace, rosbridge,
-            ))
+            tokio::runtime::Runtime::new()?
+                .block_on(serve(db, bind, demo, config, workers, grace, rosbridge))
         }
         Command::Healthcheck { bind, timeout_ms } => {
             let ok = tokio::runtime::Builder::new_current_thread()

@@ -106,7 +106,11 @@ pub const RULES: &[Rule] = &[
     rule("GET", "/api/v1/environments/{id}/curve", Env(Read)),
     rule("POST", "/api/v1/environments/{id}/moves", Env(Write)),
     rule("POST", "/api/v1/environments/{id}/sweeps", Env(Write)),
-    rule("POST", "/api/v1/environments/{id}/snapshots/bulk", Env(Write)),
+    rule(
+        "POST",
+        "/api/v1/environments/{id}/snapshots/bulk",
+        Env(Write),
+    ),
     rule("GET", "/api/v1/environments/{id}/events", Env(Read)),
     // Scoped tokens.
     rule("POST", "/api/v1/tokens", Admin),

@@ -17,7 +17,7 @@ use utoipa::ToSchema;
 pub struct SweepInput {
     /// When the robot looked, epoch milliseconds (default: now).
     #[serde(default)]
-    pub observed_at: Option<i64>,
+    pub observed_at: Option<validate::TimeInput>,
     /// One entry per surface looked at (items may be empty: seen empty).
     pub surfaces: Vec<SweepSurface>,
 }
@@ -68,10 +68,10 @@ fn check(
             ));
         }
     }
-    let observed_at = check_time(
-        &format!("{field}observed_at"),
-        s.observed_at.unwrap_or_else(now_ms),
-    )?;
+    let observed_at = match &s.observed_at {
+        Some(t) => validate::time(&format!("{field}observed_at"), t)?,
+        None => check_time(&format!("{field}observed_at"), now_ms())?,
+    };
     Ok(NewSnapshot {
         surface: s.surface,
         observed_at,
@@ -99,7 +99,11 @@ impl App {
                 format!("must list 1 to {} surfaces", env.surfaces.len()),
             ));
         }
-        let observed_at = Some(s.observed_at.unwrap_or_else(now_ms));
+        // One time for the whole sweep (validated once, then shared by every surface).
+        let observed_at = Some(validate::TimeInput::Millis(match &s.observed_at {
+            Some(t) => validate::time("observed_at", t)?,
+            None => now_ms(),
+        }));
         let mut seen = HashSet::new();
         let mut batch = Vec::with_capacity(s.surfaces.len());
         for (i, part) in s.surfaces.into_iter().enumerate() {
@@ -111,7 +115,7 @@ impl App {
             }
             let input = SnapshotInput {
                 surface: part.surface,
-                observed_at,
+                observed_at: observed_at.clone(),
                 items: part.items,
             };
             let k = key.as_ref().map(|k| format!("{k}#{i}"));
@@ -209,7 +213,7 @@ fn prefix(e: AppError, n: usize) -> AppError {
 pub struct BulkLine {
     pub surface: String,
     #[serde(default)]
-    pub observed_at: Option<i64>,
+    pub observed_at: Option<validate::TimeInput>,
     pub items: Vec<String>,
     #[serde(default)]
     pub idempotency_key: Option<String>,

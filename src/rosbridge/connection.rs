@@ -223,7 +223,8 @@ impl Conn {
             self.token.as_deref(),
             service,
             v.get("args").cloned(),
-        ).await;
+        )
+        .await;
         let mut res = json!({"op": "service_response", "service": service});
         if let Some(id) = id {
             res["id"] = json!(id);

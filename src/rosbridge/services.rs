@@ -9,8 +9,8 @@
 //! | `/spat/search`          | `GET /api/v1/environments/{id}/search` | `environment_id` + query |
 //! | `/spat/suggestion_filter` | (rosbridge only) what `/spat/suggestions` follows | see `topics` |
 
-use crate::app::auth::{Action, Resource};
 use super::topics::SuggestionFilter;
+use crate::app::auth::{Action, Resource};
 use crate::app::placement::{PlaceRequest, PlanRequest};
 use crate::app::search::SearchQuery;
 use crate::app::templates::TemplateQuery;

@@ -109,7 +109,7 @@ pub use crate::app::events::suggestion_changed as changed;
 pub struct SnapshotMessage {
     pub environment_id: i64,
     #[serde(default)]
-    pub observed_at: Option<i64>,
+    pub observed_at: Option<crate::app::validate::TimeInput>,
     /// A single surface.
     #[serde(default)]
     pub surface: Option<String>,
