@@ -287,6 +287,9 @@ async fn fuzz(url: &str, backend: &str) {
         // rightly a 422; that check would call them failures.
         .args(["--exclude-checks", "positive_data_acceptance"])
         .args(["--phases", "examples,coverage,fuzzing,stateful"])
+        // Server-Sent Event streams never end, so a fuzzer's request would only time out;
+        // tests/transport.rs drives them.
+        .args(["--exclude-path-regex", "/events$"])
         .args(["--max-examples", "8", "--max-time", "90", "--seed", "7"])
         .args(["--request-timeout", "20", "--warnings", "off"])
         .output()

@@ -158,6 +158,9 @@ fn complete(doc: &mut Value) {
                 constrain_parameters(op);
                 let statuses = error_statuses(method, path, op);
                 let responses = op["responses"].as_object_mut().expect("responses");
+                // Wildcards (`4XX`, `5XX`) say nothing a status-code check can use: the
+                // statuses below replace them one by one.
+                responses.retain(|code, _| code.parse::<u16>().is_ok());
                 for (code, r) in responses.iter_mut() {
                     let n: u16 = code.parse().unwrap_or(0);
                     if n >= 400 {

@@ -88,13 +88,6 @@ def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 
         return response_503
 
-    if 400 <= response.status_code <= 499:
-        response_4xx = Problem.from_dict(response.json())
-
-
-
-        return response_4xx
-
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
     else:
