@@ -52,7 +52,8 @@ def main(base, admin_token):
             idempotency_key=f"sweep-{env_id}-{n}"), f"snapshot of {surface}")
         print(f"snapshot {record.id}: {surface} holds {seen}")
 
-    answer = ok(search.sync(env_id, client=public, item=items[0]), "search")
+    # An environment's data is private: the robot asks with its own token.
+    answer = ok(search.sync(env_id, client=robot, item=items[0]), "search")
     ranked = [r.surface for r in answer.surfaces][:3]
     print(f"where is {items[0]}? {answer.suggestion} (ranked: {ranked})")
 
