@@ -1,4 +1,4 @@
-// Shared helpers of the SPAT pages: API calls, pose algebra (SPEC §1), SVG drawing of a
+// Shared helpers of the SPAT pages: API calls, pose algebra (thesis §4.2), SVG drawing of a
 // world configuration. Plain browser JavaScript, no library, no build step.
 'use strict';
 

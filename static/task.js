@@ -10,7 +10,7 @@ mountTokenBox('token-box', 'An admin token lets you retrain this task (Train now
   const { api, apiAll, apiOptional, has, el, flatten, bounds, drawLayout, drawItem, compose, colour, escapeHtml: h } = SPAT;
   const $ = (id) => document.getElementById(id);
   const id = Number(new URLSearchParams(location.search).get('id'));
-  const DELTA_PRUNE = 0.05; // SPEC §2: keep a dataset with at least 5 % of the task's placements
+  const DELTA_PRUNE = 0.05; // thesis §5.3.2 (docs/thesis-map.md): keep a dataset with at least 5 % of the task's placements
   const num = (v, d = 3) => (v === null || v === undefined || Number.isNaN(Number(v)) ? '—' : Number(v).toFixed(d));
 
   // Tolerant accessors: the template endpoints name fields π/pi, ψ/psi, Φ/phi...
@@ -489,7 +489,7 @@ mountTokenBox('token-box', 'An admin token lets you retrain this task (Train now
     }
     box.appendChild(cards);
     if (pruned.length) {
-      box.insertAdjacentHTML('beforeend', `<p class="muted" id="datasets-pruned">Pruned (fewer than δ_prune · |D| = ${DELTA_PRUNE} × ${placements.length} = ${minPoints.toFixed(1)} points, SPEC §2): ${pruned.map(([k, ps]) => `${h(k.replace('\u0000', ' | '))} (${ps.length})`).join(', ')}.</p>`);
+      box.insertAdjacentHTML('beforeend', `<p class="muted" id="datasets-pruned">Pruned (fewer than δ_prune · |D| = ${DELTA_PRUNE} × ${placements.length} = ${minPoints.toFixed(1)} points, thesis §5.3.2): ${pruned.map(([k, ps]) => `${h(k.replace('\u0000', ' | '))} (${ps.length})`).join(', ')}.</p>`);
     }
   }
 

@@ -1,4 +1,4 @@
-// The crowd page end to end (issue 6): on a phone-sized screen, place every item of the
+// The crowd page end to end: on a phone-sized screen, place every item of the
 // table-setting task by clicking, turn items by keys and by dragging, reload midway (the
 // session resumes), lose the connection once (the placement is queued and retried with the
 // same seq), place the last item with the keyboard alone, finish, and check through the API

@@ -1,4 +1,4 @@
-// The dashboards end to end (issue 6): open each page against the demo and assert that the
+// The dashboards end to end: open each page against the demo and assert that the
 // charts exist and hold the expected number of marks, that the pages pass axe-core without
 // serious violations and log no console errors. Screenshots go to the screenshot folder.
 import { ADMIN, asAdmin, startServer, launch, http, watchConsole, checkA11y, shot, shotOf, taskByName, assert, assertEq } from './lib.mjs';

@@ -1,5 +1,5 @@
 // Unit checks of the pages' plain-JS helpers, run in Node without a browser: the pose
-// algebra of static/common.js (SPEC §1) and the chart scales of static/charts.js.
+// algebra of static/common.js (thesis §4.2, docs/thesis-map.md) and the chart scales of static/charts.js.
 import fs from 'node:fs';
 import path from 'node:path';
 import vm from 'node:vm';
