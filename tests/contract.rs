@@ -231,6 +231,12 @@ async fn fuzz(url: &str, backend: &str) {
             "100",
             "--placement-rate",
             "10000",
+            // One fuzzer is one client with a handful of tokens: the per-token limit would
+            // answer most of its requests with 429 and hide the write paths.
+            "--token-rate",
+            "100000",
+            "--session-rate",
+            "10000",
         ],
     )
     .await;
@@ -289,7 +295,9 @@ async fn fuzz(url: &str, backend: &str) {
         .args(["--phases", "examples,coverage,fuzzing,stateful"])
         // Server-Sent Event streams never end, so a fuzzer's request would only time out;
         // tests/transport.rs drives them.
-        .args(["--exclude-path-regex", "/events$"])
+        // NDJSON bodies have no serializer in schemathesis; tests/transport.rs drives the
+        // bulk upload.
+        .args(["--exclude-path-regex", "/events$|/snapshots/bulk$"])
         .args(["--max-examples", "8", "--max-time", "90", "--seed", "7"])
         .args(["--request-timeout", "20", "--warnings", "off"])
         .output()

@@ -78,7 +78,8 @@ pub fn openapi() -> utoipa::openapi::OpenApi {
 /// - 404: the addressed resource (or a referenced one) does not exist;
 /// - 409: a write that collides with stored state (unique names, finished sessions);
 /// - 413/415: a body too large or not JSON; 422: a value outside what a field may hold;
-/// - 429: the crowd rate limits; 503: the database does not answer.
+/// - 429: a rate limit (per token, per crowd session or client); 503: the database does
+///   not answer.
 fn error_statuses(method: &str, path: &str, op: &Value) -> Vec<u16> {
     let has_path = path.contains('{');
     let params = op["parameters"].as_array().map_or(0, |p| p.len());
@@ -108,10 +109,9 @@ fn error_statuses(method: &str, path: &str, op: &Value) -> Vec<u16> {
     if has_body || has_query || has_path {
         s.push(422);
     }
-    if matches!(
-        path,
-        "/api/v1/tasks/{id}/sessions" | "/api/v1/sessions/{id}/placements"
-    ) {
+    // Rate limits: per bearer token on every API operation (a token may be sent to any),
+    // and per session and client address for the crowd's writes.
+    if api {
         s.push(429);
     }
     if api || path == "/readyz" {
