@@ -452,7 +452,12 @@ async fn robot_example_runs_against_a_live_server() {
     let started = std::time::Instant::now();
     loop {
         let (_, j) = server
-            .call("GET", &format!("/api/v1/jobs/{}", job["id"]), None, None)
+            .call(
+                "GET",
+                &format!("/api/v1/jobs/{}", job["id"]),
+                Some(ADMIN),
+                None,
+            )
             .await;
         if j["state"] == "succeeded" {
             break;

@@ -493,8 +493,12 @@ async fn read_sse(
         .unwrap();
     let resume = last_id.map_or(String::new(), |i| format!("Last-Event-ID: {i}\r\n"));
     s.write_all(
-        format!("GET {path} HTTP/1.1\r\nHost: x\r\nAccept: text/event-stream\r\n{resume}\r\n")
-            .as_bytes(),
+        // An environment's events are private: the admin token reads every environment.
+        format!(
+            "GET {path} HTTP/1.1\r\nHost: x\r\nAccept: text/event-stream\r\n\
+             Authorization: Bearer {ADMIN}\r\n{resume}\r\n"
+        )
+        .as_bytes(),
     )
     .await
     .unwrap();
@@ -570,6 +574,7 @@ async fn sse_streams_are_correct_across_nodes() {
         .raw(
             axum::http::Request::builder()
                 .uri(&path)
+                .header("authorization", format!("Bearer {ADMIN}"))
                 .header("last-event-id", "yesterday")
                 .body(axum::body::Body::empty())
                 .unwrap(),
