@@ -42,7 +42,10 @@ mountTokenBox('token-box', 'An admin token lets you retrain this task (Train now
     task = (await api(`/api/v1/tasks/${id}`)).data;
     [configs, placements] = await Promise.all([
       apiAll(`/api/v1/worlds/${task.world_id}/configurations`),
-      api(`/api/v1/tasks/${id}/placements`).then((r) => r.data),
+      // Raw placements are a researcher's (docs/access.md): without such a token the page
+      // still shows the template, plans and datasets' summary.
+      api(`/api/v1/tasks/${id}/placements`).then((r) => r.data)
+        .catch((e) => (e.status === 401 || e.status === 403 ? [] : Promise.reject(e))),
     ]);
     footprints = new Map((await apiAll('/api/v1/items').catch(() => [])).map((i) => [i.name, i.footprint]));
   } catch (e) {

@@ -3,7 +3,7 @@
 // session resumes), lose the connection once (the placement is queued and retried with the
 // same seq), place the last item with the keyboard alone, finish, and check through the API
 // that exactly the placed items are stored with the right surfaces and sequence numbers.
-import { startServer, launch, http, watchConsole, checkA11y, shot, taskByName, assert, assertEq } from './lib.mjs';
+import { ADMIN, startServer, launch, http, watchConsole, checkA11y, shot, taskByName, assert, assertEq } from './lib.mjs';
 
 const SURFACE = 'Dining Table';
 
