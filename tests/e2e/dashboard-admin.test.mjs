@@ -99,7 +99,9 @@ export default async function dashboardAdmin() {
       // A few more placements, so the retrain has something new.
       const before = (await http(server.base, `/api/v1/tasks/${table.id}/template`)).data.version;
       await addSession(server.base, table);
-      await page.click('.token-box summary');
+      // The box opens by itself when the page was refused something (here: the task's raw
+      // placements, which are a researcher's); open it only if it is still closed.
+      if (!(await page.locator('.token-box details').evaluate((d) => d.open))) await page.click('.token-box summary');
       await page.fill('#admin-token', ADMIN);
       await page.click('.token-form button[type="submit"]');
       await page.waitForSelector('#train-now:not([disabled])');
