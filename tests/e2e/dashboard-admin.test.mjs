@@ -87,7 +87,9 @@ export default async function dashboardAdmin() {
       await operator.close();
       page = await context.newPage();
       con = watchConsole(page);
-      con.allow(/status of (404|409)/);
+      // Without a token the server refuses what is private (raw placements, datasets, the
+      // environment list): those 401s are the access model working.
+      con.allow(/status of (401|404|409)/);
 
       // The admin token box and Train now, on the task page.
       const sent = [];
