@@ -9,6 +9,12 @@ use super::{
     SnapshotRecord, Store, StoreError, StoredPair, now_ms, with_pool,
 };
 
+/// Writes one pair's persistence state (new or changed), as the Alg. 5 update produced it.
+pub(super) const UPSERT_PAIR_SQL: &str = "INSERT INTO persistence_pairs \
+     (environment_id, item, surface, state, updated_at) \
+     VALUES ($1, $2, $3, $4, $5) ON CONFLICT (environment_id, item, surface) \
+     DO UPDATE SET state = excluded.state, updated_at = excluded.updated_at";
+
 const ENVIRONMENT_COLUMNS: &str = "id, name, surfaces, items, robot_token_hash, seed, created_at";
 const SNAPSHOT_COLUMNS: &str =
     "id, environment_id, surface, observed_at, items, kind, out_of_order, created_at";
@@ -204,19 +210,14 @@ impl Store {
             };
             let out = update(input).map_err(StoreError::Invalid)?;
             for pair in &out.pairs {
-                sqlx::query(
-                    "INSERT INTO persistence_pairs \
-                     (environment_id, item, surface, state, updated_at) \
-                     VALUES ($1, $2, $3, $4, $5) ON CONFLICT (environment_id, item, surface) \
-                     DO UPDATE SET state = excluded.state, updated_at = excluded.updated_at",
-                )
-                .bind(environment_id)
-                .bind(&pair.item)
-                .bind(&pair.surface)
-                .bind(&pair.state)
-                .bind(now)
-                .execute(&mut *tx)
-                .await?;
+                sqlx::query(UPSERT_PAIR_SQL)
+                    .bind(environment_id)
+                    .bind(&pair.item)
+                    .bind(&pair.surface)
+                    .bind(&pair.state)
+                    .bind(now)
+                    .execute(&mut *tx)
+                    .await?;
             }
             sqlx::query("UPDATE environments SET stats = $2 WHERE id = $1")
                 .bind(environment_id)

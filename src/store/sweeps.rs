@@ -159,19 +159,14 @@ impl Store {
                 let Some(pair) = pairs.get(surface).and_then(|m| m.get(item)) else {
                     continue;
                 };
-                sqlx::query(
-                    "INSERT INTO persistence_pairs \
-                     (environment_id, item, surface, state, updated_at) \
-                     VALUES ($1, $2, $3, $4, $5) ON CONFLICT (environment_id, item, surface) \
-                     DO UPDATE SET state = excluded.state, updated_at = excluded.updated_at",
-                )
-                .bind(environment_id)
-                .bind(&pair.item)
-                .bind(&pair.surface)
-                .bind(&pair.state)
-                .bind(now)
-                .execute(&mut *tx)
-                .await?;
+                sqlx::query(super::robots::UPSERT_PAIR_SQL)
+                    .bind(environment_id)
+                    .bind(&pair.item)
+                    .bind(&pair.surface)
+                    .bind(&pair.state)
+                    .bind(now)
+                    .execute(&mut *tx)
+                    .await?;
             }
             sqlx::query("UPDATE environments SET stats = $2 WHERE id = $1")
                 .bind(environment_id)
