@@ -16,6 +16,7 @@ pub mod auth;
 pub mod environments;
 pub mod error;
 pub mod events; // transport: change feeds
+pub mod idempotency;
 pub mod persistence;
 pub mod placement;
 pub mod search;
