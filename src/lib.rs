@@ -7,6 +7,7 @@ pub mod api;
 pub mod app;
 pub mod demo_load;
 pub mod jobs;
+pub mod metrics;
 pub mod pages;
 pub mod rosbridge;
 pub mod store;

@@ -210,3 +210,282 @@ async fn two_nodes_share_one_postgres() {
         .unwrap();
     assert!(!owners.is_empty());
 }
+
+/// A fresh environment with three surfaces made through `node`: its id and robot token.
+async fn new_environment(node: &Server, name: &str) -> (i64, String) {
+    let (status, r) = node
+        .call(
+            "POST",
+            "/api/v1/environments",
+            Some(ADMIN),
+            Some(&json!({"name": name, "surfaces": ["table", "shelf", "counter"], "items": ["keys", "mug"]})),
+        )
+        .await;
+    assert_eq!(status, 201, "{r}");
+    (
+        r["environment"]["id"].as_i64().unwrap(),
+        r["robot_token"].as_str().unwrap().to_string(),
+    )
+}
+
+/// Every sample of a text exposition as the Prometheus Python client's parser reads it
+/// (`tests/python/parse_metrics.py`), or `None` when that client is not installed (a loud
+/// skip; a failure under `CI`).
+fn parse_exposition(text: &str) -> Option<Vec<Value>> {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let python = std::env::var("SPAT_PYTHON").unwrap_or_else(|_| "python3".into());
+    let importable = Command::new(&python)
+        .args(["-c", "import prometheus_client"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !importable {
+        let msg = format!(
+            "{python} cannot import prometheus_client; install tests/python/requirements.txt into a venv and set SPAT_PYTHON"
+        );
+        assert!(std::env::var_os("CI").is_none(), "{msg}");
+        eprintln!("\n==================== SKIPPED ====================\n{msg}\n");
+        return None;
+    }
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/parse_metrics.py");
+    let mut child = Command::new(&python)
+        .arg(script)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(text.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        out.status.success(),
+        "the exposition does not parse: {}\n{text}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    Some(
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect(),
+    )
+}
+
+/// `GET /metrics` of a real server, parsed by an independent Prometheus text parser, has
+/// the request, job, training, template-version, pool, ingest and build families after a
+/// training and an ingest.
+#[tokio::test]
+async fn metrics_after_training_and_ingest() {
+    let dir = tempfile::tempdir().unwrap();
+    let url = format!("sqlite://{}", dir.path().join("m.db").display());
+    let store = spat::store::connect(&url).await.unwrap();
+    let demo = spat::demo_load::load_with(store.as_ref(), 7, false)
+        .await
+        .unwrap();
+    let task = demo.tasks["napkin"];
+    let ids: Vec<i64> = store
+        .list_configurations(demo.world_id)
+        .await
+        .unwrap()
+        .iter()
+        .map(|c| c.id)
+        .collect();
+    drop(store);
+    let node = Server::start(&url, &["--workers", "1", "--debounce-ms", "100"]).await;
+    let (status, r) = node
+        .call(
+            "POST",
+            &format!("/api/v1/tasks/{task}/import"),
+            Some(ADMIN),
+            Some(&common::napkin_sessions(&ids, 30, 3, "m")),
+        )
+        .await;
+    assert_eq!(status, 201, "{r}");
+    wait_version(&node, task, 1).await;
+    let (env, robot) = new_environment(&node, "metrics").await;
+    for surface in ["table", "shelf", "counter"] {
+        let (status, r) = node
+            .call(
+                "POST",
+                &format!("/api/v1/environments/{env}/snapshots"),
+                Some(&robot),
+                Some(&json!({"surface": surface, "items": ["keys"]})),
+            )
+            .await;
+        assert_eq!(status, 201, "{r}");
+    }
+    let (status, body) = node.call("GET", "/metrics", None, None).await;
+    assert_eq!(status, 200);
+    let text = body.as_str().expect("text exposition").to_string();
+    let Some(samples) = parse_exposition(&text) else {
+        return;
+    };
+    // The value of the sample `name` whose label `label` is `value`.
+    let one = |name: &str, label: &str, value: &str| -> f64 {
+        samples
+            .iter()
+            .find(|s| s["name"] == name && s["labels"][label] == value)
+            .and_then(|s| s["value"].as_f64())
+            .unwrap_or_else(|| panic!("no {name}{{{label}={value:?}}} in\n{text}"))
+    };
+    let kind = |family: &str| -> String {
+        samples
+            .iter()
+            .find(|s| s["family"] == family)
+            .and_then(|s| s["type"].as_str())
+            .unwrap_or_else(|| panic!("no family {family} in\n{text}"))
+            .to_string()
+    };
+    // Requests by route, and the latency histogram of the same route.
+    let route = "/api/v1/environments/{id}/snapshots";
+    let posts: f64 = samples
+        .iter()
+        .filter(|s| {
+            s["name"] == "spat_http_requests_total"
+                && s["labels"]["route"] == route
+                && s["labels"]["status"] == "201"
+        })
+        .filter_map(|s| s["value"].as_f64())
+        .sum();
+    assert_eq!(posts, 3.0, "{text}");
+    assert_eq!(kind("spat_http_requests"), "counter");
+    assert_eq!(kind("spat_http_request_duration_seconds"), "histogram");
+    assert_eq!(
+        one("spat_http_request_duration_seconds_count", "route", route),
+        3.0
+    );
+    // The queue: the training job succeeded, nothing is left pending or running.
+    assert!(one("spat_jobs", "state", "succeeded") >= 1.0, "{text}");
+    assert_eq!(one("spat_jobs", "state", "running"), 0.0, "{text}");
+    // This node ran it, and trained the task once.
+    assert!(one("spat_jobs_finished_total", "outcome", "succeeded") >= 1.0, "{text}");
+    assert!(one("spat_job_duration_seconds_count", "outcome", "succeeded") >= 1.0, "{text}");
+    assert_eq!(kind("spat_training_duration_seconds"), "histogram");
+    assert_eq!(
+        one("spat_training_duration_seconds_count", "task_id", &task.to_string()),
+        1.0,
+        "{text}"
+    );
+    assert_eq!(
+        one("spat_template_version", "task_id", &task.to_string()),
+        1.0,
+        "{text}"
+    );
+    assert_eq!(one("spat_rows_stored", "table", "snapshots"), 3.0, "{text}");
+    let in_use = one("spat_db_pool_connections", "state", "in_use");
+    let idle = one("spat_db_pool_connections", "state", "idle");
+    assert!(in_use + idle >= 1.0, "{text}");
+    assert_eq!(kind("spat_jobs"), "gauge");
+    assert_eq!(
+        one("spat_build_info", "version", env!("CARGO_PKG_VERSION")),
+        1.0,
+        "{text}"
+    );
+    // The ingest counter is exposed per process, one child per way in.
+    assert_eq!(kind("spat_snapshots_ingested"), "counter");
+    for via in ["single", "sweep", "bulk", "rosbridge"] {
+        assert!(one("spat_snapshots_ingested_total", "via", via) >= 0.0);
+    }
+}
+
+/// Reads an SSE stream on `port` and reports, on `seen`, the instant each `event: snapshot`
+/// arrived.
+async fn follow_snapshots(
+    port: u16,
+    path: String,
+    seen: tokio::sync::mpsc::UnboundedSender<Instant>,
+) {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    let mut s = tokio::net::TcpStream::connect(("127.0.0.1", port))
+        .await
+        .unwrap();
+    s.write_all(
+        format!(
+            "GET {path} HTTP/1.1\r\nHost: x\r\nAccept: text/event-stream\r\n\
+             Authorization: Bearer {ADMIN}\r\n\r\n"
+        )
+        .as_bytes(),
+    )
+    .await
+    .unwrap();
+    let mut pending = String::new();
+    let mut buf = [0u8; 8192];
+    loop {
+        let n = match s.read(&mut buf).await {
+            Ok(n) if n > 0 => n,
+            _ => return,
+        };
+        let now = Instant::now();
+        pending.push_str(&String::from_utf8_lossy(&buf[..n]));
+        while let Some(i) = pending.find("event: snapshot") {
+            pending.drain(..i + "event: snapshot".len());
+            if seen.send(now).is_err() {
+                return;
+            }
+        }
+    }
+}
+
+/// Two `spat serve` processes on one PostgreSQL: a snapshot stored through node 1 is
+/// announced by the database (`NOTIFY` from the migration's trigger) and pushed at once by
+/// node 2's SSE stream, which did not make it. Prints the latencies.
+#[tokio::test]
+async fn a_change_on_one_node_reaches_a_subscriber_on_the_other() {
+    let Some(db) = common::fresh_pg().await else {
+        return;
+    };
+    let url = db.url.clone();
+    let one = Server::start(&url, &["--workers", "0"]).await;
+    let two = Server::start(&url, &["--workers", "0"]).await;
+    let (env, robot) = new_environment(&one, "feed").await;
+    // The database announces the change itself, whichever node wrote it.
+    let mut listener = sqlx::postgres::PgListener::connect(&url).await.unwrap();
+    listener.listen(spat::store::CHANGES_CHANNEL).await.unwrap();
+    let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
+    let reader = tokio::spawn(follow_snapshots(
+        two.port,
+        format!("/api/v1/environments/{env}/events"),
+        tx,
+    ));
+    // Let the stream open (it starts from "now") and node 2's listener connect.
+    tokio::time::sleep(Duration::from_millis(1500)).await;
+    let mut latencies = Vec::new();
+    for i in 0..20 {
+        let surface = ["table", "shelf", "counter"][i % 3];
+        let (status, r) = one
+            .call(
+                "POST",
+                &format!("/api/v1/environments/{env}/snapshots"),
+                Some(&robot),
+                Some(&json!({"surface": surface, "items": ["mug"]})),
+            )
+            .await;
+        let acked = Instant::now();
+        assert_eq!(status, 201, "{r}");
+        if i == 0 {
+            let n = tokio::time::timeout(Duration::from_secs(10), listener.recv())
+                .await
+                .expect("the database announced the snapshot")
+                .unwrap();
+            assert_eq!(n.payload(), format!("snapshots:{env}"));
+        }
+        let at = tokio::time::timeout(Duration::from_secs(30), rx.recv())
+            .await
+            .expect("node 2 pushed the snapshot")
+            .expect("the stream stays open");
+        latencies.push(at.saturating_duration_since(acked).as_secs_f64() * 1000.0);
+    }
+    reader.abort();
+    latencies.sort_by(f64::total_cmp);
+    println!(
+        "node 1 write acknowledged → node 2 SSE event, 20 snapshots: median {:.1} ms, \
+         max {:.1} ms (SQLite's poll would be up to {} ms)",
+        latencies[latencies.len() / 2],
+        latencies[latencies.len() - 1],
+        spat::api::events::POLL.as_millis()
+    );
+}

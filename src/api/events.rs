@@ -1,11 +1,14 @@
 //! Server-Sent Events: a dashboard follows a task's template versions or an environment's
 //! snapshots and suggestions without polling. Each event's `id` is a database row id, so
 //! `Last-Event-ID` resumes exactly; the stream reads the database, so it is correct on a
-//! node that did not train or ingest (docs/design.md).
+//! node that did not train or ingest (docs/design.md). It reads when the store's change
+//! feed says something changed (PostgreSQL `NOTIFY`, from whichever node wrote), and
+//! otherwise every [`POLL`] on SQLite.
 
 use super::AppState;
 use super::error::{ApiError, ApiResult, Problem};
 use crate::app::events::suggestion_changed as ranking_changed;
+use crate::app::events::{Change, ChangeFeed};
 use axum::extract::{Path, State};
 use axum::http::HeaderMap;
 use axum::response::sse::{Event, KeepAlive, Sse};
@@ -17,7 +20,7 @@ use std::convert::Infallible;
 use std::time::Duration;
 use utoipa::OpenApi;
 
-/// How often a stream reads the database.
+/// How often a stream reads the database when no change is pushed to it (SQLite).
 pub const POLL: Duration = Duration::from_millis(500);
 
 #[derive(OpenApi)]
@@ -71,15 +74,18 @@ pub async fn template_events(
     let resume = last_event_id(&headers)?;
     let (_, cursor) = st.app.template_events(id, None).await?;
     let start = resume.unwrap_or(cursor);
+    let waiter = ChangeFeed::of(&st.app.store).subscribe(POLL);
     let stream = futures::stream::unfold(
-        (st, start, VecDeque::<Event>::new(), true),
-        move |(st, mut cursor, mut queue, mut first)| async move {
+        (st, start, VecDeque::<Event>::new(), true, waiter),
+        move |(st, mut cursor, mut queue, mut first, mut waiter)| async move {
             loop {
                 if let Some(e) = queue.pop_front() {
-                    return Some((Ok(e), (st, cursor, queue, first)));
+                    return Some((Ok(e), (st, cursor, queue, first, waiter)));
                 }
                 if !first {
-                    tokio::time::sleep(POLL).await;
+                    waiter
+                        .changed(|c| c == Change::Template(id))
+                        .await;
                 }
                 first = false;
                 match st.app.template_events(id, Some(cursor)).await {
@@ -118,15 +124,18 @@ pub async fn environment_events(
     let (_, cursor) = st.app.snapshot_events(id, None).await?;
     let start = resume.unwrap_or(cursor);
     let last: HashMap<String, Suggestion> = HashMap::new();
+    let waiter = ChangeFeed::of(&st.app.store).subscribe(POLL);
     let stream = futures::stream::unfold(
-        (st, start, VecDeque::<Event>::new(), last, true),
-        move |(st, mut cursor, mut queue, mut last, mut first)| async move {
+        (st, start, VecDeque::<Event>::new(), last, true, waiter),
+        move |(st, mut cursor, mut queue, mut last, mut first, mut waiter)| async move {
             loop {
                 if let Some(e) = queue.pop_front() {
-                    return Some((Ok(e), (st, cursor, queue, last, first)));
+                    return Some((Ok(e), (st, cursor, queue, last, first, waiter)));
                 }
                 if !first {
-                    tokio::time::sleep(POLL).await;
+                    waiter
+                        .changed(|c| c == Change::Snapshots(id))
+                        .await;
                 }
                 let initial = first;
                 first = false;

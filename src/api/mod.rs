@@ -75,6 +75,8 @@ impl Default for ApiConfig {
 pub struct AppState {
     pub app: App,
     pub metrics: Arc<Metrics>,
+    /// Request families of `/metrics` (`crate::metrics`).
+    pub http_metrics: Arc<crate::metrics::HttpMetrics>,
     pub placement_limiter: Arc<RateLimiter>,
     pub session_limiter: Arc<RateLimiter>,
     pub token_limiter: Arc<RateLimiter>,
@@ -91,6 +93,7 @@ impl AppState {
         AppState {
             app,
             metrics: Arc::new(Metrics::default()),
+            http_metrics: Arc::default(),
             placement_limiter: Arc::new(RateLimiter::new(
                 config.placement_rate,
                 config.placement_rate * 4.0,
@@ -188,22 +191,16 @@ async fn readyz(State(st): State<AppState>) -> Result<&'static str, ApiError> {
     Ok("ready")
 }
 
-/// Prometheus metrics: requests by route and status, latency histograms, rows stored.
+/// Prometheus metrics (`crate::metrics`): requests and latency by route, job queue depth
+/// by state, job durations and outcomes, training time per task, newest template version
+/// per task, pool connections, snapshots ingested, rows stored, `spat_build_info`.
 #[utoipa::path(get, path = "/metrics", tag = "operations", responses((status = 200, body = String, content_type = "text/plain")))]
 async fn metrics(State(st): State<AppState>) -> Response {
-    let c = st.app.counts().await;
-    let rows = [
-        ("worlds", c.worlds),
-        ("tasks", c.tasks),
-        ("crowd_sessions", c.sessions),
-        ("placements", c.placements),
-        ("environments", c.environments),
-        ("snapshots", c.snapshots),
-    ];
-    let mut res = st.metrics.render(&rows).into_response();
+    let body = crate::metrics::render(&st.http_metrics, &st.app.store).await;
+    let mut res = body.into_response();
     res.headers_mut().insert(
         header::CONTENT_TYPE,
-        HeaderValue::from_static("text/plain; version=0.0.4"),
+        HeaderValue::from_static(crate::metrics::CONTENT_TYPE),
     );
     res
 }
@@ -219,11 +216,11 @@ async fn track(State(st): State<AppState>, req: Request, next: Next) -> Response
     let start = Instant::now();
     let mut res = next.run(req).await;
     res.extensions_mut().insert(RouteName(route.clone()));
-    st.metrics.record(
+    st.http_metrics.record(
         &method,
         &route,
         res.status().as_u16(),
-        start.elapsed().as_secs_f64() * 1000.0,
+        start.elapsed().as_secs_f64(),
     );
     res
 }

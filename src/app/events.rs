@@ -5,8 +5,12 @@
 
 use super::search::SearchQuery;
 use super::{App, AppResult};
-use crate::store::{SnapshotRecord, TemplateVersionEvent};
+use crate::store::{SnapshotRecord, Store, TemplateVersionEvent};
 use spat_core::search::Suggestion;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, LazyLock, Mutex, Weak};
+use std::time::Duration;
+use tokio::sync::broadcast;
 
 /// Rows read per poll.
 const PAGE: i64 = 500;
@@ -90,4 +94,187 @@ pub fn suggestion_changed(old: &Suggestion, new: &Suggestion, delta: f64) -> boo
             || moved > delta
             || (delta == 0.0 && moved > 0.0)
     })
+}
+
+/// A change some node stored, as the database announced it.
+pub use crate::store::StoredChange as Change;
+
+/// How long a PostgreSQL-backed feed waits before reading the tables anyway: the safety
+/// net for notifications lost while the listening connection was being re-established.
+pub const SAFETY_POLL: Duration = Duration::from_secs(5);
+
+/// How often a listener with no subscribers left checks whether to stop.
+const IDLE_CHECK: Duration = Duration::from_secs(5);
+
+/// The change feed of one store: wakes the SSE streams and rosbridge subscriptions of this
+/// node when any node stores a template version or snapshots. On PostgreSQL a background
+/// task `LISTEN`s on the channel the migration's triggers `NOTIFY` (docs/design.md); on
+/// SQLite there is no channel and waiters simply read the tables every poll. Either way
+/// the database stays the source of truth: a wake-up only says "read now".
+pub struct ChangeFeed {
+    tx: broadcast::Sender<Change>,
+    /// A listener task is running for this feed.
+    listening: AtomicBool,
+    /// The listener's connection is up: a waiter may rely on being woken.
+    pushed: Arc<AtomicBool>,
+}
+
+type Feeds = Mutex<Vec<(Weak<Store>, Arc<ChangeFeed>)>>;
+
+/// One feed per store of the process (tests open many stores in one process).
+static FEEDS: LazyLock<Feeds> = LazyLock::new(Feeds::default);
+
+impl ChangeFeed {
+    /// The feed of `store`, its listener started when the store is PostgreSQL. Needs a
+    /// Tokio runtime.
+    pub fn of(store: &Arc<Store>) -> Arc<ChangeFeed> {
+        let feed = {
+            let mut feeds = FEEDS.lock().unwrap_or_else(|p| p.into_inner());
+            feeds.retain(|(s, _)| s.strong_count() > 0);
+            match feeds
+                .iter()
+                .find(|(s, _)| s.upgrade().is_some_and(|s| Arc::ptr_eq(&s, store)))
+            {
+                Some((_, f)) => f.clone(),
+                None => {
+                    let f = Arc::new(ChangeFeed {
+                        tx: broadcast::channel(1024).0,
+                        listening: AtomicBool::new(false),
+                        pushed: Arc::new(AtomicBool::new(false)),
+                    });
+                    feeds.push((Arc::downgrade(store), f.clone()));
+                    f
+                }
+            }
+        };
+        if store.backend() == "postgres"
+            && feed
+                .listening
+                .compare_exchange(false, true, Ordering::AcqRel, Ordering::Acquire)
+                .is_ok()
+        {
+            tokio::spawn(listen(Arc::downgrade(store), feed.clone()));
+        }
+        feed
+    }
+
+    /// A waiter that wakes on changes from now on; `poll` is how long it waits when the
+    /// database cannot push (SQLite, or PostgreSQL while the listener reconnects).
+    pub fn subscribe(&self, poll: Duration) -> Waiter {
+        Waiter {
+            rx: self.tx.subscribe(),
+            pushed: self.pushed.clone(),
+            poll,
+        }
+    }
+}
+
+/// Forwards the database's notifications to the feed until no one listens any more or the
+/// store is gone.
+async fn listen(store: Weak<Store>, feed: Arc<ChangeFeed>) {
+    loop {
+        let Some(s) = store.upgrade() else { break };
+        let listener = s.change_listener().await;
+        drop(s);
+        let mut listener = match listener {
+            Ok(Some(l)) => l,
+            Ok(None) => break,
+            Err(e) => {
+                tracing::warn!(error = %e, "change feed: could not listen; retrying");
+                tokio::time::sleep(Duration::from_secs(1)).await;
+                if feed.tx.receiver_count() == 0 {
+                    break;
+                }
+                continue;
+            }
+        };
+        feed.pushed.store(true, Ordering::Release);
+        loop {
+            tokio::select! {
+                n = listener.try_recv() => match n {
+                    Ok(Some(n)) => {
+                        if let Some(c) = Change::parse(n.payload()) {
+                            let _ = feed.tx.send(c);
+                        }
+                    }
+                    // The connection dropped and was re-established: what was sent in the
+                    // gap is lost; waiters catch up by reading the tables within
+                    // `SAFETY_POLL`.
+                    Ok(None) => tracing::debug!("change feed: listener reconnected"),
+                    Err(e) => {
+                        tracing::warn!(error = %e, "change feed: listener stopped");
+                        break;
+                    }
+                },
+                _ = tokio::time::sleep(IDLE_CHECK) => {
+                    if feed.tx.receiver_count() == 0 || store.strong_count() == 0 {
+                        break;
+                    }
+                }
+            }
+        }
+        feed.pushed.store(false, Ordering::Release);
+        if feed.tx.receiver_count() == 0 || store.strong_count() == 0 {
+            break;
+        }
+    }
+    feed.pushed.store(false, Ordering::Release);
+    feed.listening.store(false, Ordering::Release);
+    // A subscriber that came while this task was stopping started no listener: restart.
+    if feed.tx.receiver_count() > 0
+        && let Some(s) = store.upgrade()
+    {
+        ChangeFeed::of(&s);
+    }
+}
+
+/// One subscriber's view of a [`ChangeFeed`].
+pub struct Waiter {
+    rx: broadcast::Receiver<Change>,
+    pushed: Arc<AtomicBool>,
+    poll: Duration,
+}
+
+impl Waiter {
+    /// Waits until a change `wanted` accepts arrives (true), or until `poll` passed —
+    /// [`SAFETY_POLL`] while the database pushes changes (false). Lost wake-ups (a lagging
+    /// receiver) count as a change.
+    pub async fn changed(&mut self, wanted: impl Fn(Change) -> bool) -> bool {
+        let pushed = self.pushed.load(Ordering::Acquire);
+        let limit = if pushed {
+            SAFETY_POLL.max(self.poll)
+        } else {
+            self.poll
+        };
+        self.changed_within(limit, wanted).await
+    }
+
+    /// As [`Waiter::changed`], waiting at most `limit`.
+    pub async fn changed_within(
+        &mut self,
+        limit: Duration,
+        wanted: impl Fn(Change) -> bool,
+    ) -> bool {
+        let deadline = tokio::time::sleep(limit);
+        tokio::pin!(deadline);
+        loop {
+            tokio::select! {
+                _ = &mut deadline => return false,
+                r = self.rx.recv() => match r {
+                    Ok(c) if wanted(c) => return true,
+                    Ok(_) => {}
+                    Err(broadcast::error::RecvError::Lagged(_)) => return true,
+                    Err(broadcast::error::RecvError::Closed) => {
+                        deadline.as_mut().await;
+                        return false;
+                    }
+                },
+            }
+        }
+    }
+
+    /// Whether the database currently pushes changes to this node.
+    pub fn pushed(&self) -> bool {
+        self.pushed.load(Ordering::Acquire)
+    }
 }

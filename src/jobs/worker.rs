@@ -31,6 +31,7 @@ pub async fn run_job(store: Arc<Store>, job: JobRecord, cfg: &WorkerConfig) {
             }
         }
     });
+    let clock = std::time::Instant::now();
     let outcome = retrain(store.as_ref(), &job, started_at).await;
     heartbeat.abort();
     let outcome = match outcome {
@@ -42,6 +43,20 @@ pub async fn run_job(store: Arc<Store>, job: JobRecord, cfg: &WorkerConfig) {
             JobOutcome::Failed { error, retry_at }
         }
     };
+    let label = match &outcome {
+        JobOutcome::Succeeded {
+            version: Some(v), ..
+        } => {
+            crate::metrics::training(job.task_id, v.duration_ms as f64 / 1000.0);
+            "succeeded"
+        }
+        JobOutcome::Succeeded { version: None, .. } => "skipped",
+        JobOutcome::Failed {
+            retry_at: Some(_), ..
+        } => "retry",
+        JobOutcome::Failed { retry_at: None, .. } => "failed",
+    };
+    crate::metrics::job_finished(&job.kind, label, clock.elapsed().as_secs_f64());
     match store.finish_job(job.id, &owner, outcome).await {
         Ok(true) => {}
         Ok(false) => tracing::warn!(

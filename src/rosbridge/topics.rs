@@ -12,6 +12,7 @@ use super::protocol::{self, Compression, Frame};
 use crate::app::environments::SnapshotInput;
 use crate::app::search::SearchQuery;
 use crate::app::sweeps::{SweepInput, SweepSurface};
+use crate::app::events::{Change, ChangeFeed, SAFETY_POLL};
 use crate::app::{App, AppError, AppResult};
 use serde::Deserialize;
 use serde_json::{Map, Value, json};
@@ -231,7 +232,10 @@ impl Source {
 }
 
 /// Runs one subscription until the connection's sender closes (the task is aborted on
-/// `unsubscribe`). `poll` is how often the database is read.
+/// `unsubscribe`). The database is read when the store's change feed announces a
+/// relevant change (PostgreSQL `NOTIFY` from any node), and at least every `poll` for
+/// suggestions (their P moves with time alone, thesis Eq. 7.3) or, for template updates,
+/// every `poll` on SQLite and every [`SAFETY_POLL`] when changes are pushed.
 pub async fn run(
     app: App,
     mut source: Source,
@@ -239,16 +243,28 @@ pub async fn run(
     poll: Duration,
     out: mpsc::Sender<Frame>,
 ) {
+    let mut waiter = ChangeFeed::of(&app.store).subscribe(poll);
+    let suggestions_of = match &source {
+        Source::Suggestions { filter, .. } => Some(filter.environment_id),
+        Source::Templates { .. } => None,
+    };
+    let wanted = move |c: Change| match (suggestions_of, c) {
+        (Some(env), Change::Snapshots(e)) => e == env,
+        (None, Change::Template(_)) => true,
+        _ => false,
+    };
     let mut queue: VecDeque<Value> = VecDeque::new();
     let mut last_sent: Option<Instant> = None;
-    let tick = if d.throttle.is_zero() {
-        poll
-    } else {
-        poll.min(d.throttle)
-    };
     let mut last_poll: Option<Instant> = None;
+    let mut due = true;
     loop {
-        if last_poll.is_none_or(|t| t.elapsed() >= poll) {
+        let fallback = if suggestions_of.is_some() || !waiter.pushed() {
+            poll
+        } else {
+            SAFETY_POLL
+        };
+        if due || last_poll.is_none_or(|t| t.elapsed() >= fallback) {
+            due = false;
             last_poll = Some(Instant::now());
             match source.poll(&app).await {
                 Ok(msgs) => {
@@ -280,6 +296,17 @@ pub async fn run(
             }
             last_sent = Some(Instant::now());
         }
-        tokio::time::sleep(tick).await;
+        // Sleep until a change, the next read, or the throttle lets a queued message go.
+        let next_read = last_poll.map_or(Duration::ZERO, |t| fallback.saturating_sub(t.elapsed()));
+        let limit = match (queue.is_empty(), last_sent) {
+            (false, Some(t)) => next_read.min(d.throttle.saturating_sub(t.elapsed())),
+            _ => next_read,
+        };
+        if waiter.changed_within(limit, wanted).await {
+            due = true;
+        }
+        if out.is_closed() {
+            return;
+        }
     }
 }

@@ -127,3 +127,69 @@ impl Store {
         })
     }
 }
+
+impl Store {
+    /// Jobs in the queue by kind and state (`pending`, `running`, `succeeded`, `failed`),
+    /// for the metrics.
+    #[tracing::instrument(skip_all)]
+    pub async fn job_counts_by_state(&self) -> Result<Vec<(String, String, i64)>, StoreError> {
+        const SQL: &str = "SELECT kind, state, COUNT(*) FROM jobs GROUP BY kind, state";
+        with_pool!(&self.pool, |p| {
+            Ok(sqlx::query_as(SQL).fetch_all(p).await?)
+        })
+    }
+
+    /// The newest template version of every task (0 for a task never trained).
+    #[tracing::instrument(skip_all)]
+    pub async fn template_version_heads(&self) -> Result<Vec<(i64, i64)>, StoreError> {
+        const SQL: &str = "SELECT t.id, COALESCE(MAX(v.version), 0) FROM tasks t \
+             LEFT JOIN template_versions v ON v.task_id = t.id GROUP BY t.id ORDER BY t.id";
+        with_pool!(&self.pool, |p| {
+            Ok(sqlx::query_as(SQL).fetch_all(p).await?)
+        })
+    }
+}
+
+/// The PostgreSQL channel on which the database announces changes (triggers of the
+/// migration `change_notify`): payloads `template:<task id>` and `snapshots:<environment id>`.
+pub const CHANGES_CHANNEL: &str = "spat_changes";
+
+/// A change announced on [`CHANGES_CHANNEL`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StoredChange {
+    /// A template version of the task was stored.
+    Template(i64),
+    /// Snapshots of the environment were stored.
+    Snapshots(i64),
+}
+
+impl StoredChange {
+    /// The change a notification payload names (`None` for anything else).
+    pub fn parse(payload: &str) -> Option<StoredChange> {
+        let (kind, id) = payload.split_once(':')?;
+        let id: i64 = id.parse().ok()?;
+        match kind {
+            "template" => Some(StoredChange::Template(id)),
+            "snapshots" => Some(StoredChange::Snapshots(id)),
+            _ => None,
+        }
+    }
+}
+
+impl Store {
+    /// A connection listening on [`CHANGES_CHANNEL`] (PostgreSQL `LISTEN`); `None` on
+    /// SQLite, whose feeds poll the tables instead. The listener holds one connection of
+    /// the pool and reconnects by itself when the connection drops.
+    pub async fn change_listener(
+        &self,
+    ) -> Result<Option<sqlx::postgres::PgListener>, StoreError> {
+        match &self.pool {
+            super::Pool::Sqlite(_) => Ok(None),
+            super::Pool::Postgres(p) => {
+                let mut l = sqlx::postgres::PgListener::connect_with(p).await?;
+                l.listen(CHANGES_CHANNEL).await?;
+                Ok(Some(l))
+            }
+        }
+    }
+}

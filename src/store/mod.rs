@@ -13,6 +13,7 @@ pub mod backend;
 mod crowd;
 mod events; // rosbridge + SSE change feeds
 pub use events::TemplateVersionEvent;
+pub use events::{CHANGES_CHANNEL, StoredChange};
 mod error;
 mod jobs;
 mod query;
