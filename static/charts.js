@@ -245,7 +245,63 @@ const Charts = (() => {
     return f.svg;
   }
 
-  /** Wraps a chart in a <figure> with a caption. */
+  // Presentation properties copied from the page's stylesheet into a downloaded figure, so
+  // the file looks as it does on the page without style.css.
+  const STYLE_PROPS = ['fill', 'fill-opacity', 'stroke', 'stroke-width', 'stroke-dasharray', 'stroke-opacity', 'opacity',
+    'font-family', 'font-size', 'font-weight', 'font-style', 'text-anchor', 'dominant-baseline', 'visibility'];
+
+  /** A standalone SVG document of `svg` as drawn now: computed styles inlined, the
+   *  namespace and a white background set, the caption kept as <desc>. */
+  function standalone(svg, caption) {
+    const copy = svg.cloneNode(true);
+    const from = [svg, ...svg.querySelectorAll('*')];
+    const to = [copy, ...copy.querySelectorAll('*')];
+    from.forEach((node, i) => {
+      const cs = getComputedStyle(node);
+      const decl = STYLE_PROPS.map((p) => `${p}:${cs.getPropertyValue(p)}`).filter((d) => !d.endsWith(':')).join(';');
+      if (decl) to[i].setAttribute('style', decl);
+    });
+    copy.setAttribute('xmlns', SPAT.SVG_NS);
+    const vb = (svg.getAttribute('viewBox') || '').split(/\s+/).map(Number);
+    if (vb.length === 4 && vb.every(Number.isFinite)) {
+      copy.setAttribute('width', String(vb[2]));
+      copy.setAttribute('height', String(vb[3]));
+      const bg = document.createElementNS(SPAT.SVG_NS, 'rect');
+      bg.setAttribute('x', vb[0]); bg.setAttribute('y', vb[1]); bg.setAttribute('width', vb[2]); bg.setAttribute('height', vb[3]);
+      bg.setAttribute('fill', '#ffffff');
+      copy.insertBefore(bg, copy.firstChild);
+    }
+    if (caption) {
+      const d = document.createElementNS(SPAT.SVG_NS, 'desc');
+      d.textContent = caption;
+      copy.insertBefore(d, copy.firstChild);
+    }
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + new XMLSerializer().serializeToString(copy);
+  }
+
+  /** A button that saves `svg` as `<name>.svg` (the chart's data-chart id by default). */
+  function downloadButton(svg, caption) {
+    const name = (svg.getAttribute('data-chart') || svg.id || 'figure').replace(/[^A-Za-z0-9_-]+/g, '-') || 'figure';
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.className = 'download-svg';
+    b.textContent = 'Download SVG';
+    b.setAttribute('aria-label', `Download the figure “${svg.getAttribute('aria-label') || name}” as SVG`);
+    b.dataset.file = name + '.svg';
+    b.addEventListener('click', () => {
+      const url = URL.createObjectURL(new Blob([standalone(svg, caption)], { type: 'image/svg+xml' }));
+      const a = document.createElement('a');
+      a.href = url;
+      a.download = name + '.svg';
+      document.body.appendChild(a);
+      a.click();
+      a.remove();
+      setTimeout(() => URL.revokeObjectURL(url), 1000);
+    });
+    return b;
+  }
+
+  /** Wraps a chart in a <figure> with a caption and a "Download SVG" button. */
   function figure(svg, caption) {
     const fig = document.createElement('figure');
     fig.className = 'chart';
@@ -253,10 +309,14 @@ const Charts = (() => {
     if (caption) {
       const c = document.createElement('figcaption');
       c.textContent = caption;
+      c.appendChild(document.createTextNode(' '));
+      c.appendChild(downloadButton(svg, caption));
       fig.appendChild(c);
+    } else {
+      fig.appendChild(downloadButton(svg, ''));
     }
     return fig;
   }
 
-  return { linear, bars, hbars, scatter, lines, timeline, figure, ellipsePath, legend };
+  return { linear, bars, hbars, scatter, lines, timeline, figure, standalone, downloadButton, ellipsePath, legend };
 })();

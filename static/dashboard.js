@@ -1,5 +1,6 @@
 // /dashboard: tasks with their counts and template state; environments with snapshot counts.
 import { mountTokenBox } from '/static/auth.js';
+import { follow } from '/static/live.js';
 
 mountTokenBox('token-box', 'An admin token shows what only an admin may read.');
 document.addEventListener('spat:token', () => location.reload());
@@ -27,7 +28,7 @@ document.addEventListener('spat:token', () => location.reload());
           <td><a href="/dashboard/task?id=${t.id}">${h(t.name)}</a></td>
           <td>${t.items.map((it) => `${h(it.item)}${it.count > 1 ? ' ×' + it.count : ''}`).join(', ')}</td>
           <td class="num">${t.sessions}</td><td class="num">${t.completed_sessions}</td><td class="num">${t.placements}</td>
-          <td>${state}</td>
+          <td id="task-${t.id}-template">${state}</td>
           <td><a href="/crowd?task=${t.id}">Demonstrate<span class="visually-hidden"> ${h(t.name)}</span></a></td></tr>`;
       });
       $('tasks').innerHTML = '';
@@ -46,7 +47,7 @@ document.addEventListener('spat:token', () => location.reload());
       const rows = envs.map((e) => {
         const env = e.environment || e;
         return `<tr><td><a href="/dashboard/environment?id=${env.id}">${h(env.name)}</a></td>
-          <td class="num">${env.surfaces.length}</td><td class="num">${env.items.length}</td><td class="num">${e.snapshots}</td></tr>`;
+          <td class="num">${env.surfaces.length}</td><td class="num">${env.items.length}</td><td class="num" id="env-${env.id}-snapshots">${e.snapshots}</td></tr>`;
       });
       $('envs').innerHTML = '';
       $('envs').appendChild(SPAT.scrollBox(`<table class="data" id="envs-table"><caption class="visually-hidden">Environments</caption>
@@ -56,6 +57,44 @@ document.addEventListener('spat:token', () => location.reload());
         id: 'snapshots-per-environment', label: 'Snapshots per environment', yLabel: 'snapshots (count)', xLabel: 'environment', width: 420,
       }), 'Observation snapshots stored per environment.'));
     }
+
+    // Live: each task's new template versions and each environment's snapshots arrive on
+    // their streams and update the tables in place. A browser keeps about six connections
+    // per server, so at most LIVE streams are held open (tasks first); the rest say so.
+    const LIVE = 4;
+    let open = 0;
+    if (withTemplate) {
+      tasks.forEach((t, i) => {
+        if (open >= LIVE) return;
+        open += 1;
+        let latest = templates[i] && templates[i].version !== undefined ? Number(templates[i].version) : 0;
+        follow(`/api/v1/tasks/${t.id}/template/events`, async (event, data) => {
+          if (event !== 'version' || Number(data.version) <= latest) return;
+          latest = Number(data.version);
+          const tpl = await apiOptional(`/api/v1/tasks/${t.id}/template`).catch(() => null);
+          const cell = $(`task-${t.id}-template`);
+          if (tpl && cell) cell.innerHTML = templateState(tpl, true);
+        });
+      });
+    }
+    for (const e of envs) {
+      const env = e.environment || e;
+      if (open >= LIVE) break;
+      open += 1;
+      let count = Number(e.snapshots) || 0;
+      const seen = new Set();
+      follow(`/api/v1/environments/${env.id}/events`, (event, data) => {
+        if (event !== 'snapshot' || seen.has(data.id)) return;
+        seen.add(data.id);
+        count += 1;
+        const cell = $(`env-${env.id}-snapshots`);
+        if (cell) cell.textContent = String(count);
+      });
+    }
+    const total = tasks.length * (withTemplate ? 1 : 0) + envs.length;
+    $('live').textContent = total > open
+      ? `Live: ${open} of ${total} rows update without reload (the first ${open}); reload for the others.`
+      : 'Live: every row updates without reload.';
   } catch (e) {
     const f = $('fatal');
     f.textContent = e.status === 401 || e.status === 403

@@ -2,6 +2,7 @@
 // persistence curves P(t) per surface (thesis Fig. 7.1), the baselines' answers beside
 // TPM's, the observation timeline and the last snapshots.
 import { mountTokenBox } from '/static/auth.js';
+import { follow, debounce, liveBadge } from '/static/live.js';
 
 mountTokenBox('token-box', 'Environment data may be readable only with a token.');
 document.addEventListener('spat:token', () => location.reload());
@@ -33,8 +34,12 @@ document.addEventListener('spat:token', () => location.reload());
   }
   document.title = `SPAT — environment ${env.name}`;
   $('title').textContent = `Environment: ${env.name}`;
-  const last = snaps.length ? snaps[snaps.length - 1].observed_at : null;
-  $('summary').innerHTML = `<p>${env.surfaces.length} surfaces, ${env.items.length} items, ${snaps.length} snapshots${snaps.length ? ` from ${h(fmtTime(snaps[0].observed_at))} to ${h(fmtTime(last))}` : ''}${snaps.some((s) => s.out_of_order) ? `; ${snaps.filter((s) => s.out_of_order).length} arrived out of order` : ''}.</p>`;
+  let last = snaps.length ? snaps[snaps.length - 1].observed_at : null;
+  const summary = () => {
+    $('summary-text').innerHTML = `${env.surfaces.length} surfaces, ${env.items.length} items, <span id="snapshot-count">${snaps.length}</span> snapshots${snaps.length ? ` from ${h(fmtTime(snaps[0].observed_at))} to ${h(fmtTime(last))}` : ''}${snaps.some((s) => s.out_of_order) ? `; ${snaps.filter((s) => s.out_of_order).length} arrived out of order` : ''}.`;
+  };
+  $('summary').innerHTML = '<p><span id="summary-text"></span> <span id="live"></span></p>';
+  summary();
 
   const sel = $('item-select');
   for (const it of env.items) {
@@ -54,6 +59,29 @@ document.addEventListener('spat:token', () => location.reload());
   atInput.addEventListener('change', update);
   renderSnapshots();
   update();
+
+  // Live: applied snapshots and changed suggestions arrive on the environment's stream
+  // (GET /api/v1/environments/{id}/events); the page redraws without polling or reload.
+  const redraw = debounce(() => {
+    snaps.sort((a, b) => a.observed_at - b.observed_at || a.id - b.id);
+    const newest = snaps.length ? snaps[snaps.length - 1].observed_at : null;
+    // Follow the newest observation unless the user picked another time.
+    if (atInput.value === toLocal(last || Date.now())) atInput.value = toLocal(newest || Date.now());
+    last = newest;
+    summary();
+    renderSnapshots();
+    update();
+  }, 250);
+  const seen = new Set(snaps.map((s) => s.id));
+  follow(`/api/v1/environments/${id}/events`, (event, data) => {
+    if (event === 'snapshot' && data && !seen.has(data.id)) {
+      seen.add(data.id);
+      snaps.push(data);
+      redraw();
+    } else if (event === 'suggestion') {
+      redraw();
+    }
+  }, liveBadge($('live')));
 
   async function update() {
     const at = atTime();

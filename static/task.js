@@ -3,6 +3,7 @@
 // plans with α and δ, and each dataset D(item | reference) as a scatter plot with its
 // clusters' 2-σ ellipses and the chosen mean (Fig. 5.4). An admin retrains from here.
 import { mountTokenBox, token } from '/static/auth.js';
+import { follow, liveBadge } from '/static/live.js';
 
 mountTokenBox('token-box', 'An admin token lets you retrain this task (Train now).');
 
@@ -61,9 +62,13 @@ mountTokenBox('token-box', 'An admin token lets you retrain this task (Train now
   document.title = `SPAT — task ${task.name}`;
   $('title').textContent = `Task: ${task.name}`;
   $('desc').textContent = task.description || '';
-  $('summary').innerHTML = `<p>${task.sessions} sessions (${task.completed_sessions} completed), ${task.placements} placements of
+  const summary = () => {
+    $('summary-text').innerHTML = `${task.sessions} sessions (${task.completed_sessions} completed), <span id="placement-count">${task.placements}</span> placements of
     ${task.items.map((i) => `${h(i.item)}${i.count > 1 ? ' ×' + i.count : ''}`).join(', ')}; world ${task.world_id}, ${configs.length} configurations.
-    <a href="/crowd?task=${task.id}">Demonstrate this task</a>.</p>`;
+    <a href="/crowd?task=${task.id}">Demonstrate this task</a>.`;
+  };
+  $('summary').innerHTML = '<p><span id="summary-text"></span> <span id="live"></span></p>';
+  summary();
 
   // ---- all placements in one configuration --------------------------------------------
   const sel = $('config-select');
@@ -499,5 +504,30 @@ mountTokenBox('token-box', 'An admin token lets you retrain this task (Train now
   function vecArr(v) {
     if (Array.isArray(v)) return [v[0], v[1]];
     return [v.x, v.y];
+  }
+
+  // Live: each new template version arrives on the task's stream
+  // (GET /api/v1/tasks/{id}/template/events), whichever node trained it; the page fetches
+  // that version and redraws the template, plans and datasets without polling or reload.
+  if (hasTemplate) {
+    let latest = template && template.version !== undefined ? Number(template.version) : 0;
+    follow(`/api/v1/tasks/${id}/template/events`, async (event, data) => {
+      if (event !== 'version' || Number(data.version) <= latest) return;
+      latest = Number(data.version);
+      try {
+        const [t, fresh] = await Promise.all([
+          apiOptional(`/api/v1/tasks/${id}/template`),
+          api(`/api/v1/tasks/${id}`).then((r) => r.data),
+        ]);
+        if (!t || Number(t.version) < latest) return;
+        template = t;
+        task = fresh;
+        datasets = hasDatasets && !T().datasets ? await apiOptional(`/api/v1/tasks/${id}/template/datasets`).catch(() => null) : null;
+        summary();
+        renderTemplate();
+        renderDatasets();
+        renderPlans();
+      } catch (_) { /* the next version event or a reload retries */ }
+    }, liveBadge($('live')));
   }
 })();
