@@ -40,6 +40,7 @@ const ASSETS: &[Asset] = &[
     asset!("/static/common.js", JS, "common.js"),
     asset!("/static/charts.js", JS, "charts.js"),
     asset!("/static/auth.js", JS, "auth.js"),
+    asset!("/static/live.js", JS, "live.js"),
     asset!("/static/crowd-map.js", JS, "crowd-map.js"),
     asset!("/static/crowd.js", JS, "crowd.js"),
     asset!("/static/dashboard.js", JS, "dashboard.js"),

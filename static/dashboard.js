@@ -60,23 +60,10 @@ document.addEventListener('spat:token', () => location.reload());
 
     // Live: each task's new template versions and each environment's snapshots arrive on
     // their streams and update the tables in place. A browser keeps about six connections
-    // per server, so at most LIVE streams are held open (tasks first); the rest say so.
-    const LIVE = 4;
+    // per server for all its tabs, so at most LIVE streams are held open (environments
+    // first: robots change them most often); the rest say so.
+    const LIVE = 3;
     let open = 0;
-    if (withTemplate) {
-      tasks.forEach((t, i) => {
-        if (open >= LIVE) return;
-        open += 1;
-        let latest = templates[i] && templates[i].version !== undefined ? Number(templates[i].version) : 0;
-        follow(`/api/v1/tasks/${t.id}/template/events`, async (event, data) => {
-          if (event !== 'version' || Number(data.version) <= latest) return;
-          latest = Number(data.version);
-          const tpl = await apiOptional(`/api/v1/tasks/${t.id}/template`).catch(() => null);
-          const cell = $(`task-${t.id}-template`);
-          if (tpl && cell) cell.innerHTML = templateState(tpl, true);
-        });
-      });
-    }
     for (const e of envs) {
       const env = e.environment || e;
       if (open >= LIVE) break;
@@ -91,9 +78,23 @@ document.addEventListener('spat:token', () => location.reload());
         if (cell) cell.textContent = String(count);
       });
     }
+    if (withTemplate) {
+      tasks.forEach((t, i) => {
+        if (open >= LIVE) return;
+        open += 1;
+        let latest = templates[i] && templates[i].version !== undefined ? Number(templates[i].version) : 0;
+        follow(`/api/v1/tasks/${t.id}/template/events`, async (event, data) => {
+          if (event !== 'version' || Number(data.version) <= latest) return;
+          latest = Number(data.version);
+          const tpl = await apiOptional(`/api/v1/tasks/${t.id}/template`).catch(() => null);
+          const cell = $(`task-${t.id}-template`);
+          if (tpl && cell) cell.innerHTML = templateState(tpl, true);
+        });
+      });
+    }
     const total = tasks.length * (withTemplate ? 1 : 0) + envs.length;
     $('live').textContent = total > open
-      ? `Live: ${open} of ${total} rows update without reload (the first ${open}); reload for the others.`
+      ? `Live: ${open} of ${total} rows update without reload (environments first); reload for the others.`
       : 'Live: every row updates without reload.';
   } catch (e) {
     const f = $('fatal');
