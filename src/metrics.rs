@@ -136,7 +136,7 @@ static PROCESS: LazyLock<Process> = LazyLock::new(|| {
     let snapshots = counter_vec(
         &registry,
         "spat_snapshots_ingested_total",
-        "Observation snapshots stored by this node, by how they arrived (single, sweep, bulk, rosbridge).",
+        "Observation snapshots stored by this node, by how they arrived (single, sweep, bulk; REST and rosbridge alike).",
         &["via"],
     );
     let build = gauge_vec(
@@ -153,7 +153,7 @@ static PROCESS: LazyLock<Process> = LazyLock::new(|| {
     build
         .with_label_values(&[env!("CARGO_PKG_VERSION"), profile])
         .set(1);
-    for via in ["single", "sweep", "bulk", "rosbridge"] {
+    for via in ["single", "sweep", "bulk"] {
         snapshots.with_label_values(&[via]);
     }
     Process {
@@ -182,7 +182,8 @@ pub fn training(task_id: i64, seconds: f64) {
         .observe(seconds);
 }
 
-/// `n` snapshots were stored, arriving `via` (`single`, `sweep`, `bulk`, `rosbridge`).
+/// `n` snapshots were stored, arriving `via` (`single`, `sweep` or `bulk`), from the
+/// application use case that stored them, so REST and rosbridge count alike.
 pub fn snapshots_ingested(via: &str, n: u64) {
     PROCESS.snapshots.with_label_values(&[via]).inc_by(n);
 }

@@ -286,7 +286,7 @@ const Charts = (() => {
     b.type = 'button';
     b.className = 'download-svg';
     b.textContent = 'Download SVG';
-    b.setAttribute('aria-label', `Download the figure “${svg.getAttribute('aria-label') || name}” as SVG`);
+    b.setAttribute('aria-label', `Download SVG: ${svg.getAttribute('aria-label') || name}`);
     b.dataset.file = name + '.svg';
     b.addEventListener('click', () => {
       const url = URL.createObjectURL(new Blob([standalone(svg, caption)], { type: 'image/svg+xml' }));

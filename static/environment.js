@@ -73,12 +73,13 @@ document.addEventListener('spat:token', () => location.reload());
     update();
   }, 250);
   const seen = new Set(snaps.map((s) => s.id));
+  // Suggestions change only when snapshots are applied, and the stream sends them after
+  // the snapshots (and once on connect, for the state the page already shows): the redraw
+  // a snapshot triggers fetches them, so `suggestion` events need no work of their own.
   follow(`/api/v1/environments/${id}/events`, (event, data) => {
     if (event === 'snapshot' && data && !seen.has(data.id)) {
       seen.add(data.id);
       snaps.push(data);
-      redraw();
-    } else if (event === 'suggestion') {
       redraw();
     }
   }, liveBadge($('live')));

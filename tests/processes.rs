@@ -387,7 +387,7 @@ async fn metrics_after_training_and_ingest() {
     );
     // The ingest counter is exposed per process, one child per way in.
     assert_eq!(kind("spat_snapshots_ingested"), "counter");
-    for via in ["single", "sweep", "bulk", "rosbridge"] {
+    for via in ["single", "sweep", "bulk"] {
         assert!(one("spat_snapshots_ingested_total", "via", via) >= 0.0);
     }
 }

@@ -938,3 +938,219 @@ async fn roslibjs_follows_suggestions_as_cbor_and_templates_as_png() {
         "{out}"
     );
 }
+
+/// Bytes one reader receives on a socket until `stop` turns true.
+async fn count_stream(port: u16, request: String, stop: tokio::sync::watch::Receiver<bool>) -> usize {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    let mut s = tokio::net::TcpStream::connect(("127.0.0.1", port))
+        .await
+        .unwrap();
+    s.write_all(request.as_bytes()).await.unwrap();
+    let mut total = request.len();
+    let mut buf = [0u8; 16384];
+    let mut stop = stop;
+    loop {
+        tokio::select! {
+            r = s.read(&mut buf) => match r {
+                Ok(n) if n > 0 => total += n,
+                _ => return total,
+            },
+            _ = stop.changed() => return total,
+        }
+    }
+}
+
+/// One keep-alive HTTP/1.1 GET on `s`: bytes sent plus bytes received.
+async fn get_bytes(s: &mut tokio::net::TcpStream, path: &str) -> usize {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    let req = format!(
+        "GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nAccept: application/json\r\n\
+         Authorization: Bearer {ADMIN}\r\n\r\n"
+    );
+    s.write_all(req.as_bytes()).await.unwrap();
+    let mut got = Vec::new();
+    let mut buf = [0u8; 16384];
+    loop {
+        let n = s.read(&mut buf).await.unwrap();
+        assert!(n > 0, "connection closed");
+        got.extend_from_slice(&buf[..n]);
+        let text = String::from_utf8_lossy(&got);
+        if let Some((head, body)) = text.split_once("\r\n\r\n") {
+            let len: usize = head
+                .lines()
+                .find_map(|l| {
+                    l.to_ascii_lowercase()
+                        .strip_prefix("content-length:")
+                        .map(|v| v.trim().parse().unwrap())
+                })
+                .expect("a sized answer");
+            if body.len() >= len {
+                return req.len() + got.len();
+            }
+        }
+    }
+}
+
+/// Measured bandwidth of pushed changes, for bench/RESULTS-transport.md (printed):
+/// `cargo test --test transport -- --ignored --nocapture bench_live_bandwidth`.
+///
+/// One hour of the apartment robot (spat-lab's §7.4.2 visit schedule, seed 7) is replayed
+/// into one environment with its real observation times (the hour before now), one visit
+/// every `GAP` of wall time. Over that window, on real sockets: a dashboard's SSE stream
+/// (`GET …/events`), a dashboard polling `GET …/search` for every item each second, and two
+/// rosbridge `/spat/suggestions` subscriptions (the bridge's own task, frames counted as
+/// sent): delta 0.05 (the default) and delta 0 (every change republished).
+#[tokio::test(flavor = "multi_thread", worker_threads = 4)]
+#[ignore = "benchmark: prints the live-update bandwidth"]
+async fn bench_live_bandwidth() {
+    use spat::rosbridge::protocol::{Compression, Frame};
+    use spat::rosbridge::topics::{Delivery, Source, SuggestionFilter, run};
+    const GAP: Duration = Duration::from_secs(2);
+    let t = common::sqlite().await;
+    let (env, tok) = new_env(&t, "live").await;
+    let state = spat::api::AppState::new(
+        t.store.clone(),
+        spat::api::support::hash_token(ADMIN),
+        common::config(),
+    );
+    let port = serve(spat::api::app(state)).await;
+    let app = App::new(t.store.clone(), spat::api::support::hash_token(ADMIN));
+    let day = spat_lab::sim::robot_visits(7, b"bench", 0, 1);
+    let first = day[0].0;
+    let visits: Vec<_> = day.into_iter().take_while(|v| v.0 - first < 3_600_000).collect();
+    let now = spat::store::now_ms();
+    let (stop_tx, stop_rx) = tokio::sync::watch::channel(false);
+    // The SSE dashboard.
+    let sse = tokio::spawn(count_stream(
+        port,
+        format!(
+            "GET /api/v1/environments/{env}/events HTTP/1.1\r\nHost: 127.0.0.1\r\n\
+             Accept: text/event-stream\r\nAuthorization: Bearer {ADMIN}\r\n\r\n"
+        ),
+        stop_rx.clone(),
+    ));
+    // The polling dashboard: every item's search, once a second, on one keep-alive socket.
+    let poller = tokio::spawn({
+        let stop = stop_rx.clone();
+        async move {
+            let mut s = tokio::net::TcpStream::connect(("127.0.0.1", port))
+                .await
+                .unwrap();
+            let (mut bytes, mut rounds) = (0usize, 0usize);
+            let mut tick = tokio::time::interval(Duration::from_secs(1));
+            while !*stop.borrow() {
+                tick.tick().await;
+                for it in ITEMS {
+                    bytes += get_bytes(&mut s, &format!("/api/v1/environments/{env}/search?item={it}")).await;
+                }
+                rounds += 1;
+            }
+            (bytes, rounds)
+        }
+    });
+    // Two rosbridge subscriptions, as the bridge runs them (default poll).
+    let poll = BridgeConfig::default().poll;
+    let mut subs = Vec::new();
+    for delta in [0.05, 0.0] {
+        let (tx, mut rx) = tokio::sync::mpsc::channel::<Frame>(1024);
+        let filter = SuggestionFilter {
+            environment_id: env,
+            items: ITEMS.iter().map(|s| s.to_string()).collect(),
+            delta,
+            strategy: None,
+        };
+        let d = Delivery {
+            id: None,
+            topic: "/spat/suggestions".into(),
+            compression: Compression::None,
+            fragment_size: None,
+            throttle: Duration::ZERO,
+            queue_length: 100,
+        };
+        let task = tokio::spawn(run(
+            app.clone(),
+            Source::Suggestions {
+                filter,
+                last: Default::default(),
+            },
+            d,
+            poll,
+            tx,
+        ));
+        let counter = tokio::spawn(async move {
+            let (mut bytes, mut msgs) = (0usize, 0usize);
+            while let Some(f) = rx.recv().await {
+                bytes += match f {
+                    Frame::Text(s) => s.len(),
+                    Frame::Binary(b) => b.len(),
+                };
+                msgs += 1;
+            }
+            (bytes, msgs)
+        });
+        subs.push((delta, task, counter));
+    }
+    tokio::time::sleep(Duration::from_millis(1500)).await;
+    let start = Instant::now();
+    for (i, (at, surface)) in visits.iter().enumerate() {
+        let observed_at = now - 3_600_000 + (at - first);
+        let items: Vec<&str> = ITEMS
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| (i + k) % 3 != 0)
+            .map(|(_, s)| *s)
+            .collect();
+        let r = t
+            .call(
+                axum::http::Method::POST,
+                &format!("/api/v1/environments/{env}/snapshots"),
+                Some(&tok),
+                Some(json!({"surface": SURFACES[surface % SURFACES.len()], "observed_at": observed_at, "items": items})),
+            )
+            .await;
+        assert_eq!(r.status, 201, "{}", r.text);
+        tokio::time::sleep(GAP).await;
+    }
+    let window = start.elapsed().as_secs_f64();
+    let _ = stop_tx.send(true);
+    let sse_bytes = sse.await.unwrap();
+    let (poll_bytes, rounds) = poller.await.unwrap();
+    let mut ros = Vec::new();
+    for (delta, task, counter) in subs {
+        task.abort();
+        let _ = task.await;
+        ros.push((delta, counter.await.unwrap()));
+    }
+    // Over a real hour the same events arrive; what grows with time is polling (one round
+    // a second), the keep-alive comments of SSE (":\n\n" every 15 s), and the delta-0
+    // subscription's republishing as P decays between visits.
+    let per_hour = |bytes: usize| bytes as f64 / window * 3600.0;
+    let sse_hour = sse_bytes as f64 + (3600.0 / 15.0) * 3.0;
+    let poll_hour = poll_bytes as f64 / rounds.max(1) as f64 * 3600.0;
+    println!("\n### Live updates: measured bandwidth (one hour of robot activity)\n");
+    println!(
+        "{} visits of the first hour, replayed one per {:.0} s of wall time ({window:.1} s window); {} polling rounds of {} searches.\n",
+        visits.len(),
+        GAP.as_secs_f64(),
+        rounds,
+        ITEMS.len()
+    );
+    println!("| follower | bytes in the window | per hour (KB) |\n|---|---:|---:|");
+    println!(
+        "| dashboard, polling every 1 s | {poll_bytes} | {:.1} |",
+        poll_hour / 1024.0
+    );
+    println!(
+        "| dashboard, SSE stream | {sse_bytes} | {:.1} |",
+        sse_hour / 1024.0
+    );
+    for (delta, (bytes, msgs)) in &ros {
+        println!("| rosbridge /spat/suggestions, delta {delta} ({msgs} messages) | {bytes} | — |");
+    }
+    let (d05, d0) = (ros[0].1.0 as f64, ros[1].1.0 as f64);
+    println!(
+        "\nSSE vs polling: {:.1} % less per hour. rosbridge delta 0.05 vs delta 0: {:.1} % less in the window.",
+        100.0 * (1.0 - sse_hour / poll_hour),
+        100.0 * (1.0 - d05 / d0.max(1.0))
+    );
+}

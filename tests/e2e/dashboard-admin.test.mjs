@@ -6,7 +6,7 @@
 // `Authorization: Bearer` on every dashboard API call; "Train now" retrains a task through
 // POST /api/v1/tasks/{id}/train and follows GET /api/v1/jobs/{id} until the new version is
 // live. Screenshots of each step go to the screenshot folder (and docs/screenshots).
-import { ADMIN, asAdmin, startServer, launch, http, watchConsole, checkA11y, checkTargets, shot, taskByName, assert, assertEq } from './lib.mjs';
+import { ADMIN, asAdmin, startServer, launch, http, watchConsole, checkA11y, checkTargets, shot, taskByName, assert, assertEq, settled } from './lib.mjs';
 
 const VIEWPORTS = [
   { name: 'phone', viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true },
@@ -45,7 +45,7 @@ export default async function dashboardAdmin() {
       for (const url of pages) {
         await page.goto(server.base + url);
         await page.waitForSelector('svg.chart, svg.map-static');
-        await page.waitForLoadState('networkidle');
+        await settled(page);
         // Tables that scroll sideways can be reached and scrolled with the keyboard.
         const regions = await page.evaluate(() => [...document.querySelectorAll('table.data')].map((t) => {
           const p = t.parentElement;
@@ -131,7 +131,7 @@ export default async function dashboardAdmin() {
       sent.length = 0;
       await page.goto(`${server.base}/dashboard`);
       await page.waitForSelector('#tasks-table');
-      await page.waitForLoadState('networkidle');
+      await settled(page);
       assert(sent.length > 0 && sent.every((r) => r.auth === 'Bearer ' + ADMIN), `${vp.name}: /dashboard sends the tab's token on its API calls`);
       assert((await page.textContent('.token-box summary')).includes('set for this tab'), `${vp.name}: the box says a token is set`);
       // A new tab (a new browsing context of the same profile) starts without it.

@@ -215,3 +215,18 @@ export async function asAdmin(context) {
   }, ADMIN);
   return context;
 }
+
+/** Waits until a dashboard page has loaded and its live streams are open. A live page
+ *  never reaches Playwright's 'networkidle' (its SSE streams stay open), so this waits for
+ *  the pages' own signal instead, then lets the last fetches finish. */
+export async function settled(page) {
+  await page.waitForFunction(() => {
+    const badges = [...document.querySelectorAll('.live-state')];
+    const dash = document.getElementById('live');
+    const fatal = document.getElementById('fatal');
+    return (fatal && !fatal.hidden)
+      || (badges.length > 0 && badges.every((b) => b.dataset.state === 'live' || b.dataset.state === 'refused'))
+      || (dash && !document.querySelector('.live-state') && /^Live/.test(dash.textContent));
+  }, null, { timeout: 30_000 });
+  await page.waitForTimeout(500);
+}
