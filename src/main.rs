@@ -258,6 +258,8 @@ async fn serve(
             "shutting down: draining requests, stopping workers"
         );
         let _ = stop_tx.send(true);
+        // Open SSE streams end now, so they do not hold the drain open.
+        spat::app::events::close_streams();
     });
     let mut drain_rx = stop_rx.clone();
     let mut deadline_rx = stop_rx.clone();

@@ -489,3 +489,62 @@ async fn a_change_on_one_node_reaches_a_subscriber_on_the_other() {
         spat::api::events::POLL.as_millis()
     );
 }
+
+/// SIGTERM with a dashboard's SSE stream open: the stream ends and the process exits 0
+/// well within the grace period (an open stream does not hold the drain until it expires).
+#[tokio::test]
+async fn sigterm_ends_open_event_streams() {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    let dir = tempfile::tempdir().unwrap();
+    let url = format!("sqlite://{}", dir.path().join("s.db").display());
+    let mut node = Server::start(&url, &["--workers", "0", "--shutdown-grace-ms", "60000"]).await;
+    let (env, _) = new_environment(&node, "term").await;
+    let mut s = tokio::net::TcpStream::connect(("127.0.0.1", node.port))
+        .await
+        .unwrap();
+    s.write_all(
+        format!(
+            "GET /api/v1/environments/{env}/events HTTP/1.1\r\nHost: x\r\n\
+             Accept: text/event-stream\r\nAuthorization: Bearer {ADMIN}\r\n\r\n"
+        )
+        .as_bytes(),
+    )
+    .await
+    .unwrap();
+    let mut buf = [0u8; 4096];
+    let n = s.read(&mut buf).await.unwrap();
+    assert!(String::from_utf8_lossy(&buf[..n]).contains("200 OK"));
+    let t = Instant::now();
+    let ok = std::process::Command::new("kill")
+        .args(["-TERM", &node.child.id().to_string()])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok);
+    // The stream ends (EOF) instead of staying open.
+    let ended = tokio::time::timeout(Duration::from_secs(15), async {
+        loop {
+            match s.read(&mut buf).await {
+                Ok(0) | Err(_) => return,
+                Ok(_) => {}
+            }
+        }
+    })
+    .await;
+    assert!(ended.is_ok(), "the event stream stayed open after SIGTERM");
+    let status = loop {
+        if let Some(st) = node.child.try_wait().unwrap() {
+            break st;
+        }
+        assert!(
+            t.elapsed() < Duration::from_secs(15),
+            "spat serve still running 15 s after SIGTERM (grace 60 s): the stream held the drain"
+        );
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    };
+    assert!(status.success(), "{status:?}");
+    println!(
+        "SIGTERM with an open SSE stream: exit 0 after {} ms",
+        t.elapsed().as_millis()
+    );
+}

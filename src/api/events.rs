@@ -8,7 +8,7 @@
 use super::AppState;
 use super::error::{ApiError, ApiResult, Problem};
 use crate::app::events::suggestion_changed as ranking_changed;
-use crate::app::events::{Change, ChangeFeed};
+use crate::app::events::{Change, ChangeFeed, closing};
 use axum::extract::{Path, State};
 use axum::http::HeaderMap;
 use axum::response::sse::{Event, KeepAlive, Sse};
@@ -82,10 +82,16 @@ pub async fn template_events(
                 if let Some(e) = queue.pop_front() {
                     return Some((Ok(e), (st, cursor, queue, first, waiter)));
                 }
+                if closing() {
+                    return None; // the server is shutting down: end the stream
+                }
                 if !first {
                     waiter
                         .changed(|c| c == Change::Template(id))
                         .await;
+                    if closing() {
+                        return None;
+                    }
                 }
                 first = false;
                 match st.app.template_events(id, Some(cursor)).await {
@@ -132,10 +138,16 @@ pub async fn environment_events(
                 if let Some(e) = queue.pop_front() {
                     return Some((Ok(e), (st, cursor, queue, last, first, waiter)));
                 }
+                if closing() {
+                    return None; // the server is shutting down: end the stream
+                }
                 if !first {
                     waiter
                         .changed(|c| c == Change::Snapshots(id))
                         .await;
+                    if closing() {
+                        return None;
+                    }
                 }
                 let initial = first;
                 first = false;

@@ -228,6 +228,21 @@ async fn listen(store: Weak<Store>, feed: Arc<ChangeFeed>) {
     }
 }
 
+static CLOSING: AtomicBool = AtomicBool::new(false);
+static CLOSE: LazyLock<tokio::sync::Notify> = LazyLock::new(tokio::sync::Notify::new);
+
+/// Ends every change stream of the process (the server is shutting down): waiters wake at
+/// once and the streams finish, so a graceful shutdown is not held open by dashboards.
+pub fn close_streams() {
+    CLOSING.store(true, Ordering::Release);
+    CLOSE.notify_waiters();
+}
+
+/// True once [`close_streams`] was called: a stream should end instead of waiting.
+pub fn closing() -> bool {
+    CLOSING.load(Ordering::Acquire)
+}
+
 /// One subscriber's view of a [`ChangeFeed`].
 pub struct Waiter {
     rx: broadcast::Receiver<Change>,
@@ -238,7 +253,7 @@ pub struct Waiter {
 impl Waiter {
     /// Waits until a change `wanted` accepts arrives (true), or until `poll` passed —
     /// [`SAFETY_POLL`] while the database pushes changes (false). Lost wake-ups (a lagging
-    /// receiver) count as a change.
+    /// receiver) and [`close_streams`] count as a change.
     pub async fn changed(&mut self, wanted: impl Fn(Change) -> bool) -> bool {
         let pushed = self.pushed.load(Ordering::Acquire);
         let limit = if pushed {
@@ -257,9 +272,15 @@ impl Waiter {
     ) -> bool {
         let deadline = tokio::time::sleep(limit);
         tokio::pin!(deadline);
+        let close = CLOSE.notified();
+        tokio::pin!(close);
+        if closing() {
+            return true;
+        }
         loop {
             tokio::select! {
                 _ = &mut deadline => return false,
+                _ = &mut close => return true,
                 r = self.rx.recv() => match r {
                     Ok(c) if wanted(c) => return true,
                     Ok(_) => {}

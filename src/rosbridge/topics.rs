@@ -305,7 +305,7 @@ pub async fn run(
         if waiter.changed_within(limit, wanted).await {
             due = true;
         }
-        if out.is_closed() {
+        if out.is_closed() || crate::app::events::closing() {
             return;
         }
     }
