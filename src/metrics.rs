@@ -237,8 +237,12 @@ async fn scrape_store(store: &Store) -> Registry {
         &["state"],
     );
     let (size, idle, most) = match store.pool() {
-        crate::store::Pool::Sqlite(p) => (p.size(), p.num_idle(), p.options().get_max_connections()),
-        crate::store::Pool::Postgres(p) => (p.size(), p.num_idle(), p.options().get_max_connections()),
+        crate::store::Pool::Sqlite(p) => {
+            (p.size(), p.num_idle(), p.options().get_max_connections())
+        }
+        crate::store::Pool::Postgres(p) => {
+            (p.size(), p.num_idle(), p.options().get_max_connections())
+        }
     };
     let idle = idle as i64;
     pool.with_label_values(&["idle"]).set(idle);

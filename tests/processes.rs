@@ -362,11 +362,21 @@ async fn metrics_after_training_and_ingest() {
     assert!(one("spat_jobs", "state", "succeeded") >= 1.0, "{text}");
     assert_eq!(one("spat_jobs", "state", "running"), 0.0, "{text}");
     // This node ran it, and trained the task once.
-    assert!(one("spat_jobs_finished_total", "outcome", "succeeded") >= 1.0, "{text}");
-    assert!(one("spat_job_duration_seconds_count", "outcome", "succeeded") >= 1.0, "{text}");
+    assert!(
+        one("spat_jobs_finished_total", "outcome", "succeeded") >= 1.0,
+        "{text}"
+    );
+    assert!(
+        one("spat_job_duration_seconds_count", "outcome", "succeeded") >= 1.0,
+        "{text}"
+    );
     assert_eq!(kind("spat_training_duration_seconds"), "histogram");
     assert_eq!(
-        one("spat_training_duration_seconds_count", "task_id", &task.to_string()),
+        one(
+            "spat_training_duration_seconds_count",
+            "task_id",
+            &task.to_string()
+        ),
         1.0,
         "{text}"
     );

@@ -940,7 +940,11 @@ async fn roslibjs_follows_suggestions_as_cbor_and_templates_as_png() {
 }
 
 /// Bytes one reader receives on a socket until `stop` turns true.
-async fn count_stream(port: u16, request: String, stop: tokio::sync::watch::Receiver<bool>) -> usize {
+async fn count_stream(
+    port: u16,
+    request: String,
+    stop: tokio::sync::watch::Receiver<bool>,
+) -> usize {
     use tokio::io::{AsyncReadExt, AsyncWriteExt};
     let mut s = tokio::net::TcpStream::connect(("127.0.0.1", port))
         .await
@@ -1017,7 +1021,10 @@ async fn bench_live_bandwidth() {
     let app = App::new(t.store.clone(), spat::api::support::hash_token(ADMIN));
     let day = spat_lab::sim::robot_visits(7, b"bench", 0, 1);
     let first = day[0].0;
-    let visits: Vec<_> = day.into_iter().take_while(|v| v.0 - first < 3_600_000).collect();
+    let visits: Vec<_> = day
+        .into_iter()
+        .take_while(|v| v.0 - first < 3_600_000)
+        .collect();
     let now = spat::store::now_ms();
     let (stop_tx, stop_rx) = tokio::sync::watch::channel(false);
     // The SSE dashboard.
@@ -1041,7 +1048,11 @@ async fn bench_live_bandwidth() {
             while !*stop.borrow() {
                 tick.tick().await;
                 for it in ITEMS {
-                    bytes += get_bytes(&mut s, &format!("/api/v1/environments/{env}/search?item={it}")).await;
+                    bytes += get_bytes(
+                        &mut s,
+                        &format!("/api/v1/environments/{env}/search?item={it}"),
+                    )
+                    .await;
                 }
                 rounds += 1;
             }

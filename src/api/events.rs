@@ -86,9 +86,7 @@ pub async fn template_events(
                     return None; // the server is shutting down: end the stream
                 }
                 if !first {
-                    waiter
-                        .changed(|c| c == Change::Template(id))
-                        .await;
+                    waiter.changed(|c| c == Change::Template(id)).await;
                     if closing() {
                         return None;
                     }
@@ -142,9 +140,7 @@ pub async fn environment_events(
                     return None; // the server is shutting down: end the stream
                 }
                 if !first {
-                    waiter
-                        .changed(|c| c == Change::Snapshots(id))
-                        .await;
+                    waiter.changed(|c| c == Change::Snapshots(id)).await;
                     if closing() {
                         return None;
                     }

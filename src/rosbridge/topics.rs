@@ -10,9 +10,9 @@
 
 use super::protocol::{self, Compression, Frame};
 use crate::app::environments::SnapshotInput;
+use crate::app::events::{Change, ChangeFeed, SAFETY_POLL};
 use crate::app::search::SearchQuery;
 use crate::app::sweeps::{SweepInput, SweepSurface};
-use crate::app::events::{Change, ChangeFeed, SAFETY_POLL};
 use crate::app::{App, AppError, AppResult};
 use serde::Deserialize;
 use serde_json::{Map, Value, json};

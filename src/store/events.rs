@@ -180,9 +180,7 @@ impl Store {
     /// A connection listening on [`CHANGES_CHANNEL`] (PostgreSQL `LISTEN`); `None` on
     /// SQLite, whose feeds poll the tables instead. The listener holds one connection of
     /// the pool and reconnects by itself when the connection drops.
-    pub async fn change_listener(
-        &self,
-    ) -> Result<Option<sqlx::postgres::PgListener>, StoreError> {
+    pub async fn change_listener(&self) -> Result<Option<sqlx::postgres::PgListener>, StoreError> {
         match &self.pool {
             super::Pool::Sqlite(_) => Ok(None),
             super::Pool::Postgres(p) => {
