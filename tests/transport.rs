@@ -1135,7 +1135,6 @@ async fn bench_live_bandwidth() {
     // Over a real hour the same events arrive; what grows with time is polling (one round
     // a second), the keep-alive comments of SSE (":\n\n" every 15 s), and the delta-0
     // subscription's republishing as P decays between visits.
-    let per_hour = |bytes: usize| bytes as f64 / window * 3600.0;
     let sse_hour = sse_bytes as f64 + (3600.0 / 15.0) * 3.0;
     let poll_hour = poll_bytes as f64 / rounds.max(1) as f64 * 3600.0;
     println!("\n### Live updates: measured bandwidth (one hour of robot activity)\n");
