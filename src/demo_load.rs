@@ -81,6 +81,9 @@ pub async fn load_with(store: &Store, seed: u64, with_crowd: bool) -> anyhow::Re
         let task = store
             .create_task(&def.name, &def.description, w.id, &def.items)
             .await?;
+        // The demo's templates, plans and placement answers are public (docs/access.md).
+        let params = serde_json::to_string(&spat_core::learn::LearnParams::default())?;
+        store.put_task_settings(task.id, &params, true).await?;
         tasks.insert(task.name.clone(), task.id);
         if !with_crowd {
             continue;
@@ -100,7 +103,10 @@ pub async fn load_with(store: &Store, seed: u64, with_crowd: bool) -> anyhow::Re
             });
         }
         let sessions: Vec<ImportSession> = sessions.into_values().collect();
-        let outcome = store.import(task.id, &sessions, None).await?;
+        let outcome = store
+            .import(task.id, &sessions, None, 0)
+            .await?
+            .ok_or_else(|| anyhow::anyhow!("demo import refused"))?;
         placements += outcome.placements;
     }
     Ok(DemoSummary {

@@ -71,6 +71,7 @@ pub const RULES: &[Rule] = &[
     rule("GET", "/api/v1/tasks", Public),
     rule("GET", "/api/v1/tasks/{id}", Public),
     rule("DELETE", "/api/v1/tasks/{id}", Admin),
+    rule("PATCH", "/api/v1/tasks/{id}", Admin),
     rule("GET", "/api/v1/tasks/{id}/placements", Task(Research)),
     rule("POST", "/api/v1/tasks/{id}/import", Task(Research)),
     rule("POST", "/api/v1/tasks/{id}/sessions", Public),

@@ -402,6 +402,7 @@ pub fn app(state: AppState) -> Router {
             post(environments::post_snapshot).get(environments::list_snapshots),
         )
         .merge(search::routes())
+        .merge(tasks::routes())
         .merge(templates::routes())
         .merge(placement::routes())
         .merge(pins::routes())

@@ -28,6 +28,7 @@ use utoipa::OpenApi;
         tasks::list_tasks,
         tasks::get_task,
         tasks::delete_task,
+        tasks::patch_task,
         tasks::task_placements,
         tasks::start_session,
         tasks::get_session,

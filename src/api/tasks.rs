@@ -6,7 +6,7 @@ use super::support::{PageQuery, Paged, idempotency_key};
 use super::{Admin, AppState, Bearer, ClientAddr};
 use crate::app::tasks::{
     Completion, ImportSessionInput, NewTask, PlacementInput, SessionView, StartedSession,
-    TaskPlacement, TaskView,
+    TaskPatch, TaskPlacement, TaskView,
 };
 use crate::app::validate;
 use crate::store::{ImportOutcome, PlacementRecord};
@@ -54,6 +54,27 @@ pub async fn get_task(
     Ok(Json(st.app.get_task(id).await?))
 }
 
+/// Change a task's learning parameters (any subset; the others stay) and/or its public
+/// flag (admin). New parameters make the next retrain train a new version even without
+/// new placements.
+#[utoipa::path(patch, path = "/api/v1/tasks/{id}", tag = "tasks", params(("id" = i64, Path)),
+    request_body(content = TaskPatch, example = json!({"params": {"seed": 7, "k_method": "thesis_cv"}, "public": true})),
+    security(("admin" = [])),
+    responses((status = 200, body = TaskView)))]
+pub async fn patch_task(
+    State(st): State<AppState>,
+    Admin(g): Admin,
+    Path(id): Path<i64>,
+    ApiJson(p): ApiJson<TaskPatch>,
+) -> ApiResult<Json<TaskView>> {
+    Ok(Json(st.app.patch_task(&g, id, p).await?))
+}
+
+/// Routes of the task endpoints that are not in the main route list.
+pub fn routes() -> axum::Router<AppState> {
+    axum::Router::new().route("/api/v1/tasks/{id}", axum::routing::patch(patch_task))
+}
+
 /// Delete a task and its demonstrations.
 #[utoipa::path(delete, path = "/api/v1/tasks/{id}", tag = "tasks", params(("id" = i64, Path)),
     security(("admin" = [])), responses((status = 204)))]
@@ -91,7 +112,7 @@ pub async fn start_session(
     Ok((StatusCode::CREATED, Json(st.app.start_session(id).await?)))
 }
 
-/// Read a crowd session (needs the session token).
+/// Read a crowd session (needs the session token, or the admin's).
 #[utoipa::path(get, path = "/api/v1/sessions/{id}", tag = "crowd", params(("id" = i64, Path)),
     security(("session" = [])),
     responses((status = 200, body = SessionView)))]
@@ -150,10 +171,13 @@ pub async fn complete_session(
 pub async fn import(
     State(st): State<AppState>,
     Admin(g): Admin,
+    token: Bearer,
     Path(id): Path<i64>,
     req: Request,
 ) -> ApiResult<(StatusCode, Json<ImportOutcome>)> {
-    let key = validate::idempotency_key(idempotency_key(req.headers()))?;
+    let raw_key = idempotency_key(req.headers()).map(<[u8]>::to_vec);
+    // A malformed key is refused before the body is read.
+    validate::idempotency_key(raw_key.as_deref())?;
     let ndjson = req
         .headers()
         .get(axum::http::header::CONTENT_TYPE)
@@ -183,6 +207,9 @@ pub async fn import(
     } else {
         parse_json(&body)?
     };
-    let outcome = st.app.import(&g, id, key, sessions).await?;
+    let outcome = st
+        .app
+        .import(&g, id, token.as_deref(), raw_key.as_deref(), sessions)
+        .await?;
     Ok((created_or_ok(!outcome.replayed), Json(outcome)))
 }

@@ -4,7 +4,10 @@
 use super::error::ApiResult;
 use super::support::{PageQuery, Paged};
 use super::{Admin, AppState};
-use crate::app::templates::{Rendered, TemplateQuery, TemplateView, VersionQuery, VersionSummary};
+use super::error::parse_json;
+use crate::app::templates::{
+    Rendered, TemplateQuery, TemplateView, TrainRequest, VersionQuery, VersionSummary,
+};
 use crate::store::JobRecord;
 use axum::Json;
 use axum::extract::{Path, Query, State};
@@ -76,16 +79,28 @@ pub async fn get_datasets(
     ))
 }
 
-/// Force a retrain now (admin). A pending retrain of the task is brought forward.
+/// Force a retrain now (admin or researcher). A pending retrain of the task is brought
+/// forward. An optional body sets parameters for this one version; a new version is
+/// trained whenever the parameters differ from the newest version's, even without new
+/// placements (otherwise the job reports `up_to_date`).
 #[utoipa::path(post, path = "/api/v1/tasks/{id}/train", tag = "templates", params(("id" = i64, Path)),
+    request_body(content = Option<TrainRequest>, description = "optional: parameters for this one version, e.g. another seed or K method",
+        example = json!({"params": {"seed": 7, "k_method": "thesis_cv"}})),
     security(("admin" = [])),
     responses((status = 202, body = JobRecord)))]
 pub async fn train(
     State(st): State<AppState>,
     Admin(g): Admin,
     Path(id): Path<i64>,
+    body: axum::body::Bytes,
 ) -> ApiResult<(StatusCode, Json<JobRecord>)> {
-    Ok((StatusCode::ACCEPTED, Json(st.app.train(&g, id).await?)))
+    // The body is optional: none (or only whitespace) trains with the task's parameters.
+    let req: Option<TrainRequest> = if body.iter().all(|b| b.is_ascii_whitespace()) {
+        None
+    } else {
+        Some(parse_json(&body)?)
+    };
+    Ok((StatusCode::ACCEPTED, Json(st.app.train(&g, id, req).await?)))
 }
 
 /// A job: state, attempts, lease, progress, outcome.

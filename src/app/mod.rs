@@ -17,6 +17,7 @@ pub mod environments;
 pub mod error;
 pub mod events; // transport: change feeds
 pub mod idempotency;
+pub mod learning;
 pub mod persistence;
 pub mod placement;
 pub mod search;

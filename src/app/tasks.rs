@@ -4,7 +4,7 @@ use super::auth::{hash_token, new_token, require_token};
 use super::validate::{self, finite_pose, name};
 use super::{AdminGrant, App, AppError, AppResult, Paged};
 use crate::store::{
-    ConfigurationRecord, ImportOutcome, ImportSession, NewPlacement, Page, PlacementRecord,
+    now_ms, ConfigurationRecord, ImportOutcome, ImportSession, NewPlacement, Page, PlacementRecord,
     SessionRecord, TaskRecord,
 };
 use serde::{Deserialize, Serialize};
@@ -22,6 +22,30 @@ pub struct NewTask {
     pub world_id: i64,
     /// Items a demonstration places, with counts.
     pub items: Vec<TaskItem>,
+    /// Learning parameters of the task's templates: any subset of `LearnParams`; the
+    /// others keep their defaults (seed 0, K method `noise_bic`, 10 folds, k_max 10,
+    /// δ_prune 0.05, δ 1.1, α 0.5, …).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<spat_core::learn::LearnParams>)]
+    pub params: Option<serde_json::Value>,
+    /// Whether the task's template, plans and placement answers are readable without a
+    /// token (default false: they need the admin or a token scoped to the task).
+    #[serde(default)]
+    pub public: bool,
+}
+
+/// A change of a task's learning settings (admin): any of the two members.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TaskPatch {
+    /// Parameters to replace (any subset of `LearnParams`); the others stay as they are.
+    /// The next retrain trains a new version with them, even without new placements.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<spat_core::learn::LearnParams>)]
+    pub params: Option<serde_json::Value>,
+    /// Marks the task's template, plans and placement answers public (or private again).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub public: Option<bool>,
 }
 
 /// A task with its demonstration counts.
@@ -32,6 +56,10 @@ pub struct TaskView {
     pub sessions: i64,
     pub completed_sessions: i64,
     pub placements: i64,
+    /// The learning parameters new versions are trained with.
+    pub params: spat_core::learn::LearnParams,
+    /// Whether the template, plans and placement answers are public.
+    pub public: bool,
 }
 
 /// Every placement of a task, with the configuration of its session (for dashboards and
@@ -183,6 +211,12 @@ impl App {
                 "a task places 1 to 64 item types",
             ));
         }
+        let params = match &t.params {
+            Some(v) => {
+                super::learning::merge_params("/params", &Default::default(), v)?.into_inner()
+            }
+            None => Default::default(),
+        };
         let mut seen = HashSet::new();
         for (i, it) in t.items.iter().enumerate() {
             if !seen.insert(it.item.clone()) {
@@ -217,12 +251,28 @@ impl App {
             .store
             .create_task(&t.name, &t.description, t.world_id, &t.items)
             .await?;
+        self.put_task_settings(task.id, &params, t.public).await?;
         Ok(TaskView {
             task,
             sessions: 0,
             completed_sessions: 0,
             placements: 0,
+            params,
+            public: t.public,
         })
+    }
+
+    /// Changes a task's learning parameters and/or its public flag (admin).
+    pub async fn patch_task(&self, _: &AdminGrant, id: i64, p: TaskPatch) -> AppResult<TaskView> {
+        let task = self.store.get_task(id).await?;
+        let current = self.task_settings(id).await?;
+        let params = match &p.params {
+            Some(v) => super::learning::merge_params("/params", &current.params, v)?.into_inner(),
+            None => current.params,
+        };
+        let public = p.public.unwrap_or(current.public);
+        self.put_task_settings(id, &params, public).await?;
+        self.task_view(task).await
     }
 
     async fn task_view(&self, task: TaskRecord) -> AppResult<TaskView> {
@@ -231,11 +281,14 @@ impl App {
             completed_sessions,
             placements,
         } = self.store.task_counts(task.id).await?;
+        let settings = self.task_settings(task.id).await?;
         Ok(TaskView {
             task,
             sessions,
             completed_sessions,
             placements,
+            params: settings.params,
+            public: settings.public,
         })
     }
 
@@ -312,9 +365,21 @@ impl App {
         self.crowd_session(token, id).await.map(|_| ())
     }
 
-    /// A crowd session's state (needs the session token).
+    /// A crowd session's state (needs the session token, or the admin's).
     pub async fn get_session(&self, token: Option<&str>, id: i64) -> AppResult<SessionView> {
-        let session = self.crowd_session(token, id).await?;
+        let session = match self
+            .authorize(token, super::Resource::Session(id), super::Action::Read)
+            .await
+        {
+            Ok(super::Grant::Admin) => {
+                let s = self.store.get_session(id).await?;
+                if s.source != "crowd" {
+                    return Err(AppError::not_found(format!("session {id} does not exist")));
+                }
+                s
+            }
+            _ => self.crowd_session(token, id).await?,
+        };
         let task = self.store.get_task(session.task_id).await?;
         let configuration = self
             .store
@@ -383,14 +448,20 @@ impl App {
     }
 
     /// Bulk import of demonstrations: all are validated and stored in one transaction, or
-    /// none is; a repeated `idempotency_key` returns the first outcome (`replayed`).
+    /// none is. An `Idempotency-Key` (`raw_key`, scoped to the caller's `token`) makes a
+    /// retry of the same import return the first outcome (`replayed`); the same key with
+    /// another import (or another task) is refused (`idempotency::reused`); a key older
+    /// than `idempotency::KEY_TTL_MS` is forgotten.
     pub async fn import(
         &self,
         _: &AdminGrant,
         task_id: i64,
-        idempotency_key: Option<String>,
+        token: Option<&str>,
+        raw_key: Option<&[u8]>,
         sessions: Vec<ImportSessionInput>,
     ) -> AppResult<ImportOutcome> {
+        use super::idempotency::{IdempotencyKey, KEY_TTL_MS, reused};
+        let key = IdempotencyKey::of(raw_key, token, &(task_id, &sessions))?;
         if sessions.is_empty() {
             return Err(AppError::invalid("", "the import holds no sessions"));
         }
@@ -457,10 +528,17 @@ impl App {
                 placements,
             });
         }
+        let stored = key.as_ref().map(|k| (k.stored(), k.fingerprint.clone()));
         let outcome = self
             .store
-            .import(task_id, &out, idempotency_key.as_deref())
-            .await?;
+            .import(
+                task_id,
+                &out,
+                stored.as_ref().map(|(k, f)| (k.as_str(), f.as_str())),
+                now_ms() - KEY_TTL_MS,
+            )
+            .await?
+            .ok_or_else(reused)?;
         if !outcome.replayed {
             self.placements_arrived(task_id).await;
         }

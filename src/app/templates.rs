@@ -2,6 +2,7 @@
 //! cached; their JSON views with content ETags and α/δ overrides; the datasets behind a
 //! version; forced retrains and the job records; pinned hypotheses (thesis §8.3).
 
+use super::learning::{DatasetSelection, StoredExtras, StoredParams, merge_params};
 use super::{AdminGrant, App, AppError, AppResult, Paged};
 use crate::store::{JobRecord, Page, Pin, now_ms};
 use serde::{Deserialize, Serialize};
@@ -50,6 +51,9 @@ pub struct Loaded {
     pub trained_at: i64,
     pub duration_ms: i64,
     pub template: TrainedTemplate,
+    /// The K choice of every trained dataset (empty for versions stored before it was
+    /// recorded).
+    pub k_selection: Vec<DatasetSelection>,
 }
 
 /// α and δ overrides: Φ and validity recomputed from the stored models (thesis Eq. 6.1).
@@ -100,10 +104,16 @@ pub struct TemplateView {
     pub watermark: i64,
     /// Placements the training saw.
     pub placements: i64,
+    /// The code that trained the version: `spat <crate version>`, with the git commit when
+    /// the build had one.
     pub code_version: String,
     pub trained_at: i64,
     pub duration_ms: i64,
+    /// The parameters the version was trained with (a version stored before a parameter
+    /// existed reads it as its default).
     pub params: spat_core::learn::LearnParams,
+    /// How K was chosen for every trained dataset: method, K and the score of each K tried.
+    pub k_selection: Vec<DatasetSelection>,
     pub items: Vec<String>,
     /// With `valid=true`, only the valid hypotheses, best first.
     pub models: Vec<Model>,
@@ -134,10 +144,28 @@ pub struct VersionQuery {
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 pub struct VersionSummary {
     pub version: i64,
+    /// The content hash of the stored template: equal data and parameters give an equal
+    /// tag.
     pub etag: String,
     pub watermark: i64,
     pub placements: i64,
     pub trained_at: i64,
+    /// The code that trained it.
+    pub code_version: String,
+    /// The parameters it was trained with.
+    pub params: spat_core::learn::LearnParams,
+}
+
+/// The optional body of `POST …/train`.
+#[derive(Debug, Clone, Default, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TrainRequest {
+    /// Parameters for this one version (any subset of `LearnParams`, over the task's own).
+    /// A version is trained when they differ from the newest version's, even without new
+    /// placements.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<spat_core::learn::LearnParams>)]
+    pub params: Option<serde_json::Value>,
 }
 
 /// A preferred hypothesis for an item (thesis §8.3).
@@ -182,6 +210,7 @@ fn template_view(
         trained_at: l.trained_at,
         duration_ms: l.duration_ms,
         params: t.params.clone(),
+        k_selection: l.k_selection.clone(),
         items: t.items.clone(),
         models,
         plans: t.plans.clone(),
@@ -239,9 +268,12 @@ impl App {
             })?;
         // Parsing a large template is CPU work: off the async runtime.
         let json = rec.template;
-        let template: TrainedTemplate =
-            tokio::task::spawn_blocking(move || serde_json::from_str(&json))
-                .await
+        let (template, extras) = tokio::task::spawn_blocking(move || {
+            let t: TrainedTemplate = serde_json::from_str(&json)?;
+            let x: StoredExtras = serde_json::from_str(&json)?;
+            Ok::<_, serde_json::Error>((t, x))
+        })
+        .await
                 .map_err(|e| AppError::internal(format!("template parsing panicked: {e}")))?
                 .map_err(|e| {
                     AppError::internal(format!("template version {v} could not be read: {e}"))
@@ -256,6 +288,7 @@ impl App {
             trained_at: rec.trained_at,
             duration_ms: rec.duration_ms,
             template,
+            k_selection: extras.k_selection,
         });
         cache
             .lock()
@@ -305,14 +338,34 @@ impl App {
     pub async fn template_versions(&self, id: i64) -> AppResult<Vec<VersionSummary>> {
         self.store.get_task(id).await?;
         let rows = self.store.list_template_versions(id).await?;
+        let docs = self.store.template_documents(id).await?;
+        // Reading only the parameters still scans each document: off the async runtime.
+        let recorded: HashMap<i64, (String, spat_core::learn::LearnParams)> =
+            tokio::task::spawn_blocking(move || {
+                docs.into_iter()
+                    .map(|(v, code, json)| {
+                        let p = serde_json::from_str::<StoredParams>(&json)
+                            .map(|s| s.params)
+                            .unwrap_or_default();
+                        (v, (code, p))
+                    })
+                    .collect()
+            })
+            .await
+            .map_err(|e| AppError::internal(format!("reading versions panicked: {e}")))?;
         Ok(rows
             .into_iter()
-            .map(|v| VersionSummary {
-                version: v.version,
-                etag: v.etag,
-                watermark: v.watermark,
-                placements: v.placements,
-                trained_at: v.trained_at,
+            .map(|v| {
+                let (code_version, params) = recorded.get(&v.version).cloned().unwrap_or_default();
+                VersionSummary {
+                    version: v.version,
+                    etag: v.etag,
+                    watermark: v.watermark,
+                    placements: v.placements,
+                    trained_at: v.trained_at,
+                    code_version,
+                    params,
+                }
             })
             .collect())
     }
@@ -331,9 +384,24 @@ impl App {
         })
     }
 
-    /// Queues a retrain now; a pending retrain of the task is brought forward.
-    pub async fn train(&self, _: &AdminGrant, id: i64) -> AppResult<JobRecord> {
+    /// Queues a retrain now; a pending retrain of the task is brought forward. With
+    /// parameters, the next version is trained with them (over the task's own) instead of
+    /// the task's; the retrain makes a new version whenever its parameters differ from the
+    /// newest version's.
+    pub async fn train(
+        &self,
+        _: &AdminGrant,
+        id: i64,
+        req: Option<TrainRequest>,
+    ) -> AppResult<JobRecord> {
         self.store.get_task(id).await?;
+        if let Some(v) = req.and_then(|r| r.params) {
+            let base = self.task_settings(id).await?.params;
+            let params = merge_params("/params", &base, &v)?;
+            let json = serde_json::to_string(params.params())
+                .map_err(|e| AppError::internal(e.to_string()))?;
+            self.store.put_train_override(id, &json).await?;
+        }
         let job = self
             .store
             .enqueue_job(RETRAIN, id, now_ms(), 5, true, 0)

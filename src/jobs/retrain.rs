@@ -1,8 +1,11 @@
 //! One retrain: load a task's placements and layouts, train (thesis Ch. 5–6, off the async
 //! runtime), and hand the new version to the store with the job's outcome.
 
+use crate::app::learning::{StoredParams, StoredTemplate};
 use crate::app::templates::etag_of;
-use crate::store::{JobOutcome, JobRecord, NewTemplateVersion, Store, StoreError};
+use crate::store::{
+    JobOutcome, JobRecord, NewTemplateVersion, Store, StoreError, TrainOverrideRecord,
+};
 use spat_core::learn::{LearnParams, TrainedTemplate};
 use spat_core::model::{Layout, Placement};
 use std::collections::BTreeMap;
@@ -24,13 +27,18 @@ pub fn train_task(
     let start = std::time::Instant::now();
     let mut template =
         spat_core::learn::train(placements, layouts, params).map_err(|e| e.to_string())?;
+    let k_selection = crate::app::learning::selections(&template.datasets);
     let datasets = std::mem::take(&mut template.datasets);
     let datasets_json = serde_json::to_string(&DatasetsDoc {
         datasets: &datasets,
         pruned: &template.pruned,
     })
     .map_err(|e| e.to_string())?;
-    let template_json = serde_json::to_string(&template).map_err(|e| e.to_string())?;
+    let template_json = serde_json::to_string(&StoredTemplate {
+        template: &template,
+        k_selection,
+    })
+    .map_err(|e| e.to_string())?;
     let etag = etag_of(&template_json);
     template.datasets = datasets;
     Ok(Trained {
@@ -38,7 +46,7 @@ pub fn train_task(
             task_id,
             watermark,
             placements: placements.len() as i64,
-            code_version: concat!("spat ", env!("CARGO_PKG_VERSION")).to_string(),
+            code_version: crate::app::learning::code_version(),
             etag,
             template: template_json,
             datasets: datasets_json,
@@ -84,8 +92,36 @@ async fn load_inputs(
     Ok((placements, layouts, watermark))
 }
 
+/// The parameters the next version of a task is trained with: a queued one-version
+/// override (`POST …/train` with parameters), else the task's own (`app::learning`).
+async fn next_params(
+    store: &Store,
+    task_id: i64,
+) -> Result<(LearnParams, Option<TrainOverrideRecord>), String> {
+    if let Some(o) = store
+        .train_override(task_id)
+        .await
+        .map_err(|e| e.to_string())?
+    {
+        let p = serde_json::from_str(&o.params)
+            .map_err(|e| format!("the queued parameters could not be read: {e}"))?;
+        return Ok((p, Some(o)));
+    }
+    let params = match store
+        .task_settings(task_id)
+        .await
+        .map_err(|e| e.to_string())?
+    {
+        Some(s) => serde_json::from_str(&s.params)
+            .map_err(|e| format!("the task's parameters could not be read: {e}"))?,
+        None => LearnParams::default(),
+    };
+    Ok((params, None))
+}
+
 /// Retrains the task of a claimed job: nothing when the newest version saw the same
-/// placements, otherwise a new version (trained on the blocking pool).
+/// placements with the same parameters, otherwise a new version (trained on the blocking
+/// pool).
 pub async fn retrain(
     store: &Store,
     job: &JobRecord,
@@ -94,6 +130,7 @@ pub async fn retrain(
     let (placements, layouts, watermark) = load_inputs(store, job.task_id)
         .await
         .map_err(|e| e.to_string())?;
+    let (params, queued) = next_params(store, job.task_id).await?;
     let versions = store
         .list_template_versions(job.task_id)
         .await
@@ -102,11 +139,29 @@ pub async fn retrain(
         && latest.watermark == watermark
         && latest.placements == placements.len() as i64
     {
-        return Ok(JobOutcome::Succeeded {
-            result: serde_json::json!({"up_to_date": true, "version": latest.version}),
-            version: None,
-            started_at,
-        });
+        let stored = store
+            .get_template(job.task_id, Some(latest.version))
+            .await
+            .map_err(|e| e.to_string())?;
+        // A version stored without parameters (or unreadable ones) was trained with the
+        // defaults of its time; it counts as the defaults.
+        let latest_params = stored
+            .and_then(|r| serde_json::from_str::<StoredParams>(&r.template).ok())
+            .map(|s| s.params)
+            .unwrap_or_default();
+        if latest_params == params {
+            if let Some(q) = &queued {
+                store
+                    .consume_train_override(q)
+                    .await
+                    .map_err(|e| e.to_string())?;
+            }
+            return Ok(JobOutcome::Succeeded {
+                result: serde_json::json!({"up_to_date": true, "version": latest.version}),
+                version: None,
+                started_at,
+            });
+        }
     }
     if placements.is_empty() {
         return Ok(JobOutcome::Succeeded {
@@ -117,16 +172,16 @@ pub async fn retrain(
     }
     let task_id = job.task_id;
     let trained = tokio::task::spawn_blocking(move || {
-        train_task(
-            task_id,
-            &placements,
-            &layouts,
-            watermark,
-            &LearnParams::default(),
-        )
+        train_task(task_id, &placements, &layouts, watermark, &params)
     })
     .await
     .map_err(|e| format!("training panicked: {e}"))??;
+    if let Some(q) = &queued {
+        store
+            .consume_train_override(q)
+            .await
+            .map_err(|e| e.to_string())?;
+    }
     let v = &trained.version;
     Ok(JobOutcome::Succeeded {
         result: serde_json::json!({
@@ -134,6 +189,8 @@ pub async fn retrain(
             "watermark": v.watermark,
             "models": trained.template.models.len(),
             "duration_ms": v.duration_ms,
+            "k_method": trained.template.params.k_method,
+            "seed": trained.template.params.seed,
         }),
         version: Some(trained.version),
         started_at,

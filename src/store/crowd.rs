@@ -278,39 +278,51 @@ impl Store {
         })
     }
 
-    /// Stores all sessions and placements or none. A repeated `idempotency_key` returns the
-    /// first outcome.
+    /// Stores all sessions and placements or none. With an idempotency key (the stored,
+    /// caller-scoped key and the request's fingerprint), a key remembered from an import
+    /// at or after `forget_before` (epoch ms) returns that import's outcome (`replayed`)
+    /// when the fingerprints match, and `None` (the key names another request) when they
+    /// do not; an older one is forgotten and the import proceeds as new. Key and
+    /// fingerprint are written in the import's transaction.
     #[tracing::instrument(skip_all)]
     pub async fn import(
         &self,
         task_id: i64,
         sessions: &[ImportSession],
-        idempotency_key: Option<&str>,
-    ) -> Result<ImportOutcome, StoreError> {
+        idempotency: Option<(&str, &str)>,
+        forget_before: i64,
+    ) -> Result<Option<ImportOutcome>, StoreError> {
         let now = now_ms();
         with_pool!(&self.pool, |p| {
             let mut tx = p.begin_write().await?;
-            if let Some(key) = idempotency_key {
-                let prior: Option<(i64, i64, i64)> = sqlx::query_as(
-                    "SELECT task_id, sessions, placements FROM imports \
+            if let Some((key, fingerprint)) = idempotency {
+                let prior: Option<(i64, i64, i64, i64, Option<String>)> = sqlx::query_as(
+                    "SELECT task_id, sessions, placements, created_at, fingerprint FROM imports \
                      WHERE idempotency_key = $1",
                 )
                 .bind(key)
                 .fetch_optional(&mut *tx)
                 .await?;
-                if let Some((prior_task, sessions, placements)) = prior {
-                    tx.commit().await?;
-                    if prior_task != task_id {
-                        return Err(StoreError::Conflict(
-                            "this idempotency key was used for another task".into(),
-                        ));
+                match prior {
+                    Some((_, _, _, created_at, _)) if created_at < forget_before => {
+                        sqlx::query("DELETE FROM imports WHERE idempotency_key = $1")
+                            .bind(key)
+                            .execute(&mut *tx)
+                            .await?;
                     }
-                    return Ok(ImportOutcome {
-                        task_id,
-                        sessions,
-                        placements,
-                        replayed: true,
-                    });
+                    Some((prior_task, sessions, placements, _, prior_fp)) => {
+                        tx.commit().await?;
+                        if prior_task != task_id || prior_fp.as_deref() != Some(fingerprint) {
+                            return Ok(None);
+                        }
+                        return Ok(Some(ImportOutcome {
+                            task_id,
+                            sessions,
+                            placements,
+                            replayed: true,
+                        }));
+                    }
+                    None => {}
                 }
             }
             let mut placements = 0i64;
@@ -347,27 +359,33 @@ impl Store {
                     placements += 1;
                 }
             }
-            if let Some(key) = idempotency_key {
+            if let Some((key, fingerprint)) = idempotency {
                 sqlx::query(
                     "INSERT INTO imports \
-                     (idempotency_key, task_id, sessions, placements, created_at) \
-                     VALUES ($1, $2, $3, $4, $5)",
+                     (idempotency_key, task_id, sessions, placements, created_at, fingerprint) \
+                     VALUES ($1, $2, $3, $4, $5, $6)",
                 )
                 .bind(key)
                 .bind(task_id)
                 .bind(sessions.len() as i64)
                 .bind(placements)
                 .bind(now)
+                .bind(fingerprint)
                 .execute(&mut *tx)
-                .await?;
+                .await
+                .map_err(|e| {
+                    conflict_on_unique(e, || {
+                        "an import with this Idempotency-Key is in progress; retry".into()
+                    })
+                })?;
             }
             tx.commit().await?;
-            Ok(ImportOutcome {
+            Ok(Some(ImportOutcome {
                 task_id,
                 sessions: sessions.len() as i64,
                 placements,
                 replayed: false,
-            })
+            }))
         })
     }
 }

@@ -321,3 +321,21 @@ pub struct Pin {
     pub reference_name: String,
     pub created_at: i64,
 }
+
+/// A task's stored learning settings (`task_settings`): the parameters as JSON and the
+/// public flag. A task without a row has the default parameters and is not public.
+#[derive(Debug, Clone, PartialEq, sqlx::FromRow)]
+pub struct TaskSettingsRecord {
+    pub task_id: i64,
+    pub params: String,
+    pub public: i64,
+    pub updated_at: i64,
+}
+
+/// Parameters queued for a task's next trained version only (`POST …/train` with a body).
+#[derive(Debug, Clone, PartialEq, sqlx::FromRow)]
+pub struct TrainOverrideRecord {
+    pub task_id: i64,
+    pub params: String,
+    pub created_at: i64,
+}

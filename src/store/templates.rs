@@ -3,7 +3,10 @@
 
 use super::backend::Backend;
 use super::error::{conflict_on_unique, not_found};
-use super::{Pin, Store, StoreError, TemplateVersionRecord, TemplateVersionSummary, with_pool};
+use super::{
+    Pin, Store, StoreError, TaskSettingsRecord, TemplateVersionRecord, TemplateVersionSummary,
+    TrainOverrideRecord, now_ms, with_pool,
+};
 
 const VERSION_COLUMNS: &str = "id, task_id, version, watermark, placements, code_version, etag, \
      template, job_id, duration_ms, trained_at";
@@ -125,6 +128,143 @@ impl Store {
                 .bind(task_id)
                 .fetch_all(p)
                 .await?)
+        })
+    }
+
+    /// The stored learning settings of a task, if any were set.
+    #[tracing::instrument(skip_all)]
+    pub async fn task_settings(
+        &self,
+        task_id: i64,
+    ) -> Result<Option<TaskSettingsRecord>, StoreError> {
+        const SQL: &str =
+            "SELECT task_id, params, public, updated_at FROM task_settings WHERE task_id = $1";
+        with_pool!(&self.pool, |p| {
+            Ok(sqlx::query_as(SQL).bind(task_id).fetch_optional(p).await?)
+        })
+    }
+
+    /// Whether an admin marked the task public (false for a task without settings, and
+    /// for one that does not exist).
+    #[tracing::instrument(skip_all)]
+    pub async fn task_is_public(&self, task_id: i64) -> Result<bool, StoreError> {
+        const SQL: &str = "SELECT public FROM task_settings WHERE task_id = $1";
+        let v: Option<i64> = with_pool!(&self.pool, |p| {
+            sqlx::query_scalar(SQL)
+                .bind(task_id)
+                .fetch_optional(p)
+                .await?
+        });
+        Ok(v.unwrap_or(0) != 0)
+    }
+
+    /// Stores (or replaces) a task's learning settings.
+    #[tracing::instrument(skip_all)]
+    pub async fn put_task_settings(
+        &self,
+        task_id: i64,
+        params: &str,
+        public: bool,
+    ) -> Result<TaskSettingsRecord, StoreError> {
+        const SQL: &str = "INSERT INTO task_settings (task_id, params, public, updated_at) \
+             VALUES ($1, $2, $3, $4) ON CONFLICT (task_id) DO UPDATE SET \
+             params = excluded.params, public = excluded.public, updated_at = excluded.updated_at";
+        let rec = TaskSettingsRecord {
+            task_id,
+            params: params.to_string(),
+            public: public as i64,
+            updated_at: now_ms(),
+        };
+        with_pool!(&self.pool, |p| {
+            let mut tx = p.begin_write().await?;
+            sqlx::query(SQL)
+                .bind(rec.task_id)
+                .bind(&rec.params)
+                .bind(rec.public)
+                .bind(rec.updated_at)
+                .execute(&mut *tx)
+                .await
+                .map_err(|e| conflict_on_unique(e, || format!("task {task_id} does not exist")))?;
+            tx.commit().await?;
+        });
+        Ok(rec)
+    }
+
+    /// Queues parameters for the next trained version of a task (replacing any queued).
+    #[tracing::instrument(skip_all)]
+    pub async fn put_train_override(
+        &self,
+        task_id: i64,
+        params: &str,
+    ) -> Result<TrainOverrideRecord, StoreError> {
+        const SQL: &str = "INSERT INTO train_overrides (task_id, params, created_at) \
+             VALUES ($1, $2, $3) ON CONFLICT (task_id) DO UPDATE SET \
+             params = excluded.params, created_at = excluded.created_at";
+        let rec = TrainOverrideRecord {
+            task_id,
+            params: params.to_string(),
+            created_at: now_ms(),
+        };
+        with_pool!(&self.pool, |p| {
+            let mut tx = p.begin_write().await?;
+            sqlx::query(SQL)
+                .bind(rec.task_id)
+                .bind(&rec.params)
+                .bind(rec.created_at)
+                .execute(&mut *tx)
+                .await
+                .map_err(|e| conflict_on_unique(e, || format!("task {task_id} does not exist")))?;
+            tx.commit().await?;
+        });
+        Ok(rec)
+    }
+
+    /// The parameters queued for a task's next version, if any.
+    #[tracing::instrument(skip_all)]
+    pub async fn train_override(
+        &self,
+        task_id: i64,
+    ) -> Result<Option<TrainOverrideRecord>, StoreError> {
+        const SQL: &str =
+            "SELECT task_id, params, created_at FROM train_overrides WHERE task_id = $1";
+        with_pool!(&self.pool, |p| {
+            Ok(sqlx::query_as(SQL).bind(task_id).fetch_optional(p).await?)
+        })
+    }
+
+    /// Removes a queued override once a retrain used it, unless a newer one replaced it
+    /// meanwhile (then the newer one waits for the next version).
+    #[tracing::instrument(skip_all)]
+    pub async fn consume_train_override(
+        &self,
+        used: &TrainOverrideRecord,
+    ) -> Result<(), StoreError> {
+        const SQL: &str = "DELETE FROM train_overrides \
+             WHERE task_id = $1 AND created_at = $2 AND params = $3";
+        with_pool!(&self.pool, |p| {
+            let mut tx = p.begin_write().await?;
+            sqlx::query(SQL)
+                .bind(used.task_id)
+                .bind(used.created_at)
+                .bind(&used.params)
+                .execute(&mut *tx)
+                .await?;
+            tx.commit().await?;
+        });
+        Ok(())
+    }
+
+    /// The stored template JSON of every version of a task, newest first (for reading
+    /// the parameters and K choices each version recorded).
+    #[tracing::instrument(skip_all)]
+    pub async fn template_documents(
+        &self,
+        task_id: i64,
+    ) -> Result<Vec<(i64, String, String)>, StoreError> {
+        const SQL: &str = "SELECT version, code_version, template FROM template_versions \
+             WHERE task_id = $1 ORDER BY version DESC";
+        with_pool!(&self.pool, |p| {
+            Ok(sqlx::query_as(SQL).bind(task_id).fetch_all(p).await?)
         })
     }
 }

@@ -63,10 +63,18 @@ impl Default for LearnParams {
     }
 }
 
-/// A parameter out of its range.
+/// A parameter out of its range: what is wrong, naming the field (`folds must be in
+/// 2..=100`), and the member of [`LearnParams`] at fault (`folds`).
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 #[error("{0}")]
-pub struct ParamError(pub String);
+pub struct ParamError(pub String, pub &'static str);
+
+impl ParamError {
+    /// The JSON member name of the parameter at fault.
+    pub fn field(&self) -> &'static str {
+        self.1
+    }
+}
 
 /// [`LearnParams`] that passed [`LearnParams::check`]; reads like the parameters.
 #[derive(Debug, Clone, PartialEq)]
@@ -93,43 +101,46 @@ impl ValidParams {
 impl LearnParams {
     /// Checks every range once; the first bad field is the error.
     pub fn check(self) -> Result<ValidParams, ParamError> {
-        let bad = |s: &str| Err(ParamError(s.to_string()));
-        let finite = [
-            self.delta_prune,
-            self.reg_covar,
-            self.tol,
-            self.delta,
-            self.alpha,
-        ];
-        if finite.iter().any(|v| !v.is_finite()) {
-            return bad("parameters must be finite");
+        let bad = |field: &'static str, why: &str| {
+            Err(ParamError(format!("{field} {why}"), field))
+        };
+        for (field, v) in [
+            ("delta_prune", self.delta_prune),
+            ("reg_covar", self.reg_covar),
+            ("tol", self.tol),
+            ("delta", self.delta),
+            ("alpha", self.alpha),
+        ] {
+            if !v.is_finite() {
+                return bad(field, "must be finite");
+            }
         }
         if !(0.0..=1.0).contains(&self.delta_prune) {
-            return bad("delta_prune must be in [0, 1]");
+            return bad("delta_prune", "must be in [0, 1]");
         }
         if self.reg_covar < 0.0 {
-            return bad("reg_covar must be ≥ 0");
+            return bad("reg_covar", "must be ≥ 0");
         }
         if self.tol < 0.0 {
-            return bad("tol must be ≥ 0");
+            return bad("tol", "must be ≥ 0");
         }
         if !(1..=10_000).contains(&self.max_iter) {
-            return bad("max_iter must be in 1..=10000");
+            return bad("max_iter", "must be in 1..=10000");
         }
         if !(2..=100).contains(&self.folds) {
-            return bad("folds must be in 2..=100");
+            return bad("folds", "must be in 2..=100");
         }
         if !(1..=50).contains(&self.k_max) {
-            return bad("k_max must be in 1..=50");
+            return bad("k_max", "must be in 1..=50");
         }
         if !(1..=10).contains(&self.em_inits) {
-            return bad("em_inits must be in 1..=10");
+            return bad("em_inits", "must be in 1..=10");
         }
         if self.delta <= 0.0 {
-            return bad("delta must be > 0");
+            return bad("delta", "must be > 0");
         }
         if !(0.0..=1.0).contains(&self.alpha) {
-            return bad("alpha must be in [0, 1]");
+            return bad("alpha", "must be in [0, 1]");
         }
         Ok(ValidParams(self))
     }
@@ -180,6 +191,13 @@ mod tests {
         ] {
             assert!(bad.clone().check().is_err(), "{bad:?}");
         }
+        let e = LearnParams {
+            folds: 1,
+            ..Default::default()
+        }
+        .check()
+        .unwrap_err();
+        assert_eq!((e.field(), e.0.as_str()), ("folds", "folds must be in 2..=100"));
         let p: LearnParams =
             serde_json::from_str(r#"{"k_method": "thesis_cv", "seed": 3}"#).unwrap();
         assert_eq!((p.k_method, p.seed, p.folds), (KMethod::ThesisCv, 3, 10));
