@@ -85,7 +85,9 @@ fn expected(policy: Policy, cred: Cred) -> Outcome {
             Admin => Unauthorized,
             _ => refuse,
         },
-        Policy::Task(Action::Read) | Policy::Job(_) => match cred {
+        // The fixture's task 1 is private (not marked public), so its template answers
+        // need what reading the task needs.
+        Policy::Task(Action::Read) | Policy::Job(_) | Policy::PublicTask => match cred {
             Admin | ReadTask1 | ResearcherTask1 | ResearcherAll => Admitted,
             _ => refuse,
         },
@@ -93,8 +95,11 @@ fn expected(policy: Policy, cred: Cred) -> Outcome {
             Admin | ResearcherTask1 | ResearcherAll => Admitted,
             _ => refuse,
         },
-        // The session's own token; the use cases check it (the admin passes the read
-        // policy, then the use case asks for the session token; see docs/access.md).
+        // The session's own token; the admin may read a session too.
+        Policy::Session(Action::Read) => match cred {
+            Session1 | Admin => Admitted,
+            _ => refuse,
+        },
         Policy::Session(_) => match cred {
             Session1 => Admitted,
             Admin => Unauthorized,
@@ -141,6 +146,18 @@ async fn fixture(t: &TestApp) -> Fixture {
     let mut task_ids = demo.tasks.values().copied();
     let task1 = task_ids.next().unwrap();
     let task2 = task_ids.next().unwrap();
+    // The demo marks its tasks public; task 1 is made private so the table checks the
+    // private answers (the public ones are checked in tests/learning_api.rs).
+    let r = t
+        .call(
+            Method::PATCH,
+            &format!("/api/v1/tasks/{task1}"),
+            Some(ADMIN),
+            Some(json!({"public": false})),
+        )
+        .await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    assert_eq!(r.body["public"], false);
     let (env1, robot1) = environment(t, "Flat 1").await;
     let (_env2, robot2) = environment(t, "Flat 2").await;
     let r = t
@@ -392,6 +409,13 @@ fn the_policy_table_covers_the_openapi_document() {
     assert_eq!(sec, json!([{"admin": []}, {"robot": []}, {"scoped": []}]));
     let public = doc.paths.paths["/api/v1/tasks"].get.as_ref().unwrap();
     assert!(public.security.is_none());
+    // A task's template answers: the admin, a scoped token, or none for a public task.
+    let template = doc.paths.paths["/api/v1/tasks/{id}/template"]
+        .get
+        .as_ref()
+        .unwrap();
+    let sec = serde_json::to_value(&template.security).unwrap();
+    assert_eq!(sec, json!([{"admin": []}, {"scoped": []}, {}]));
 }
 
 async fn lifecycle(t: TestApp) {

@@ -30,6 +30,9 @@ pub enum Policy {
     Job(Action),
     /// The crowd session `{id}`: its session token (or the admin).
     Session(Action),
+    /// The task `{id}`'s template answers: anyone when an admin marked the task public,
+    /// otherwise as `Task(Read)`.
+    PublicTask,
 }
 
 /// One row of the policy table.
@@ -49,7 +52,7 @@ const fn rule(method: &'static str, route: &'static str, policy: Policy) -> Rule
 }
 
 use Action::{Read, Research, Write};
-use Policy::{Admin, Environment as Env, Job, Public, Session, Task};
+use Policy::{Admin, Environment as Env, Job, Public, PublicTask, Session, Task};
 
 /// Every operation of the API and what it requires.
 pub const RULES: &[Rule] = &[
@@ -78,10 +81,11 @@ pub const RULES: &[Rule] = &[
     rule("GET", "/api/v1/sessions/{id}", Session(Read)),
     rule("POST", "/api/v1/sessions/{id}/placements", Session(Write)),
     rule("POST", "/api/v1/sessions/{id}/complete", Session(Write)),
-    // Templates, plans, placement answers: public (thesis §8.3 serving); raw data is not.
-    rule("GET", "/api/v1/tasks/{id}/template", Public),
-    rule("GET", "/api/v1/tasks/{id}/template/events", Public),
-    rule("GET", "/api/v1/tasks/{id}/template/versions", Public),
+    // Templates, plans, placement answers: public only for a task an admin marked public
+    // (thesis §8.3 serving); raw data never is.
+    rule("GET", "/api/v1/tasks/{id}/template", PublicTask),
+    rule("GET", "/api/v1/tasks/{id}/template/events", PublicTask),
+    rule("GET", "/api/v1/tasks/{id}/template/versions", PublicTask),
     rule(
         "GET",
         "/api/v1/tasks/{id}/template/datasets",
@@ -90,12 +94,12 @@ pub const RULES: &[Rule] = &[
     rule("POST", "/api/v1/tasks/{id}/train", Task(Research)),
     rule("GET", "/api/v1/tasks/{id}/jobs", Task(Read)),
     rule("GET", "/api/v1/jobs/{id}", Job(Read)),
-    rule("GET", "/api/v1/tasks/{id}/pins", Public),
+    rule("GET", "/api/v1/tasks/{id}/pins", PublicTask),
     rule("PUT", "/api/v1/tasks/{id}/pins/{item}", Admin),
     rule("DELETE", "/api/v1/tasks/{id}/pins/{item}", Admin),
-    rule("POST", "/api/v1/tasks/{id}/place", Public),
-    rule("GET", "/api/v1/tasks/{id}/plan", Public),
-    rule("POST", "/api/v1/tasks/{id}/plan", Public),
+    rule("POST", "/api/v1/tasks/{id}/place", PublicTask),
+    rule("GET", "/api/v1/tasks/{id}/plan", PublicTask),
+    rule("POST", "/api/v1/tasks/{id}/plan", PublicTask),
     // Robot environments: private to their robot, the admin and scoped tokens.
     rule("POST", "/api/v1/environments", Admin),
     rule("GET", "/api/v1/environments", Admin),
@@ -205,6 +209,11 @@ pub async fn enforce(State(st): State<AppState>, req: Request, next: Next) -> Re
         (Policy::Environment(a), Some(id)) => (Resource::Environment(id), a),
         (Policy::Task(a), Some(id)) => (Resource::Task(id), a),
         (Policy::Session(a), Some(id)) => (Resource::Session(id), a),
+        (Policy::PublicTask, Some(id)) => match st.app.store.task_is_public(id).await {
+            Ok(true) => return next.run(Request::from_parts(parts, body)).await,
+            Ok(false) => (Resource::Task(id), Action::Read),
+            Err(e) => return ApiError::from(e).into_response(),
+        },
         (Policy::Job(a), Some(id)) => match st.app.store.get_job(id).await {
             Ok(job) => (Resource::Task(job.task_id), a),
             // Unknown job: only the admin reaches the handler's 404.
@@ -243,7 +252,11 @@ pub fn schemes(policy: Policy) -> &'static [&'static str] {
         Policy::Environment(Action::Read) => &["admin", "robot", "scoped"],
         Policy::Environment(_) => &["robot", "scoped"],
         Policy::Task(_) | Policy::Job(_) => &["admin", "scoped"],
+        Policy::Session(Action::Read) => &["session", "admin"],
         Policy::Session(_) => &["session"],
+        // The empty name stands for "no token" (an empty security requirement): public
+        // tasks answer without one.
+        Policy::PublicTask => &["admin", "scoped", ""],
     }
 }
 
@@ -300,7 +313,10 @@ pub fn document(doc: &mut utoipa::openapi::OpenApi) {
                 Some(
                     names
                         .iter()
-                        .map(|n| SecurityRequirement::new(*n, Vec::<String>::new()))
+                        .map(|n| match *n {
+                            "" => SecurityRequirement::default(),
+                            n => SecurityRequirement::new(n, Vec::<String>::new()),
+                        })
                         .collect(),
                 )
             };
