@@ -566,10 +566,11 @@ async fn serving_rejects_bad_input(t: &TestApp) {
         422,
     );
     assert_problem(
+        // (A stranger gets 401 for a task that does not exist, as for a private one.)
         &t.call(
             Method::POST,
             "/api/v1/tasks/999/place",
-            None,
+            Some(ADMIN),
             Some(json!({"item": "Fork"})),
         )
         .await,
