@@ -277,6 +277,60 @@ async fn versions_are_reproducible(t: &TestApp) {
     for d in v4.body["k_selection"].as_array().unwrap() {
         assert_eq!(d["selection"]["method"], "thesis_cv", "{d}");
     }
+    // The diff of equal versions is empty; v1 → v4 names the K method.
+    let d = t
+        .get(&format!("/api/v1/tasks/{task}/template/diff?from=1&to=3"))
+        .await;
+    assert_eq!(d.status, 200, "{}", d.text);
+    for k in ["params", "added", "removed", "changed"] {
+        assert_eq!(d.body[k], json!([]), "{k}: {}", d.text);
+    }
+    assert_eq!(d.body["greedy_plan"]["same"], true);
+    assert_eq!(d.body["optimal_plan"]["same"], true);
+    let d = t
+        .get(&format!("/api/v1/tasks/{task}/template/diff?from=1&to=4"))
+        .await;
+    assert_eq!(d.status, 200, "{}", d.text);
+    assert_eq!(
+        d.body["params"],
+        json!([{"name": "k_method", "from": "noise_bic", "to": "thesis_cv"}])
+    );
+    let ks = |v: &Value| -> std::collections::BTreeMap<String, u64> {
+        v["models"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| (m["key"].as_str().unwrap().to_string(), m["k"].as_u64().unwrap()))
+            .collect()
+    };
+    // Every hypothesis whose K differs between v1 and v4 is listed as changed.
+    let (k1, k4) = (ks(&v1.body), ks(&v4.body));
+    let changed: Vec<&str> = d.body["changed"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["key"].as_str().unwrap())
+        .collect();
+    for (key, k) in &k1 {
+        if k4.get(key).is_some_and(|k4| k4 != k) {
+            assert!(changed.contains(&key.as_str()), "{key}: {}", d.text);
+        }
+    }
+    // Defaults: the newest against the one before; bad versions are refused.
+    let d = t
+        .get(&format!("/api/v1/tasks/{task}/template/diff"))
+        .await;
+    assert_eq!((d.body["from"].clone(), d.body["to"].clone()), (json!(3), json!(4)));
+    let d = t
+        .get(&format!("/api/v1/tasks/{task}/template/diff?from=0"))
+        .await;
+    assert_problem(&d, 422);
+    assert_eq!(field(&d), "from");
+    let d = t
+        .get(&format!("/api/v1/tasks/{task}/template/diff?from=1&to=99"))
+        .await;
+    assert_problem(&d, 404);
+
     // And back: v5 equals v1 again.
     let r = t
         .call(

@@ -86,6 +86,7 @@ pub const RULES: &[Rule] = &[
     rule("GET", "/api/v1/tasks/{id}/template", PublicTask),
     rule("GET", "/api/v1/tasks/{id}/template/events", PublicTask),
     rule("GET", "/api/v1/tasks/{id}/template/versions", PublicTask),
+    rule("GET", "/api/v1/tasks/{id}/template/diff", PublicTask),
     rule(
         "GET",
         "/api/v1/tasks/{id}/template/datasets",

@@ -5,6 +5,7 @@ use super::error::ApiResult;
 use super::support::{PageQuery, Paged};
 use super::{Admin, AppState};
 use super::error::parse_json;
+use crate::app::template_diff::{DiffQuery, TemplateDiff};
 use crate::app::templates::{
     Rendered, TemplateQuery, TemplateView, TrainRequest, VersionQuery, VersionSummary,
 };
@@ -49,6 +50,20 @@ pub async fn get_template(
 ) -> ApiResult<Response> {
     let rendered = st.app.template(id, q).await?;
     Ok(json_with_etag(&rendered, &headers))
+}
+
+/// What changed between two versions (default: the newest and the one before): the
+/// parameters, hypotheses added and removed, hypotheses re-ranked or with another π, Φ,
+/// K or validity, and both default plans step by step.
+#[utoipa::path(get, path = "/api/v1/tasks/{id}/template/diff", tag = "templates",
+    params(("id" = i64, Path), DiffQuery),
+    responses((status = 200, body = TemplateDiff)))]
+pub async fn get_diff(
+    State(st): State<AppState>,
+    Path(id): Path<i64>,
+    Query(q): Query<DiffQuery>,
+) -> ApiResult<Json<TemplateDiff>> {
+    Ok(Json(st.app.template_diff(id, q).await?))
 }
 
 /// Every template version of a task, newest first.
@@ -126,7 +141,15 @@ pub async fn list_jobs(
 }
 
 #[derive(OpenApi)]
-#[openapi(paths(get_template, list_versions, get_datasets, train, get_job, list_jobs))]
+#[openapi(paths(
+    get_template,
+    list_versions,
+    get_datasets,
+    train,
+    get_job,
+    list_jobs,
+    get_diff
+))]
 pub struct TemplatesApi;
 
 /// Routes of the template endpoints.
@@ -134,6 +157,7 @@ pub fn routes() -> axum::Router<AppState> {
     axum::Router::new()
         .route("/api/v1/tasks/{id}/template", get(get_template))
         .route("/api/v1/tasks/{id}/template/versions", get(list_versions))
+        .route("/api/v1/tasks/{id}/template/diff", get(get_diff))
         .route("/api/v1/tasks/{id}/template/datasets", get(get_datasets))
         .route("/api/v1/tasks/{id}/train", post(train))
         .route("/api/v1/tasks/{id}/jobs", get(list_jobs))

@@ -23,6 +23,7 @@ pub mod placement;
 pub mod search;
 pub mod sweeps; // transport: sweeps and bulk upload
 pub mod tasks;
+pub mod template_diff;
 pub mod templates;
 pub mod tokens;
 pub mod validate;
