@@ -590,7 +590,127 @@ async fn import_idempotency(t: &TestApp) {
     assert_eq!(r.body["replayed"], true);
 }
 
+async fn get_with(t: &TestApp, uri: &str, accept: &str) -> (String, String, u16) {
+    let req = Request::builder()
+        .method(Method::GET)
+        .uri(uri)
+        .header("authorization", format!("Bearer {ADMIN}"))
+        .header("accept", accept)
+        .body(Body::empty())
+        .unwrap();
+    let r = t.raw(req).await;
+    let ct = r.headers["content-type"].to_str().unwrap().to_string();
+    (ct, r.text, r.status.as_u16())
+}
+
+/// Rows of a CSV document without quoted cells (what these exports hold), header first.
+fn rows(text: &str) -> Vec<Vec<String>> {
+    text.split("\r\n")
+        .filter(|l| !l.is_empty())
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+async fn csv_exports(t: &TestApp) {
+    let (s, ids) = demo(t).await;
+    let task = s.tasks["napkin"];
+    let _workers = spawn_workers(t.store.clone(), &workers(), 1);
+    let r = t
+        .admin_post(
+            &format!("/api/v1/tasks/{task}/import"),
+            common::napkin_sessions(&ids, 15, 6, "e"),
+        )
+        .await;
+    assert_eq!(r.status, 201, "{}", r.text);
+    train(t, task, None).await;
+
+    // Placements: by ?format=csv and by Accept, one row each.
+    let json = t.get(&format!("/api/v1/tasks/{task}/placements")).await;
+    let n = json.body.as_array().unwrap().len();
+    for (uri, accept) in [
+        (format!("/api/v1/tasks/{task}/placements?format=csv"), "*/*"),
+        (format!("/api/v1/tasks/{task}/placements"), "text/csv"),
+    ] {
+        let (ct, text, status) = get_with(t, &uri, accept).await;
+        assert_eq!(status, 200, "{text}");
+        assert!(ct.starts_with("text/csv"), "{ct}");
+        let rows = rows(&text);
+        assert_eq!(rows[0][..5], ["id", "session_id", "configuration_id", "item", "surface"]);
+        assert_eq!(rows.len(), n + 1);
+        let first = &json.body[0];
+        assert_eq!(rows[1][0], first["id"].to_string());
+        assert_eq!(rows[1][5].parse::<f64>().unwrap(), first["pose"]["x"].as_f64().unwrap());
+    }
+    // ?format=json wins over Accept; an unknown format is refused.
+    let (ct, _, _) = get_with(
+        t,
+        &format!("/api/v1/tasks/{task}/placements?format=json"),
+        "text/csv",
+    )
+    .await;
+    assert!(ct.starts_with("application/json"), "{ct}");
+    let r = t
+        .get(&format!("/api/v1/tasks/{task}/placements?format=xml"))
+        .await;
+    assert_problem(&r, 400);
+
+    // Template: one row per model, π and the covariance as in the JSON.
+    let tpl = t.get(&format!("/api/v1/tasks/{task}/template")).await.body;
+    let (ct, text, _) = get_with(t, &format!("/api/v1/tasks/{task}/template"), "text/csv").await;
+    assert!(ct.starts_with("text/csv"), "{ct}");
+    let rows_t = rows(&text);
+    let models = tpl["models"].as_array().unwrap();
+    assert_eq!(rows_t.len(), models.len() + 1);
+    let col = |name: &str| rows_t[0].iter().position(|h| h == name).unwrap();
+    for (row, m) in rows_t[1..].iter().zip(models) {
+        assert_eq!(row[col("key")], m["key"].as_str().unwrap());
+        assert_eq!(row[col("pi")].parse::<f64>().unwrap(), m["pi"].as_f64().unwrap());
+        assert_eq!(row[col("k")], m["k"].to_string());
+        assert_eq!(
+            row[col("cov_xy")].parse::<f64>().unwrap(),
+            m["covariance"][0][1].as_f64().unwrap()
+        );
+    }
+    // Datasets: one row per point of every dataset, trained and pruned.
+    let ds = t
+        .get(&format!("/api/v1/tasks/{task}/template/datasets"))
+        .await
+        .body;
+    let points: usize = ds["datasets"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d["dataset"]["points"].as_array().unwrap().len())
+        .chain(
+            ds["pruned"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|d| d["points"].as_array().unwrap().len()),
+        )
+        .sum();
+    let (_, text, status) = get_with(
+        t,
+        &format!("/api/v1/tasks/{task}/template/datasets?format=csv"),
+        "*/*",
+    )
+    .await;
+    assert_eq!(status, 200, "{text}");
+    assert_eq!(rows(&text).len(), points + 1);
+    // Plans: one row per step, in order.
+    let plan = t.get(&format!("/api/v1/tasks/{task}/plan")).await.body;
+    let (_, text, _) = get_with(t, &format!("/api/v1/tasks/{task}/plan?format=csv"), "*/*").await;
+    let rows_p = rows(&text);
+    let steps = plan["plan"]["steps"].as_array().unwrap();
+    assert_eq!(rows_p.len(), steps.len() + 1);
+    for (row, st) in rows_p[1..].iter().zip(steps) {
+        assert_eq!(row[1], st["item"].as_str().unwrap());
+        assert_eq!(row[3], st["reference"]["name"].as_str().unwrap());
+    }
+}
+
 both_backends!(
+    csv_exports,
     parameters_on_a_task,
     versions_are_reproducible,
     public_flag,

@@ -6,6 +6,9 @@ use super::error::{ApiJson, ApiResult};
 use crate::app::placement::{PlaceRequest, PlaceResponse, PlanQuery, PlanRequest, PlanView};
 use axum::Json;
 use axum::extract::{Path, Query, State};
+use super::templates::{FormatQuery, csv_response, wants_csv};
+use axum::http::HeaderMap;
+use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use utoipa::OpenApi;
 
@@ -21,27 +24,45 @@ pub async fn place(
     Ok(Json(st.app.place(id, r).await?))
 }
 
-/// The execution order (Alg. 3 greedy or Alg. 4 optimal) with cost and fallback flag.
-#[utoipa::path(get, path = "/api/v1/tasks/{id}/plan", tag = "templates", params(("id" = i64, Path), PlanQuery),
-    responses((status = 200, body = PlanView)))]
+/// A plan as JSON, or its steps as CSV when asked.
+fn plan_response(p: PlanView, csv: bool) -> Response {
+    if csv {
+        csv_response(crate::app::export::plan_csv(&p))
+    } else {
+        Json(p).into_response()
+    }
+}
+
+/// The execution order (Alg. 3 greedy or Alg. 4 optimal) with cost and fallback flag. As
+/// CSV (`?format=csv` or `Accept: text/csv`): one row per step.
+#[utoipa::path(get, path = "/api/v1/tasks/{id}/plan", tag = "templates", params(("id" = i64, Path), PlanQuery, FormatQuery),
+    responses((status = 200, description = "the plan, or its steps as CSV",
+        content((PlanView = "application/json"), (String = "text/csv")))))]
 pub async fn get_plan(
     State(st): State<AppState>,
     Path(id): Path<i64>,
     Query(q): Query<PlanQuery>,
-) -> ApiResult<Json<PlanView>> {
-    Ok(Json(st.app.plan(id, q.into()).await?))
+    Query(f): Query<FormatQuery>,
+    headers: HeaderMap,
+) -> ApiResult<Response> {
+    let csv = wants_csv(&headers, &f);
+    Ok(plan_response(st.app.plan(id, q.into()).await?, csv))
 }
 
 /// The execution order grounded in a configuration or the robot's own layout.
-#[utoipa::path(post, path = "/api/v1/tasks/{id}/plan", tag = "templates", params(("id" = i64, Path)),
+#[utoipa::path(post, path = "/api/v1/tasks/{id}/plan", tag = "templates", params(("id" = i64, Path), FormatQuery),
     request_body = PlanRequest,
-    responses((status = 200, body = PlanView)))]
+    responses((status = 200, description = "the plan, or its steps as CSV",
+        content((PlanView = "application/json"), (String = "text/csv")))))]
 pub async fn post_plan(
     State(st): State<AppState>,
     Path(id): Path<i64>,
+    Query(f): Query<FormatQuery>,
+    headers: HeaderMap,
     ApiJson(r): ApiJson<PlanRequest>,
-) -> ApiResult<Json<PlanView>> {
-    Ok(Json(st.app.plan(id, r).await?))
+) -> ApiResult<Response> {
+    let csv = wants_csv(&headers, &f);
+    Ok(plan_response(st.app.plan(id, r).await?, csv))
 }
 
 #[derive(OpenApi)]

@@ -3,6 +3,7 @@
 
 use super::error::{ApiError, ApiJson, ApiResult, parse_json, read_body};
 use super::support::{PageQuery, Paged, idempotency_key};
+use super::templates::{FormatQuery, csv_response, wants_csv};
 use super::{Admin, AppState, Bearer, ClientAddr};
 use crate::app::tasks::{
     Completion, ImportSessionInput, NewTask, PlacementInput, SessionView, StartedSession,
@@ -87,13 +88,24 @@ pub async fn delete_task(
     Ok(StatusCode::NO_CONTENT)
 }
 
-#[utoipa::path(get, path = "/api/v1/tasks/{id}/placements", tag = "tasks", params(("id" = i64, Path)),
-    responses((status = 200, body = Vec<TaskPlacement>)))]
+/// Every placement of a task with its session's configuration. As CSV (`?format=csv` or
+/// `Accept: text/csv`): one row per placement, pose in the surface frame.
+#[utoipa::path(get, path = "/api/v1/tasks/{id}/placements", tag = "tasks", params(("id" = i64, Path), FormatQuery),
+    responses((status = 200, description = "the placements, as JSON or CSV",
+        content((Vec<TaskPlacement> = "application/json"), (String = "text/csv")))))]
 pub async fn task_placements(
     State(st): State<AppState>,
     Path(id): Path<i64>,
-) -> ApiResult<Json<Vec<TaskPlacement>>> {
-    Ok(Json(st.app.task_placements(id).await?))
+    Query(f): Query<FormatQuery>,
+    headers: axum::http::HeaderMap,
+) -> ApiResult<axum::response::Response> {
+    use axum::response::IntoResponse;
+    let rows = st.app.task_placements(id).await?;
+    Ok(if wants_csv(&headers, &f) {
+        csv_response(crate::app::export::placements_csv(&rows))
+    } else {
+        Json(rows).into_response()
+    })
 }
 
 /// Start a crowd session: the server assigns one of the task's world configurations at random.

@@ -15,7 +15,8 @@ use axum::extract::{Path, Query, State};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
-use utoipa::OpenApi;
+use serde::Deserialize;
+use utoipa::{IntoParams, OpenApi, ToSchema};
 
 /// True when `If-None-Match` names `etag` (or `*`).
 fn not_modified(headers: &HeaderMap, etag: &str) -> bool {
@@ -38,16 +39,58 @@ fn json_with_etag(r: &Rendered, headers: &HeaderMap) -> Response {
     res
 }
 
+/// `?format=`: `csv` answers as CSV (as `Accept: text/csv` does); default JSON.
+#[derive(Debug, Default, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct FormatQuery {
+    /// `json` (default) or `csv` (same as `Accept: text/csv`).
+    pub format: Option<Format>,
+}
+
+/// The format of an export.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum Format {
+    Json,
+    Csv,
+}
+
+/// Whether the request asks for CSV: `?format=csv`, or `Accept: text/csv` without
+/// `?format=json`.
+pub(super) fn wants_csv(headers: &HeaderMap, q: &FormatQuery) -> bool {
+    match q.format {
+        Some(f) => f == Format::Csv,
+        None => headers
+            .get_all(header::ACCEPT)
+            .iter()
+            .filter_map(|v| v.to_str().ok())
+            .any(|v| v.split(',').any(|t| t.trim().starts_with("text/csv"))),
+    }
+}
+
+/// A CSV body.
+pub(super) fn csv_response(body: String) -> Response {
+    ([(header::CONTENT_TYPE, "text/csv; charset=utf-8")], body).into_response()
+}
+
 /// The newest template of a task (or `?version=N`), with `ETag`; honours `If-None-Match`.
+/// As CSV (`?format=csv` or `Accept: text/csv`): one row per model with π, ψ, Φ,
+/// validity, K, the cluster's mean and covariance.
 #[utoipa::path(get, path = "/api/v1/tasks/{id}/template", tag = "templates",
-    params(("id" = i64, Path), TemplateQuery),
-    responses((status = 200, body = TemplateView), (status = 304, description = "not modified")))]
+    params(("id" = i64, Path), TemplateQuery, FormatQuery),
+    responses((status = 200, description = "the template (JSON), or its models as CSV",
+            content((TemplateView = "application/json"), (String = "text/csv"))),
+        (status = 304, description = "not modified")))]
 pub async fn get_template(
     State(st): State<AppState>,
     Path(id): Path<i64>,
     Query(q): Query<TemplateQuery>,
+    Query(f): Query<FormatQuery>,
     headers: HeaderMap,
 ) -> ApiResult<Response> {
+    if wants_csv(&headers, &f) {
+        return Ok(csv_response(st.app.template_csv(id, q).await?));
+    }
     let rendered = st.app.template(id, q).await?;
     Ok(json_with_etag(&rendered, &headers))
 }
@@ -78,20 +121,25 @@ pub async fn list_versions(
 
 /// The datasets of Alg. 2 behind a version, for plotting: points (x, y, θ in the reference
 /// frame), before flags, hard cluster labels, the components of the fit, and the pruned
-/// datasets.
+/// datasets. As CSV: one row per point (dataset, pose, before flag, session, label, K).
 #[utoipa::path(get, path = "/api/v1/tasks/{id}/template/datasets", tag = "templates",
-    params(("id" = i64, Path), VersionQuery),
-    responses((status = 200, description = "`{datasets: [FittedDataset], pruned: [Dataset]}`", body = Object)))]
+    params(("id" = i64, Path), VersionQuery, FormatQuery),
+    responses((status = 200, description = "`{datasets: [FittedDataset], pruned: [Dataset]}`, or one CSV row per point",
+        content((Object = "application/json"), (String = "text/csv")))))]
 pub async fn get_datasets(
     State(st): State<AppState>,
     Path(id): Path<i64>,
     Query(q): Query<VersionQuery>,
+    Query(f): Query<FormatQuery>,
     headers: HeaderMap,
 ) -> ApiResult<Response> {
-    Ok(json_with_etag(
-        &st.app.template_datasets(id, q).await?,
-        &headers,
-    ))
+    let rendered = st.app.template_datasets(id, q).await?;
+    if wants_csv(&headers, &f) {
+        return Ok(csv_response(crate::app::export::datasets_csv(
+            &rendered.json,
+        )?));
+    }
+    Ok(json_with_etag(&rendered, &headers))
 }
 
 /// Force a retrain now (admin or researcher). A pending retrain of the task is brought

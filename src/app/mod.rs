@@ -16,6 +16,7 @@ pub mod auth;
 pub mod environments;
 pub mod error;
 pub mod events; // transport: change feeds
+pub mod export;
 pub mod idempotency;
 pub mod learning;
 pub mod persistence;
