@@ -709,7 +709,58 @@ async fn csv_exports(t: &TestApp) {
     }
 }
 
+/// The thesis's placement shape imports beside today's, and both store the same.
+async fn thesis_placements_import(t: &TestApp) {
+    let (s, ids) = demo(t).await;
+    let task = s.tasks["napkin"];
+    let flat = common::napkin_sessions(&ids, 2, 8, "f");
+    let mut thesis = flat.clone();
+    for (i, session) in thesis.as_array_mut().unwrap().iter_mut().enumerate() {
+        session["external_id"] = json!(format!("thesis-{i}"));
+        let ps = session["placements"].as_array_mut().unwrap();
+        ps.sort_by_key(|p| p["seq"].as_i64().unwrap());
+        for p in ps.iter_mut() {
+            *p = json!({"surface": {"name": p["surface"]}, "item": {"name": p["item"], "position": p["pose"]}, "seq": p["seq"]});
+        }
+        // Without seq the order of the list is the order.
+        for p in ps.iter_mut().skip(1) {
+            p.as_object_mut().unwrap().remove("seq");
+        }
+    }
+    for body in [flat, thesis] {
+        let r = t
+            .admin_post(&format!("/api/v1/tasks/{task}/import"), body)
+            .await;
+        assert_eq!(r.status, 201, "{}", r.text);
+    }
+    let rows = t.get(&format!("/api/v1/tasks/{task}/placements")).await.body;
+    let rows = rows.as_array().unwrap();
+    let key = |p: &Value| {
+        (
+            p["item"].to_string(),
+            p["surface"].to_string(),
+            p["pose"].to_string(),
+        )
+    };
+    let half = rows.len() / 2;
+    let mut a: Vec<_> = rows[..half].iter().map(key).collect();
+    let mut b: Vec<_> = rows[half..].iter().map(key).collect();
+    a.sort();
+    b.sort();
+    assert_eq!(a, b);
+    // A thesis-shaped placement with a wrong member is refused, naming it.
+    let bad = json!([{"configuration_id": ids[0], "placements": [
+        {"surface": {"name": "Dining Table"}, "item": {"name": "Napkin", "pos": {"x": 0, "y": 0, "theta": 0}}}
+    ]}]);
+    let r = t
+        .admin_post(&format!("/api/v1/tasks/{task}/import"), bad)
+        .await;
+    assert_problem(&r, 422);
+    assert!(r.text.contains("pos"), "{}", r.text);
+}
+
 both_backends!(
+    thesis_placements_import,
     csv_exports,
     parameters_on_a_task,
     versions_are_reproducible,

@@ -124,7 +124,72 @@ pub struct ImportSessionInput {
     #[serde(default)]
     pub external_id: Option<String>,
     pub configuration_id: i64,
+    /// In order: today's shape (`item`, `surface`, `pose`, `seq`), or the thesis's
+    /// (`{"surface": {"name"}, "item": {"name", "position": {x, y, theta}}}`, whose `seq` is
+    /// its place in the list unless given).
+    #[serde(deserialize_with = "import_placements")]
+    #[schema(value_type = Vec<ImportPlacement>)]
     pub placements: Vec<PlacementInput>,
+}
+
+/// A placement of an import, in either shape.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(untagged)]
+pub enum ImportPlacement {
+    Placement(PlacementInput),
+    Thesis(ThesisPlacement),
+}
+
+/// The thesis's placement record: the surface by name, the item by name with its pose in
+/// the surface frame.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ThesisPlacement {
+    pub surface: Named,
+    pub item: ThesisItem,
+    /// Order within the session (default: the place in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seq: Option<i64>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Named {
+    pub name: String,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ThesisItem {
+    pub name: String,
+    /// Pose in the surface frame.
+    pub position: Pose,
+}
+
+/// Reads an import's placements in either shape (the thesis's has an object `item`) into
+/// one: what is stored and fingerprinted is the same for both.
+fn import_placements<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<Vec<PlacementInput>, D::Error> {
+    use serde::de::Error;
+    let raw: Vec<serde_json::Value> = Deserialize::deserialize(d)?;
+    raw.into_iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let at = |e: serde_json::Error| D::Error::custom(format!("placements[{i}]: {e}"));
+            if v.get("item").is_some_and(serde_json::Value::is_object) {
+                let t: ThesisPlacement = serde_json::from_value(v).map_err(at)?;
+                Ok(PlacementInput {
+                    item: t.item.name,
+                    surface: t.surface.name,
+                    pose: t.item.position,
+                    seq: t.seq.unwrap_or(i as i64),
+                })
+            } else {
+                serde_json::from_value(v).map_err(at)
+            }
+        })
+        .collect()
 }
 
 /// A stored placement, and whether this call stored it (false: a retry of the same seq).
