@@ -255,7 +255,11 @@ async fn versions_are_reproducible(t: &TestApp) {
             .unwrap()
             .to_string()
     };
-    assert_eq!(etag(3), etag(1), "same data and parameters, same stored template");
+    assert_eq!(
+        etag(3),
+        etag(1),
+        "same data and parameters, same stored template"
+    );
     assert_eq!(vs[0]["params"]["seed"], 0);
     assert_eq!(vs[1]["params"]["seed"], 5);
     assert!(vs[1]["code_version"].as_str().unwrap().starts_with("spat "));
@@ -300,7 +304,12 @@ async fn versions_are_reproducible(t: &TestApp) {
             .as_array()
             .unwrap()
             .iter()
-            .map(|m| (m["key"].as_str().unwrap().to_string(), m["k"].as_u64().unwrap()))
+            .map(|m| {
+                (
+                    m["key"].as_str().unwrap().to_string(),
+                    m["k"].as_u64().unwrap(),
+                )
+            })
             .collect()
     };
     // Every hypothesis whose K differs between v1 and v4 is listed as changed.
@@ -317,10 +326,11 @@ async fn versions_are_reproducible(t: &TestApp) {
         }
     }
     // Defaults: the newest against the one before; bad versions are refused.
-    let d = t
-        .get(&format!("/api/v1/tasks/{task}/template/diff"))
-        .await;
-    assert_eq!((d.body["from"].clone(), d.body["to"].clone()), (json!(3), json!(4)));
+    let d = t.get(&format!("/api/v1/tasks/{task}/template/diff")).await;
+    assert_eq!(
+        (d.body["from"].clone(), d.body["to"].clone()),
+        (json!(3), json!(4))
+    );
     let d = t
         .get(&format!("/api/v1/tasks/{task}/template/diff?from=0"))
         .await;
@@ -352,7 +362,10 @@ async fn versions_are_reproducible(t: &TestApp) {
     let vs = versions.body.as_array().unwrap();
     assert_eq!(vs[0]["version"], 5);
     assert_eq!(vs[0]["etag"], vs[4]["etag"]);
-    assert_ne!(vs[1]["etag"], vs[0]["etag"], "thesis_cv trained the same template");
+    assert_ne!(
+        vs[1]["etag"], vs[0]["etag"],
+        "thesis_cv trained the same template"
+    );
 }
 
 async fn public_flag(t: &TestApp) {
@@ -524,7 +537,8 @@ async fn import_idempotency(t: &TestApp) {
     assert_eq!(r.body["replayed"], false);
     let stored = count().await;
     // The same body again (re-spaced: the same request) replays.
-    let respaced = serde_json::to_string_pretty(&serde_json::from_str::<Value>(&a).unwrap()).unwrap();
+    let respaced =
+        serde_json::to_string_pretty(&serde_json::from_str::<Value>(&a).unwrap()).unwrap();
     let r = send(t, ADMIN, &k, json, respaced).await;
     assert_eq!(r.status, 200, "{}", r.text);
     assert_eq!(r.body["replayed"], true);
@@ -635,11 +649,17 @@ async fn csv_exports(t: &TestApp) {
         assert_eq!(status, 200, "{text}");
         assert!(ct.starts_with("text/csv"), "{ct}");
         let rows = rows(&text);
-        assert_eq!(rows[0][..5], ["id", "session_id", "configuration_id", "item", "surface"]);
+        assert_eq!(
+            rows[0][..5],
+            ["id", "session_id", "configuration_id", "item", "surface"]
+        );
         assert_eq!(rows.len(), n + 1);
         let first = &json.body[0];
         assert_eq!(rows[1][0], first["id"].to_string());
-        assert_eq!(rows[1][5].parse::<f64>().unwrap(), first["pose"]["x"].as_f64().unwrap());
+        assert_eq!(
+            rows[1][5].parse::<f64>().unwrap(),
+            first["pose"]["x"].as_f64().unwrap()
+        );
     }
     // ?format=json wins over Accept; an unknown format is refused.
     let (ct, _, _) = get_with(
@@ -664,7 +684,10 @@ async fn csv_exports(t: &TestApp) {
     let col = |name: &str| rows_t[0].iter().position(|h| h == name).unwrap();
     for (row, m) in rows_t[1..].iter().zip(models) {
         assert_eq!(row[col("key")], m["key"].as_str().unwrap());
-        assert_eq!(row[col("pi")].parse::<f64>().unwrap(), m["pi"].as_f64().unwrap());
+        assert_eq!(
+            row[col("pi")].parse::<f64>().unwrap(),
+            m["pi"].as_f64().unwrap()
+        );
         assert_eq!(row[col("k")], m["k"].to_string());
         assert_eq!(
             row[col("cov_xy")].parse::<f64>().unwrap(),
@@ -733,7 +756,10 @@ async fn thesis_placements_import(t: &TestApp) {
             .await;
         assert_eq!(r.status, 201, "{}", r.text);
     }
-    let rows = t.get(&format!("/api/v1/tasks/{task}/placements")).await.body;
+    let rows = t
+        .get(&format!("/api/v1/tasks/{task}/placements"))
+        .await
+        .body;
     let rows = rows.as_array().unwrap();
     let key = |p: &Value| {
         (

@@ -3,10 +3,10 @@
 
 use super::AppState;
 use super::error::{ApiJson, ApiResult};
+use super::templates::{FormatQuery, csv_response, wants_csv};
 use crate::app::placement::{PlaceRequest, PlaceResponse, PlanQuery, PlanRequest, PlanView};
 use axum::Json;
 use axum::extract::{Path, Query, State};
-use super::templates::{FormatQuery, csv_response, wants_csv};
 use axum::http::HeaderMap;
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};

@@ -2,9 +2,9 @@
 //! datasets, forced retrains and job records. HTTP handlers over `crate::app::templates`.
 
 use super::error::ApiResult;
+use super::error::parse_json;
 use super::support::{PageQuery, Paged};
 use super::{Admin, AppState};
-use super::error::parse_json;
 use crate::app::template_diff::{DiffQuery, TemplateDiff};
 use crate::app::templates::{
     Rendered, TemplateQuery, TemplateView, TrainRequest, VersionQuery, VersionSummary,

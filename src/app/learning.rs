@@ -173,8 +173,7 @@ impl App {
         params: &LearnParams,
         public: bool,
     ) -> AppResult<()> {
-        let json =
-            serde_json::to_string(params).map_err(|e| AppError::internal(e.to_string()))?;
+        let json = serde_json::to_string(params).map_err(|e| AppError::internal(e.to_string()))?;
         self.store.put_task_settings(id, &json, public).await?;
         Ok(())
     }

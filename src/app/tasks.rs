@@ -4,8 +4,8 @@ use super::auth::{hash_token, new_token, require_token};
 use super::validate::{self, finite_pose, name};
 use super::{AdminGrant, App, AppError, AppResult, Paged};
 use crate::store::{
-    now_ms, ConfigurationRecord, ImportOutcome, ImportSession, NewPlacement, Page, PlacementRecord,
-    SessionRecord, TaskRecord,
+    ConfigurationRecord, ImportOutcome, ImportSession, NewPlacement, Page, PlacementRecord,
+    SessionRecord, TaskRecord, now_ms,
 };
 use serde::{Deserialize, Serialize};
 use spat_core::geometry::Pose;

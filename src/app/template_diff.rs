@@ -156,7 +156,13 @@ fn param_changes(a: &LearnParams, b: &LearnParams) -> Vec<ParamChange> {
 }
 
 /// The difference from template `a` (version `from`) to `b` (version `to`).
-pub fn diff(task_id: i64, from: i64, a: &TrainedTemplate, to: i64, b: &TrainedTemplate) -> TemplateDiff {
+pub fn diff(
+    task_id: i64,
+    from: i64,
+    a: &TrainedTemplate,
+    to: i64,
+    b: &TrainedTemplate,
+) -> TemplateDiff {
     let (old, new) = (briefs(a), briefs(b));
     let added = new
         .iter()

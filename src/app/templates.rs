@@ -274,10 +274,8 @@ impl App {
             Ok::<_, serde_json::Error>((t, x))
         })
         .await
-                .map_err(|e| AppError::internal(format!("template parsing panicked: {e}")))?
-                .map_err(|e| {
-                    AppError::internal(format!("template version {v} could not be read: {e}"))
-                })?;
+        .map_err(|e| AppError::internal(format!("template parsing panicked: {e}")))?
+        .map_err(|e| AppError::internal(format!("template version {v} could not be read: {e}")))?;
         let loaded = Arc::new(Loaded {
             rendered: Mutex::new(None),
             version: rec.version,

@@ -101,9 +101,7 @@ impl ValidParams {
 impl LearnParams {
     /// Checks every range once; the first bad field is the error.
     pub fn check(self) -> Result<ValidParams, ParamError> {
-        let bad = |field: &'static str, why: &str| {
-            Err(ParamError(format!("{field} {why}"), field))
-        };
+        let bad = |field: &'static str, why: &str| Err(ParamError(format!("{field} {why}"), field));
         for (field, v) in [
             ("delta_prune", self.delta_prune),
             ("reg_covar", self.reg_covar),
@@ -197,7 +195,10 @@ mod tests {
         }
         .check()
         .unwrap_err();
-        assert_eq!((e.field(), e.0.as_str()), ("folds", "folds must be in 2..=100"));
+        assert_eq!(
+            (e.field(), e.0.as_str()),
+            ("folds", "folds must be in 2..=100")
+        );
         let p: LearnParams =
             serde_json::from_str(r#"{"k_method": "thesis_cv", "seed": 3}"#).unwrap();
         assert_eq!((p.k_method, p.seed, p.folds), (KMethod::ThesisCv, 3, 10));
