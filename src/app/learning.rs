@@ -214,6 +214,16 @@ mod tests {
     }
 
     #[test]
+    fn versions_stored_before_k_method_read_as_the_default() {
+        let old = r#"{"params": {"seed": 3, "folds": 10}, "models": []}"#;
+        let p: StoredParams = serde_json::from_str(old).unwrap();
+        assert_eq!(p.params.k_method, spat_core::learn::KMethod::default());
+        assert_eq!(p.params.seed, 3);
+        let x: StoredExtras = serde_json::from_str(old).unwrap();
+        assert!(x.k_selection.is_empty());
+    }
+
+    #[test]
     fn code_version_names_the_crate() {
         assert!(code_version().starts_with(concat!("spat ", env!("CARGO_PKG_VERSION"))));
     }
