@@ -16,12 +16,15 @@ pub mod auth;
 pub mod environments;
 pub mod error;
 pub mod events; // transport: change feeds
+pub mod export;
 pub mod idempotency;
+pub mod learning;
 pub mod persistence;
 pub mod placement;
 pub mod search;
 pub mod sweeps; // transport: sweeps and bulk upload
 pub mod tasks;
+pub mod template_diff;
 pub mod templates;
 pub mod tokens;
 pub mod validate;
