@@ -425,6 +425,18 @@ impl App {
         Ok(s)
     }
 
+    /// Whether the caller may read a task's derived answers (template, versions, plans,
+    /// placement answers): anyone when an admin marked the task public, otherwise as
+    /// `authorize(Task(id), Read)` decides. Every transport asks this one question.
+    pub async fn authorize_task_answers(&self, token: Option<&str>, id: i64) -> AppResult<()> {
+        if self.store.task_is_public(id).await? {
+            return Ok(());
+        }
+        self.authorize(token, super::Resource::Task(id), super::Action::Read)
+            .await
+            .map(|_| ())
+    }
+
     /// Checks the session token before a placement (transports rate-limit in between).
     pub async fn authorize_session(&self, token: Option<&str>, id: i64) -> AppResult<()> {
         self.crowd_session(token, id).await.map(|_| ())

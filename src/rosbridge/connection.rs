@@ -289,7 +289,10 @@ impl Conn {
         };
         let source = match topic {
             topics::TEMPLATE_UPDATES => match self.b.app.store.template_versions_cursor().await {
-                Ok(after_id) => Source::Templates { after_id },
+                Ok(after_id) => Source::Templates {
+                    after_id,
+                    token: self.token.clone(),
+                },
                 Err(e) => return self.send(status_of(&e.into(), id)).await,
             },
             topics::SUGGESTIONS => match &self.filter {

@@ -100,6 +100,7 @@ pub async fn call(
     match service {
         "/spat/get_template" => {
             let id = take_id(&mut args, "task_id")?;
+            app.authorize_task_answers(token, id).await?;
             only(&args, &["version", "valid", "alpha", "delta"])?;
             let q: TemplateQuery = parse(args)?;
             let r = app.template(id, q).await?;
@@ -108,11 +109,13 @@ pub async fn call(
         }
         "/spat/get_plan" => {
             let id = take_id(&mut args, "task_id")?;
+            app.authorize_task_answers(token, id).await?;
             let r: PlanRequest = parse(args)?;
             Ok(Outcome::Values(to_value(&app.plan(id, r).await?)?))
         }
         "/spat/get_placement" => {
             let id = take_id(&mut args, "task_id")?;
+            app.authorize_task_answers(token, id).await?;
             let r: PlaceRequest = parse(args)?;
             Ok(Outcome::Values(to_value(&app.place(id, r).await?)?))
         }

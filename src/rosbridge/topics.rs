@@ -185,8 +185,10 @@ pub struct Delivery {
 
 /// What a subscription publishes.
 pub enum Source {
+    /// New template versions of the tasks whose answers `token` may read.
     Templates {
         after_id: i64,
+        token: Option<String>,
     },
     Suggestions {
         filter: SuggestionFilter,
@@ -198,11 +200,18 @@ impl Source {
     /// New messages since the last call.
     async fn poll(&mut self, app: &App) -> AppResult<Vec<Value>> {
         match self {
-            Source::Templates { after_id } => {
+            Source::Templates { after_id, token } => {
                 let rows = app.store.template_versions_after(*after_id, 100).await?;
                 let mut out = Vec::with_capacity(rows.len());
                 for r in rows {
                     *after_id = r.id;
+                    if app
+                        .authorize_task_answers(token.as_deref(), r.task_id)
+                        .await
+                        .is_err()
+                    {
+                        continue;
+                    }
                     out.push(
                         json!({"task_id": r.task_id, "version": r.version, "etag": r.etag,
                         "placements": r.placements, "trained_at": r.trained_at}),
