@@ -17,7 +17,7 @@
 //! - [`KMethod::Bic`] and [`KMethod::CvOneSe`]: the same two rules without background, for
 //!   comparison.
 
-use super::gmm::{self, EmSettings, GmmError, GmmFit, Point};
+use super::gmm::{self, EmSettings, FitData, GmmError, GmmFit, Point};
 use super::kfold::{self, KScore, KSelection, em_settings};
 use super::params::ValidParams;
 use crate::rng::sub_seed;
@@ -153,7 +153,7 @@ fn free_parameters(k: usize, background: bool) -> f64 {
 /// EM with `inits` k-means++ starts (the best log-likelihood wins; the first on equal
 /// ones), the starts spread over `threads` scoped threads (same result for any count).
 fn fit_best(
-    points: &[Point],
+    data: &FitData,
     k: usize,
     settings: &EmSettings,
     seed: u64,
@@ -168,7 +168,7 @@ fn fit_best(
         } else {
             sub_seed(seed, 0xE, i as u64)
         };
-        gmm::fit_with_background(points, k, settings, s, background)
+        gmm::fit_prepared(data, k, settings, s, background)
     };
     let fits: Vec<Result<GmmFit, GmmError>> = if threads <= 1 {
         starts.iter().map(one).collect()
@@ -191,6 +191,11 @@ fn fit_best(
         }
     }
     best.ok_or_else(|| last_err.expect("at least one init"))
+}
+
+/// Seed of a dataset's dense-half sample (shared by all its EM runs).
+fn dense_seed(seed: u64) -> u64 {
+    sub_seed(seed, 0xD, 0)
 }
 
 /// Largest K tried by the BIC search: `k_max`, and at least 4 points per component.
@@ -231,8 +236,9 @@ pub fn select_and_fit_threads(
         KMethod::Bic | KMethod::NoiseBic => select_bic(points, params, seed, background, threads),
         KMethod::CvOneSe | KMethod::NoiseCv => {
             let sel = select_cv_one_se(points, params, seed, background)?;
+            let data = FitData::new(points, background.is_some(), dense_seed(seed));
             let fit = fit_best(
-                points,
+                &data,
                 sel.k,
                 &settings,
                 sub_seed(seed, 0, 0),
@@ -258,12 +264,14 @@ fn select_bic(
     let cap = bic_cap(n, params.k_max);
     let settings = em_settings(params);
     let ln_n = (n as f64).ln();
+    // One preparation (columns, the dense half for the seeds) for every K and start.
+    let data = FitData::new(points, background.is_some(), dense_seed(seed));
     let mut best: Option<(f64, GmmFit)> = None;
     let mut best_k = 1;
     let mut scores = Vec::new();
     for k in 1..=cap {
         let fit = match fit_best(
-            points,
+            &data,
             k,
             &settings,
             sub_seed(seed, k as u64, 0),
@@ -304,44 +312,51 @@ fn select_bic(
 }
 
 /// Held-out log-likelihood of each fold for `k` components on one partition
-/// (`None` when a fold's EM fails).
+/// (`None` when a fold's EM fails); `folds` holds each fold's prepared training points
+/// and its validation points.
 fn fold_scores(
-    points: &[Point],
-    order: &[usize],
-    folds: usize,
+    folds: &[(FitData, Vec<Point>)],
     k: usize,
     settings: &EmSettings,
     seed: u64,
     background: Option<f64>,
 ) -> Option<Vec<f64>> {
-    let mut train = Vec::with_capacity(points.len());
-    let mut val = Vec::with_capacity(points.len() / folds + 1);
-    let mut out = Vec::with_capacity(folds);
-    for f in 0..folds {
-        train.clear();
-        val.clear();
-        for (p, &i) in order.iter().enumerate() {
-            if p % folds == f {
-                val.push(points[i]);
-            } else {
-                train.push(points[i]);
-            }
-        }
-        let fit = gmm::fit_with_background(
-            &train,
+    let mut out = Vec::with_capacity(folds.len());
+    for (f, (train, val)) in folds.iter().enumerate() {
+        let fit = gmm::fit_prepared(
+            train,
             k,
             settings,
             sub_seed(seed, k as u64, f as u64 + 1),
             background,
         )
         .ok()?;
-        let s = fit.gmm.score(&val);
+        let s = fit.gmm.score(val);
         if !s.is_finite() {
             return None;
         }
         out.push(s);
     }
     Some(out)
+}
+
+/// Splits `points` into the `folds` training and validation sets of one partition:
+/// fold f validates on the positions p of `order` with p ≡ f (mod folds).
+fn partition(points: &[Point], order: &[usize], folds: usize) -> Vec<(Vec<Point>, Vec<Point>)> {
+    (0..folds)
+        .map(|f| {
+            let mut train = Vec::with_capacity(points.len());
+            let mut val = Vec::with_capacity(points.len() / folds + 1);
+            for (p, &i) in order.iter().enumerate() {
+                if p % folds == f {
+                    val.push(points[i]);
+                } else {
+                    train.push(points[i]);
+                }
+            }
+            (train, val)
+        })
+        .collect()
 }
 
 /// n-fold CV on one partition for K = 1, 2, … (two past the best), then the smallest K
@@ -371,12 +386,28 @@ fn select_cv_one_se(
     order.shuffle(&mut Xoshiro256PlusPlus::seed_from_u64(sub_seed(
         seed, 0, 0xF,
     )));
+    // The partition is the same for every K: prepare each training fold once.
+    let sets = partition(points, &order, folds);
+    let prepared: Vec<(FitData, Vec<Point>)> = sets
+        .iter()
+        .enumerate()
+        .map(|(f, (train, val))| {
+            (
+                FitData::new(
+                    train,
+                    background.is_some(),
+                    dense_seed(sub_seed(seed, 0, f as u64 + 1)),
+                ),
+                val.clone(),
+            )
+        })
+        .collect();
     let mut curves: Vec<Vec<f64>> = Vec::new();
     let mut scores = Vec::new();
     let mut best_k = 0;
     let mut best_total = f64::NEG_INFINITY;
     for k in 1..=cap {
-        let Some(s) = fold_scores(points, &order, folds, k, &settings, seed, background) else {
+        let Some(s) = fold_scores(&prepared, k, &settings, seed, background) else {
             scores.push(KScore {
                 k,
                 heldout_log_likelihood: None,

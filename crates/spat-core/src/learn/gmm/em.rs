@@ -1,6 +1,7 @@
 //! EM for [`super::Gmm`] (thesis §2.4, Eqs. 2.5–2.9): k-means++ seeding, then fused
 //! E/M passes until the mean per-point log-likelihood settles.
 
+use super::simd::{self, Soa};
 use super::{
     Background, Compiled, Component, EmSettings, FitReport, Gmm, GmmError, GmmFit, Point,
     check_points, diff, dist2,
@@ -12,21 +13,29 @@ use rand::{RngExt, SeedableRng};
 /// Greedy k-means++ seeding (Arthur & Vassilvitskii; `2 + ⌊ln k⌋` local trials as in
 /// scikit-learn) with the wrapped distance. Returns the indices of the seeds.
 pub fn kmeans_pp(points: &[Point], k: usize, rng: &mut Xoshiro256PlusPlus) -> Vec<usize> {
-    let n = points.len();
+    kmeans_pp_soa(&Soa::new(points), k, rng)
+}
+
+/// [`kmeans_pp`] over points already in columns (the distances are vectorised; sums run
+/// in point order, so the seeds are those of the scalar algorithm).
+fn kmeans_pp_soa(soa: &Soa, k: usize, rng: &mut Xoshiro256PlusPlus) -> Vec<usize> {
+    let n = soa.n;
+    let at = |i: usize| [soa.x[i], soa.y[i], soa.t[i]];
     let trials = 2 + (k as f64).ln().floor() as usize;
     let first = rng.random_range(0..n);
     let mut centers = vec![first];
-    let mut closest: Vec<f64> = points.iter().map(|p| dist2(p, &points[first])).collect();
-    let mut pot: f64 = closest.iter().sum();
-    let mut cand_d = vec![0.0; n];
-    let mut best_d = vec![0.0; n];
+    let mut closest = vec![0.0; soa.x.len()];
+    simd::dist2_all(soa, &at(first), &mut closest);
+    let mut pot: f64 = closest[..n].iter().sum();
+    let mut cand_d = vec![0.0; soa.x.len()];
+    let mut best_d = vec![0.0; soa.x.len()];
     while centers.len() < k {
         let mut best: Option<(usize, f64)> = None;
         for _ in 0..trials {
             let c = if pot > 0.0 {
                 let mut r = rng.random::<f64>() * pot;
                 let mut idx = n - 1;
-                for (i, d) in closest.iter().enumerate() {
+                for (i, d) in closest[..n].iter().enumerate() {
                     r -= d;
                     if r < 0.0 {
                         idx = i;
@@ -37,12 +46,7 @@ pub fn kmeans_pp(points: &[Point], k: usize, rng: &mut Xoshiro256PlusPlus) -> Ve
             } else {
                 rng.random_range(0..n)
             };
-            let mut p = 0.0;
-            for (i, q) in points.iter().enumerate() {
-                let d = dist2(q, &points[c]).min(closest[i]);
-                cand_d[i] = d;
-                p += d;
-            }
+            let p = simd::min_dist2(soa, &at(c), &closest, &mut cand_d);
             if best.is_none_or(|(_, bp)| p < bp) {
                 best = Some((c, p));
                 std::mem::swap(&mut best_d, &mut cand_d);
@@ -66,6 +70,11 @@ struct Stats {
 }
 
 impl Stats {
+    fn from_lanes(l: &simd::LaneStats) -> Stats {
+        let (s0, s1, s2) = l.reduce();
+        Stats { s0, s1, s2 }
+    }
+
     #[inline(always)]
     fn add(&mut self, r: f64, d: &Point) {
         self.s0 += r;
@@ -109,145 +118,27 @@ fn m_step(stats: &[Stats], reference: &[Point], n: usize, reg: f64) -> Vec<Compo
         .collect()
 }
 
-/// One fused E/M pass: returns the total log-likelihood under `compiled` and the
-/// statistics of the responsibilities about the current means.
-fn pass(
-    points: &[Point],
-    compiled: &[Compiled],
-    stats: &mut [Stats],
-    ls: &mut [f64],
-    ds: &mut [Point],
-) -> f64 {
-    for s in stats.iter_mut() {
-        *s = Stats::default();
-    }
-    let mut total = 0.0;
-    if compiled.len() == 1 {
-        let c = &compiled[0];
-        for p in points {
-            let (l, d) = c.log_prob(p);
-            total += l;
-            stats[0].add(1.0, &d);
-        }
-        return total;
-    }
-    for p in points {
-        let mut m = f64::NEG_INFINITY;
-        for ((c, l), d) in compiled.iter().zip(ls.iter_mut()).zip(ds.iter_mut()) {
-            let (lp, dd) = c.log_prob(p);
-            *l = lp;
-            *d = dd;
-            if lp > m {
-                m = lp;
-            }
-        }
-        // Components more than 36 nats below the best have a relative weight under
-        // 2.3e-16 (below f64 resolution of the sum): skip their exp and statistics.
-        let mut s = 0.0;
-        for l in ls.iter_mut() {
-            let d = *l - m;
-            *l = if d > -36.0 { d.exp() } else { 0.0 };
-            s += *l;
-        }
-        total += m + s.ln();
-        let inv = 1.0 / s;
-        for ((st, l), d) in stats.iter_mut().zip(ls.iter()).zip(ds.iter()) {
-            if *l > 0.0 {
-                st.add(l * inv, d);
-            }
-        }
-    }
-    total
-}
-
-/// [`pass`] with a uniform background term `lbg = log w₀ + log density`: also returns the
-/// background's summed responsibility.
-fn pass_background(
-    points: &[Point],
-    compiled: &[Compiled],
-    lbg: f64,
-    stats: &mut [Stats],
-    ls: &mut [f64],
-    ds: &mut [Point],
-) -> (f64, f64) {
-    for s in stats.iter_mut() {
-        *s = Stats::default();
-    }
-    let mut total = 0.0;
-    let mut r0 = 0.0;
-    for p in points {
-        let mut m = lbg;
-        for ((c, l), d) in compiled.iter().zip(ls.iter_mut()).zip(ds.iter_mut()) {
-            let (lp, dd) = c.log_prob(p);
-            *l = lp;
-            *d = dd;
-            if lp > m {
-                m = lp;
-            }
-        }
-        let b = if lbg - m > -36.0 {
-            (lbg - m).exp()
-        } else {
-            0.0
-        };
-        let mut s = b;
-        for l in ls.iter_mut() {
-            let d = *l - m;
-            *l = if d > -36.0 { d.exp() } else { 0.0 };
-            s += *l;
-        }
-        total += m + s.ln();
-        let inv = 1.0 / s;
-        r0 += b * inv;
-        for ((st, l), d) in stats.iter_mut().zip(ls.iter()).zip(ds.iter()) {
-            if *l > 0.0 {
-                st.add(l * inv, d);
-            }
-        }
-    }
-    (total, r0)
-}
-
 /// Points sampled as neighbours by [`dense_half`].
 const DENSITY_SAMPLE: usize = 256;
-/// Neighbour rank whose distance measures density in [`dense_half`].
-const DENSITY_RANK: usize = 4;
 
 /// Indices of the points whose distance to their `DENSITY_RANK`-th nearest neighbour
 /// among a random sample is at most the median: the denser half (uniform noise is
-/// sparse, clusters are dense). O(n · 256).
-fn dense_half(points: &[Point], rng: &mut Xoshiro256PlusPlus) -> Vec<usize> {
+/// sparse, clusters are dense). O(n · 256), vectorised.
+fn dense_half(points: &[Point], soa: &Soa, rng: &mut Xoshiro256PlusPlus) -> Vec<usize> {
     let n = points.len();
-    if n <= 2 * DENSITY_RANK {
+    if n <= 2 * simd::DENSITY_RANK {
         return (0..n).collect();
     }
     let sample: Vec<Point> = (0..DENSITY_SAMPLE.min(n))
         .map(|_| points[rng.random_range(0..n)])
         .collect();
-    let mut near = [f64::INFINITY; DENSITY_RANK + 1];
-    let radius: Vec<f64> = points
-        .iter()
-        .map(|p| {
-            near.fill(f64::INFINITY);
-            for q in &sample {
-                let d = dist2(p, q);
-                if d < near[DENSITY_RANK] {
-                    // Insertion into the sorted list of the smallest distances.
-                    let mut j = DENSITY_RANK;
-                    while j > 0 && near[j - 1] > d {
-                        near[j] = near[j - 1];
-                        j -= 1;
-                    }
-                    near[j] = d;
-                }
-            }
-            // Rank 0 is usually the point itself (distance 0) when it was sampled.
-            near[DENSITY_RANK]
-        })
-        .collect();
+    // Rank 0 is usually the point itself (distance 0) when it was sampled.
+    let mut radius = vec![0.0; soa.x.len()];
+    simd::rank_dist2(soa, &sample, &mut radius);
+    radius.truncate(n);
     let mut sorted = radius.clone();
-    sorted.sort_by(f64::total_cmp);
-    let median = sorted[n / 2];
+    let (_, median, _) = sorted.select_nth_unstable_by(n / 2, f64::total_cmp);
+    let median = *median;
     (0..n).filter(|&i| radius[i] <= median).collect()
 }
 
@@ -285,26 +176,70 @@ pub fn fit_with_background(
     background: Option<f64>,
 ) -> Result<GmmFit, GmmError> {
     check_points(points, k)?;
+    let data = FitData::new(points, background.is_some(), seed);
+    fit_prepared(&data, k, settings, seed, background)
+}
+
+/// A dataset prepared once for many EM runs (every K and start of a K search): the points
+/// in columns and, for noise-aware fits, the denser half of them in which k-means++
+/// places its seeds.
+#[derive(Debug, Clone)]
+pub struct FitData<'a> {
+    points: &'a [Point],
+    soa: Soa,
+    /// The denser half (its points and their columns), when prepared for a background.
+    dense: Option<(Vec<Point>, Soa)>,
+}
+
+impl<'a> FitData<'a> {
+    /// Prepares `points`; with `for_background`, also their denser half (its random
+    /// neighbour sample drawn from `seed`).
+    pub fn new(points: &'a [Point], for_background: bool, seed: u64) -> FitData<'a> {
+        let soa = Soa::new(points);
+        let dense = for_background.then(|| {
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+            let pool: Vec<Point> = dense_half(points, &soa, &mut rng)
+                .into_iter()
+                .map(|i| points[i])
+                .collect();
+            let cols = Soa::new(&pool);
+            (pool, cols)
+        });
+        FitData {
+            points,
+            soa,
+            dense,
+        }
+    }
+
+    pub fn points(&self) -> &'a [Point] {
+        self.points
+    }
+}
+
+/// EM on prepared data (see [`fit_with_background`]); k-means++ is seeded by `seed`.
+pub fn fit_prepared(
+    data: &FitData,
+    k: usize,
+    settings: &EmSettings,
+    seed: u64,
+    background: Option<f64>,
+) -> Result<GmmFit, GmmError> {
+    let points = data.points;
+    check_points(points, k)?;
     let n = points.len();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let centers: Vec<Point> = match background {
-        None => kmeans_pp(points, k, &mut rng)
+    // With a background, seeds among the denser half of the points, so they do not land
+    // on noise.
+    let centers: Vec<Point> = match (&data.dense, background) {
+        (Some((pool, cols)), Some(_)) if pool.len() >= k => kmeans_pp_soa(cols, k, &mut rng)
+            .into_iter()
+            .map(|i| pool[i])
+            .collect(),
+        _ => kmeans_pp_soa(&data.soa, k, &mut rng)
             .into_iter()
             .map(|i| points[i])
             .collect(),
-        Some(_) => {
-            // Seeds among the denser half of the points, so they do not land on noise.
-            let dense = dense_half(points, &mut rng);
-            let pool: Vec<Point> = if dense.len() >= k {
-                dense.iter().map(|&i| points[i]).collect()
-            } else {
-                points.to_vec()
-            };
-            kmeans_pp(&pool, k, &mut rng)
-                .into_iter()
-                .map(|i| pool[i])
-                .collect()
-        }
     };
     // Hard assignment to the nearest seed gives the first parameters.
     let mut stats = vec![Stats::default(); k];
@@ -328,30 +263,26 @@ pub fn fit_with_background(
         }
     }
     let mut compiled = compile(&components)?;
-    let mut ls = vec![0.0; k];
-    let mut ds = vec![[0.0; 3]; k];
+    let mut scratch = simd::Scratch::default();
     let mut history = Vec::new();
     let mut converged = false;
     let mut iterations = 0;
     let mut prev = f64::NEG_INFINITY;
     for it in 1..=settings.max_iter {
         iterations = it;
-        let ll = match background {
-            None => pass(points, &compiled, &mut stats, &mut ls, &mut ds),
-            Some(ld) => {
-                let (total, r0) = pass_background(
-                    points,
-                    &compiled,
-                    w0.ln() + ld,
-                    &mut stats,
-                    &mut ls,
-                    &mut ds,
-                );
-                w0 = (r0 / n as f64).max(BACKGROUND_FLOOR);
-                total
-            }
-        } / n as f64;
+        let lbg = match background {
+            Some(ld) => w0.ln() + ld,
+            None => f64::NEG_INFINITY,
+        };
+        let (total, r0) = simd::pass(&data.soa, &compiled, lbg, &mut scratch);
+        if background.is_some() {
+            w0 = (r0 / n as f64).max(BACKGROUND_FLOOR);
+        }
+        let ll = total / n as f64;
         history.push(ll);
+        for (st, lanes) in stats.iter_mut().zip(&scratch.acc) {
+            *st = Stats::from_lanes(lanes);
+        }
         let means: Vec<Point> = components.iter().map(|c| c.mean).collect();
         components = m_step(&stats, &means, n, settings.reg_covar);
         compiled = compile(&components)?;
@@ -369,7 +300,7 @@ pub fn fit_with_background(
         }),
         compiled,
     };
-    let log_likelihood = gmm.score(points);
+    let log_likelihood = gmm.score_soa(&data.soa);
     history.push(log_likelihood / n as f64);
     Ok(GmmFit {
         gmm,

@@ -26,10 +26,11 @@ use thiserror::Error;
 use utoipa::ToSchema;
 
 mod em;
+mod simd;
 #[cfg(test)]
 mod tests;
 
-pub use em::{fit, fit_with_background, kmeans_pp};
+pub use em::{FitData, fit, fit_prepared, fit_with_background, kmeans_pp};
 
 /// One point `(x, y, θ)`.
 pub type Point = [f64; 3];
@@ -246,9 +247,17 @@ impl Gmm {
         m + s.ln()
     }
 
-    /// Summed log-likelihood of `points`.
+    /// Summed log-likelihood of `points` (vectorised; equal to the sum of
+    /// [`Gmm::log_density`] up to rounding, and deterministic).
     pub fn score(&self, points: &[Point]) -> f64 {
-        points.iter().map(|p| self.log_density(p)).sum()
+        self.score_soa(&simd::Soa::new(points))
+    }
+
+    fn score_soa(&self, soa: &simd::Soa) -> f64 {
+        let lbg = self
+            .background
+            .map_or(f64::NEG_INFINITY, |b| b.log_term());
+        simd::pass(soa, &self.compiled, lbg, &mut simd::Scratch::default()).0
     }
 
     /// `log N(x; μ_k, Σ_k)` of one component (without its weight).
