@@ -99,9 +99,16 @@ pub fn select_k_threads(
                     train.push(points[i]);
                 }
             }
-            gmm::fit(&train, k, &settings, sub_seed(seed, k as u64, f as u64 + 1))
-                .ok()
-                .map(|fit| fit.gmm.score(&val))
+            let data = gmm::FitData::owned(train, false, 0);
+            gmm::fit_prepared(
+                &data,
+                k,
+                &settings,
+                sub_seed(seed, k as u64, f as u64 + 1),
+                None,
+            )
+            .ok()
+            .map(|fit| fit.gmm.score(&val))
         };
         let per_fold: Vec<Option<f64>> = if threads <= 1 {
             // Stop at the first failed fold, as the sequential listing does.

@@ -184,36 +184,37 @@ pub fn fit_with_background(
 /// in columns and, for noise-aware fits, the denser half of them in which k-means++
 /// places its seeds.
 #[derive(Debug, Clone)]
-pub struct FitData<'a> {
-    points: &'a [Point],
+pub struct FitData {
+    points: Vec<Point>,
     soa: Soa,
     /// The denser half (its points and their columns), when prepared for a background.
     dense: Option<(Vec<Point>, Soa)>,
 }
 
-impl<'a> FitData<'a> {
+impl FitData {
     /// Prepares `points`; with `for_background`, also their denser half (its random
     /// neighbour sample drawn from `seed`).
-    pub fn new(points: &'a [Point], for_background: bool, seed: u64) -> FitData<'a> {
-        let soa = Soa::new(points);
+    pub fn new(points: &[Point], for_background: bool, seed: u64) -> FitData {
+        FitData::owned(points.to_vec(), for_background, seed)
+    }
+
+    /// [`FitData::new`] taking the points by value.
+    pub fn owned(points: Vec<Point>, for_background: bool, seed: u64) -> FitData {
+        let soa = Soa::new(&points);
         let dense = for_background.then(|| {
             let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-            let pool: Vec<Point> = dense_half(points, &soa, &mut rng)
+            let pool: Vec<Point> = dense_half(&points, &soa, &mut rng)
                 .into_iter()
                 .map(|i| points[i])
                 .collect();
             let cols = Soa::new(&pool);
             (pool, cols)
         });
-        FitData {
-            points,
-            soa,
-            dense,
-        }
+        FitData { points, soa, dense }
     }
 
-    pub fn points(&self) -> &'a [Point] {
-        self.points
+    pub fn points(&self) -> &[Point] {
+        &self.points
     }
 }
 
@@ -225,7 +226,7 @@ pub fn fit_prepared(
     seed: u64,
     background: Option<f64>,
 ) -> Result<GmmFit, GmmError> {
-    let points = data.points;
+    let points = &data.points[..];
     check_points(points, k)?;
     let n = points.len();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);

@@ -257,7 +257,7 @@ impl Gmm {
         let lbg = self
             .background
             .map_or(f64::NEG_INFINITY, |b| b.log_term());
-        simd::pass(soa, &self.compiled, lbg, &mut simd::Scratch::default()).0
+        simd::log_likelihood(soa, &self.compiled, lbg, &mut simd::Scratch::default())
     }
 
     /// `log N(x; μ_k, Σ_k)` of one component (without its weight).

@@ -147,6 +147,7 @@ impl LaneStats {
 #[derive(Debug, Clone, Default)]
 pub struct Scratch {
     e: Vec<[f64; LANES]>,
+    live: Vec<bool>,
     pub acc: Vec<LaneStats>,
 }
 
@@ -159,32 +160,62 @@ pub fn pass(soa: &Soa, compiled: &[Compiled], lbg: f64, scratch: &mut Scratch) -
     {
         if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU supports AVX-512F (checked just above).
-            return unsafe { pass_avx512(soa, compiled, lbg, scratch) };
+            return unsafe { pass_avx512::<true>(soa, compiled, lbg, scratch) };
         }
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU supports AVX2 (checked just above).
-            return unsafe { pass_avx2(soa, compiled, lbg, scratch) };
+            return unsafe { pass_avx2::<true>(soa, compiled, lbg, scratch) };
         }
     }
-    pass_generic(soa, compiled, lbg, scratch)
+    pass_generic::<true>(soa, compiled, lbg, scratch)
+}
+
+/// The log-likelihood of [`pass`] alone (no statistics), for scoring.
+pub fn log_likelihood(soa: &Soa, compiled: &[Compiled], lbg: f64, scratch: &mut Scratch) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F (checked just above).
+            return unsafe { pass_avx512::<false>(soa, compiled, lbg, scratch).0 };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { pass_avx2::<false>(soa, compiled, lbg, scratch).0 };
+        }
+    }
+    pass_generic::<false>(soa, compiled, lbg, scratch).0
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn pass_avx512(soa: &Soa, compiled: &[Compiled], lbg: f64, scratch: &mut Scratch) -> (f64, f64) {
-    pass_generic(soa, compiled, lbg, scratch)
+fn pass_avx512<const STATS: bool>(
+    soa: &Soa,
+    compiled: &[Compiled],
+    lbg: f64,
+    scratch: &mut Scratch,
+) -> (f64, f64) {
+    pass_generic::<STATS>(soa, compiled, lbg, scratch)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn pass_avx2(soa: &Soa, compiled: &[Compiled], lbg: f64, scratch: &mut Scratch) -> (f64, f64) {
-    pass_generic(soa, compiled, lbg, scratch)
+fn pass_avx2<const STATS: bool>(
+    soa: &Soa,
+    compiled: &[Compiled],
+    lbg: f64,
+    scratch: &mut Scratch,
+) -> (f64, f64) {
+    pass_generic::<STATS>(soa, compiled, lbg, scratch)
 }
 
 /// [`pass`] without a feature check (the portable code path; tests compare it with the
-/// dispatched one).
+/// dispatched one); without `STATS`, only the log-likelihood.
+///
+/// A component whose relative weight is below `e^CUT` in every lane of a block
+/// contributes exactly 0 there, so its `exp` and statistics are skipped (the result is
+/// the same as without skipping).
 #[inline(always)]
-pub fn pass_generic(
+pub fn pass_generic<const STATS: bool>(
     soa: &Soa,
     compiled: &[Compiled],
     lbg: f64,
@@ -193,9 +224,12 @@ pub fn pass_generic(
     let k = compiled.len();
     scratch.e.clear();
     scratch.e.resize(k, [0.0; LANES]);
+    scratch.live.clear();
+    scratch.live.resize(k, false);
     scratch.acc.clear();
     scratch.acc.resize(k, LaneStats::default());
     let e = &mut scratch.e[..];
+    let live = &mut scratch.live[..];
     let acc = &mut scratch.acc[..];
     let mut tot = [0.0f64; LANES];
     let mut r0 = [0.0f64; LANES];
@@ -230,7 +264,15 @@ pub fn pass_generic(
             bg[l] = exp_cut(lbg - m[l]);
             s[l] = bg[l];
         }
-        for el in e.iter_mut() {
+        for (el, lv) in e.iter_mut().zip(live.iter_mut()) {
+            let mut any = false;
+            for l in 0..LANES {
+                any |= el[l] - m[l] > CUT;
+            }
+            *lv = any;
+            if !any {
+                continue;
+            }
             for l in 0..LANES {
                 el[l] = exp_cut(el[l] - m[l]);
                 s[l] += el[l];
@@ -250,8 +292,17 @@ pub fn pass_generic(
             log_prod += run_prod.ln();
             run_prod = 1.0;
         }
+        if !STATS {
+            continue;
+        }
         // Responsibilities into the statistics about each current mean.
-        for ((c, el), st) in compiled.iter().zip(e.iter()).zip(acc.iter_mut()) {
+        for (((c, el), st), _) in compiled
+            .iter()
+            .zip(e.iter())
+            .zip(acc.iter_mut())
+            .zip(live.iter())
+            .filter(|x| *x.1)
+        {
             let mut r = [0.0f64; LANES];
             let mut d0 = [0.0f64; LANES];
             let mut d1 = [0.0f64; LANES];
@@ -495,7 +546,7 @@ mod tests {
             let mut a = Scratch::default();
             let mut b = Scratch::default();
             let ra = pass(&soa, &comp, lbg, &mut a);
-            let rb = pass_generic(&soa, &comp, lbg, &mut b);
+            let rb = pass_generic::<true>(&soa, &comp, lbg, &mut b);
             assert_eq!(ra.0.to_bits(), rb.0.to_bits());
             assert_eq!(ra.1.to_bits(), rb.1.to_bits());
             for (x, y) in a.acc.iter().zip(&b.acc) {
@@ -512,6 +563,31 @@ mod tests {
                 })
                 .sum();
             assert!((ra.0 - direct).abs() < 1e-9 * direct.abs(), "{} vs {direct}", ra.0);
+            // The statistics are those of the scalar responsibilities.
+            for (j, lanes) in a.acc.iter().enumerate() {
+                let (mut s0, mut s1, mut s2) = (0.0, [0.0; 3], [0.0; 6]);
+                for p in &pts {
+                    let mut ls: Vec<f64> = comp.iter().map(|c| c.log_prob(p).0).collect();
+                    ls.push(lbg);
+                    let m = ls.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+                    let tot: f64 = ls.iter().map(|l| (l - m).exp()).sum();
+                    let r = (ls[j] - m).exp() / tot;
+                    let d = super::super::diff(p, &comp[j].mean);
+                    s0 += r;
+                    for q in 0..3 {
+                        s1[q] += r * d[q];
+                    }
+                    let pairs = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)];
+                    for (q, (u, v)) in pairs.iter().enumerate() {
+                        s2[q] += r * d[*u] * d[*v];
+                    }
+                }
+                let (v0, v1, v2) = lanes.reduce();
+                let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + b.abs());
+                assert!(close(v0, s0), "s0 {v0} vs {s0}");
+                assert!(v1.iter().zip(&s1).all(|(a, b)| close(*a, *b)), "{v1:?} vs {s1:?}");
+                assert!(v2.iter().zip(&s2).all(|(a, b)| close(*a, *b)), "{v2:?} vs {s2:?}");
+            }
         }
         let sample = cloud(256, 5);
         let mut r1 = vec![0.0; soa.x.len()];
