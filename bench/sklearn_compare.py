@@ -22,7 +22,12 @@ Our timings come from the release test `bench::learn::tests::json_figures`, run 
 subprocess right before scikit-learn, on the same machine. Prints medians, the ratio
 ours/sklearn, and the held-out log-likelihood per point on 10 000 fresh points.
 
+Each size is measured back to back: ours (on every thread count of `--threads`), then
+scikit-learn, with the 1-minute load average printed beside each figure (the machine is
+shared; compare ratios taken side by side).
+
 Usage: python3 bench/sklearn_compare.py [--sizes 1000,10000,100000] [--runs 3]
+       [--noise 0.3] [--method thesis_cv|noise_bic] [--threads 1,2]
        [--ours-json FILE]  (figures from a previous run instead of running cargo)
 """
 import argparse
@@ -177,8 +182,9 @@ def sklearn_figures(sizes, runs, test, noise=0.0, method="thesis_cv"):
     return figs
 
 
-def ours(sizes, runs, repo, noise=0.0, method="thesis_cv"):
+def ours(sizes, runs, repo, noise=0.0, method="thesis_cv", threads=1):
     env = dict(os.environ)
+    env["SPAT_BENCH_THREADS"] = str(threads)
     env["SPAT_BENCH_SIZES"] = ",".join(str(s) for s in sizes)
     env["SPAT_BENCH_RUNS"] = str(runs)
     env["SPAT_BENCH_NOISE"] = str(noise)
@@ -201,6 +207,7 @@ def main():
     ap.add_argument("--ours-json", help="our figures from a previous run (JSON list)")
     ap.add_argument("--noise", type=float, default=0.0, help="share of uniform noise points")
     ap.add_argument("--method", default="thesis_cv", choices=["thesis_cv", "noise_bic"])
+    ap.add_argument("--threads", default="1", help="our thread counts, comma-separated")
     args = ap.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
     repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -208,29 +215,40 @@ def main():
     # Check the generator against the Rust test's constant.
     assert SplitMix(1).next_u64() == 0x910A2DEC89025CC1
 
-    if args.ours_json:
-        with open(args.ours_json) as f:
-            mine = json.load(f)
-    else:
-        mine = ours(sizes, args.runs, repo, args.noise, args.method)
+    threads = [int(t) for t in args.threads.split(",")]
     test = bench_points(10_000, 2, args.noise)
-    with threadpool_limits(limits=1):
-        theirs = sklearn_figures(sizes, args.runs, test, args.noise, args.method)
+    rows = []
+    for i, n in enumerate(sizes):
+        mine = {}
+        for t in threads:
+            load = os.getloadavg()[0]
+            if args.ours_json:
+                with open(args.ours_json) as f:
+                    fig = json.load(f)[i]
+            else:
+                fig = ours([n], args.runs, repo, args.noise, args.method, t)[0]
+            mine[t] = (fig, load)
+        load = os.getloadavg()[0]
+        with threadpool_limits(limits=1):
+            theirs = sklearn_figures([n], args.runs, test, args.noise, args.method)[0]
+        rows.append((mine, (theirs, load)))
 
     print(f"scikit-learn {sklearn.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
-          f"one thread (OMP/OPENBLAS/MKL_NUM_THREADS=1 + threadpoolctl), {os.cpu_count()} CPUs, "
-          f"load average {os.getloadavg()[0]:.2f}")
+          f"one thread (OMP/OPENBLAS/MKL_NUM_THREADS=1 + threadpoolctl), {os.cpu_count()} CPUs")
     how = ("K by Alg. 1 (10 folds, cap 10)" if args.method == "thesis_cv"
            else "K by BIC, 3 starts per K (ours: with a uniform background component)")
     print(f"Same points both sides ({100 * args.noise:.0f} % uniform noise); {how}; full covariances, "
-          "reg 1e-6, tol 1e-3, max_iter 100, k-means++ init. Medians over", args.runs, "runs.")
-    hdr = f"{'points':>8} {'ours':>10} {'sklearn':>10} {'ours/sk':>8} {'speedup':>8} {'K':>5} {'fits':>9} {'LL/pt ours':>11} {'LL/pt sk':>9} {'ΔLL %':>7}"
+          "reg 1e-6, tol 1e-3, max_iter 100, k-means++ init. Medians over", args.runs, "runs; load = 1-min load average before each side.")
+    hdr = (f"{'points':>8} {'thr':>3} {'ours':>10} {'load':>5} {'sklearn':>10} {'load':>5} {'speedup':>8} "
+           f"{'K':>5} {'fits':>9} {'LL/pt ours':>11} {'LL/pt sk':>9} {'ΔLL %':>7}")
     print(hdr)
-    for a, b in zip(mine, theirs):
-        ratio = a["median_s"] / b["median_s"]
-        dll = 100.0 * (a["heldout_mean_ll"] - b["heldout_mean_ll"]) / abs(b["heldout_mean_ll"])
-        print(f"{a['n']:>8} {a['median_s']*1e3:>8.1f}ms {b['median_s']*1e3:>8.1f}ms {ratio:>8.3f} {1/ratio:>7.1f}x "
-              f"{a['k']:>2}/{b['k']:<2} {a['fits']:>4}/{b['fits']:<4} {a['heldout_mean_ll']:>11.4f} {b['heldout_mean_ll']:>9.4f} {dll:>+7.2f}")
+    for mine, (b, bload) in rows:
+        for t, (a, aload) in mine.items():
+            ratio = a["median_s"] / b["median_s"]
+            dll = 100.0 * (a["heldout_mean_ll"] - b["heldout_mean_ll"]) / abs(b["heldout_mean_ll"])
+            print(f"{a['n']:>8} {t:>3} {a['median_s']*1e3:>8.1f}ms {aload:>5.2f} {b['median_s']*1e3:>8.1f}ms {bload:>5.2f} "
+                  f"{1/ratio:>7.1f}x {a['k']:>2}/{b['k']:<2} {a['fits']:>4}/{b['fits']:<4} "
+                  f"{a['heldout_mean_ll']:>11.4f} {b['heldout_mean_ll']:>9.4f} {dll:>+7.2f}")
 
 
 if __name__ == "__main__":

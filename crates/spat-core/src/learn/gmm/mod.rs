@@ -254,9 +254,7 @@ impl Gmm {
     }
 
     fn score_soa(&self, soa: &simd::Soa) -> f64 {
-        let lbg = self
-            .background
-            .map_or(f64::NEG_INFINITY, |b| b.log_term());
+        let lbg = self.background.map_or(f64::NEG_INFINITY, |b| b.log_term());
         simd::log_likelihood(soa, &self.compiled, lbg, &mut simd::Scratch::default())
     }
 

@@ -1,4 +1,4 @@
-//! The vectorised E-step of [`super::em`] (`docs/design.md`, learning speed).
+//! The vectorised E-step of [`super::em`] (`docs/thesis-map.md`, "How EM is computed").
 //!
 //! Points are held as structure-of-arrays (`x`, `y`, `θ` columns padded to a multiple of
 //! [`LANES`]) and processed [`LANES`] at a time: every component's log-density, the
@@ -69,8 +69,8 @@ impl Soa {
 pub fn exp_cut(x: f64) -> f64 {
     const LOG2E: f64 = std::f64::consts::LOG2_E;
     // ln 2 split so that k·LN2_HI is exact for |k| < 2^20 (fdlibm's constants).
-    const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
     // 1.5·2^52: adding it rounds to an integer held in the low mantissa bits.
     const SHIFT: f64 = 6_755_399_441_055_744.0;
     let keep = x > CUT;
@@ -562,7 +562,11 @@ mod tests {
                     m + ls.iter().map(|l| (l - m).exp()).sum::<f64>().ln()
                 })
                 .sum();
-            assert!((ra.0 - direct).abs() < 1e-9 * direct.abs(), "{} vs {direct}", ra.0);
+            assert!(
+                (ra.0 - direct).abs() < 1e-9 * direct.abs(),
+                "{} vs {direct}",
+                ra.0
+            );
             // The statistics are those of the scalar responsibilities.
             for (j, lanes) in a.acc.iter().enumerate() {
                 let (mut s0, mut s1, mut s2) = (0.0, [0.0; 3], [0.0; 6]);
@@ -585,8 +589,14 @@ mod tests {
                 let (v0, v1, v2) = lanes.reduce();
                 let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + b.abs());
                 assert!(close(v0, s0), "s0 {v0} vs {s0}");
-                assert!(v1.iter().zip(&s1).all(|(a, b)| close(*a, *b)), "{v1:?} vs {s1:?}");
-                assert!(v2.iter().zip(&s2).all(|(a, b)| close(*a, *b)), "{v2:?} vs {s2:?}");
+                assert!(
+                    v1.iter().zip(&s1).all(|(a, b)| close(*a, *b)),
+                    "{v1:?} vs {s1:?}"
+                );
+                assert!(
+                    v2.iter().zip(&s2).all(|(a, b)| close(*a, *b)),
+                    "{v2:?} vs {s2:?}"
+                );
             }
         }
         let sample = cloud(256, 5);
