@@ -218,7 +218,9 @@ async fn roslibpy_reads_templates_posts_sweeps_and_follows_suggestions() {
     );
     assert!(out["placement_keys"].as_array().unwrap().len() > 2, "{out}");
     assert!(
-        out["missing_task"].as_str().unwrap().contains("not-found"),
+        // As on REST: a token that does not reach a task cannot tell a private task from
+        // a missing one.
+        out["missing_task"].as_str().unwrap().contains("unauthorized"),
         "{out}"
     );
     assert!(
