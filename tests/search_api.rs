@@ -229,11 +229,12 @@ async fn replay(t: &TestApp, e: &Env, surfaces: &[&str], items: &[&str]) -> Envi
     assert_eq!(recs.len() as i64, total);
     recs.sort_by_key(|r| r.id);
     let mut env = Environment::new(e.seed as u64, surfaces, Some(items)).unwrap();
+    // Late observations are applied by replaying their surface (exact, seeded draws);
+    // a late robot move is stored but not applied.
+    env.keep_history();
     for r in &recs {
-        if r.out_of_order {
-            continue;
-        }
         match decode_move(r) {
+            Some(_) if r.out_of_order => {}
             Some((item, from, to)) => {
                 env.robot_moved(item, from, to, r.observed_at).unwrap();
             }
@@ -284,11 +285,12 @@ async fn replay_equals_stored(t: &TestApp) {
         let r = snap(t, &e, &o.surface, o.time, &items).await;
         assert_eq!(r.body["out_of_order"], false, "{}", r.text);
         if k == visits.len() / 2 {
-            // A late snapshot: stored, flagged, not applied.
+            // A late snapshot: stored, flagged, and applied by replaying its surface (the
+            // final comparison with the library checks the result).
             let before = pairs_of(&state(t, &e).await);
             let r = snap(t, &e, &o.surface, o.time - M, &["cup"]).await;
             assert_eq!(r.body["out_of_order"], true, "{}", r.text);
-            assert_eq!(pairs_of(&state(t, &e).await), before);
+            assert_ne!(pairs_of(&state(t, &e).await), before);
         }
     }
     // Robot moves in between, then more observations.
@@ -506,11 +508,22 @@ async fn robot_move_uses_exact_time(t: &TestApp) {
     let p = surface(&r, KT)["probability"].as_f64().unwrap();
     assert!((p - (-(M as f64) / t_f).exp()).abs() < 1e-12);
 
-    // Late records: an observation of the destination older than the move, and a move
-    // older than the table's newest record, are stored, flagged and not applied.
-    let before = pairs_of(&state(t, &e).await);
+    // Late records: an observation of the destination older than the move is flagged and
+    // applied by replaying the surface in time order (the book's sighting moves to
+    // at − M; the cup, put there at `at`, stays present); a move older than the table's
+    // newest record is stored, flagged and not applied.
     let r = snap(t, &e, "Counter", at - M, &["Book"]).await;
     assert_eq!(r.body["out_of_order"], true, "{}", r.text);
+    let pairs = pairs_of(&state(t, &e).await);
+    let book = pairs.iter().find(|p| p.item == "Book").unwrap();
+    assert_eq!((book.last_seen, book.observations), (at - M, 2));
+    let cup_c2 = pairs
+        .iter()
+        .find(|p| p.item == "Cup" && p.surface == "Counter")
+        .unwrap();
+    assert!(cup_c2.present);
+    assert_eq!((cup_c2.first_seen, cup_c2.last_seen), (at, at));
+    let before = pairs_of(&state(t, &e).await);
     let r = mv(t, &e, "Cup", "Counter", KT, T0 + 12 * M).await;
     assert_eq!(r.status, 201, "{}", r.text);
     assert_eq!(r.body["applied"], false);

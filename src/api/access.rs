@@ -99,6 +99,7 @@ pub const RULES: &[Rule] = &[
     rule("POST", "/api/v1/environments", Admin),
     rule("GET", "/api/v1/environments", Admin),
     rule("GET", "/api/v1/environments/{id}", Env(Read)),
+    rule("PATCH", "/api/v1/environments/{id}", Admin),
     rule("POST", "/api/v1/environments/{id}/snapshots", Env(Write)),
     rule("GET", "/api/v1/environments/{id}/snapshots", Env(Read)),
     rule("GET", "/api/v1/environments/{id}/search", Env(Read)),

@@ -6,7 +6,8 @@ use super::support::{PageQuery, Paged, idempotency_key};
 use super::tasks::created_or_ok;
 use super::{Admin, AppState, Bearer};
 use crate::app::environments::{
-    CreatedEnvironment, EnvironmentView, NewEnvironment, SnapshotInput, SnapshotQuery,
+    CreatedEnvironment, EnvironmentChange, EnvironmentView, NewEnvironment, SnapshotInput,
+    SnapshotQuery,
 };
 use crate::store::SnapshotRecord;
 use axum::Json;
@@ -48,9 +49,28 @@ pub async fn get_environment(
     Ok(Json(st.app.get_environment(id).await?))
 }
 
-/// Post an observation snapshot (robot token). The persistence models update in the same
-/// transaction. A snapshot older than the newest of its surface is stored and flagged
-/// `out_of_order`.
+/// Add and retire items and surfaces (admin): a living environment. Retired names keep
+/// their history and models but are no longer observed or suggested; adding a retired
+/// name back resumes its history.
+#[utoipa::path(patch, path = "/api/v1/environments/{id}", tag = "environments",
+    params(("id" = i64, Path)), request_body = EnvironmentChange, security(("admin" = [])),
+    responses((status = 200, body = EnvironmentView)))]
+pub async fn patch_environment(
+    State(st): State<AppState>,
+    Admin(g): Admin,
+    Path(id): Path<i64>,
+    ApiJson(c): ApiJson<EnvironmentChange>,
+) -> ApiResult<Json<EnvironmentView>> {
+    Ok(Json(st.app.change_environment(&g, id, c).await?))
+}
+
+/// Post an observation snapshot (the environment's robot token or a scoped `robot`
+/// token). The persistence models update in the same transaction; `"learn": false` only
+/// tracks (last-seen times and presence; μ and counts unchanged). A snapshot older than
+/// the newest of its surface (late data) is applied by replaying the surface's history in
+/// time order, so the models equal in-order ingestion; it is flagged `out_of_order`.
+/// Items listed twice count once. The same `Idempotency-Key` (per caller, remembered
+/// 24 h) with the same snapshot replays it (200); with another snapshot it is a 422.
 #[utoipa::path(post, path = "/api/v1/environments/{id}/snapshots", tag = "environments",
     params(("id" = i64, Path), ("Idempotency-Key" = Option<String>, Header, description = "retries with the same key do not duplicate")),
     request_body = SnapshotInput, security(("robot" = [])),

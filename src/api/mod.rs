@@ -398,6 +398,10 @@ pub fn app(state: AppState) -> Router {
             get(environments::get_environment),
         )
         .route(
+            "/api/v1/environments/{id}",
+            axum::routing::patch(environments::patch_environment),
+        )
+        .route(
             "/api/v1/environments/{id}/snapshots",
             post(environments::post_snapshot).get(environments::list_snapshots),
         )

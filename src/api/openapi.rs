@@ -37,6 +37,7 @@ use utoipa::OpenApi;
         environments::create_environment,
         environments::list_environments,
         environments::get_environment,
+        environments::patch_environment,
         environments::post_snapshot,
         environments::list_snapshots,
     )

@@ -1,10 +1,11 @@
 //! Robot environments and observation snapshots (thesis Ch. 7).
 
-use super::auth::{hash_token, new_token, require_token};
+use super::auth::{hash_token, new_token};
 use super::persistence;
-use super::validate::{self, check_time, name};
+use super::sweeps::{check, observed_at};
+use super::validate::{self, name};
 use super::{AdminGrant, App, AppError, AppResult, Paged};
-use crate::store::{EnvironmentRecord, NewSnapshot, Page, SnapshotRecord, now_ms};
+use crate::store::{EnvironmentRecord, Page, SnapshotRecord};
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use utoipa::{IntoParams, ToSchema};
@@ -44,8 +45,28 @@ pub struct SnapshotInput {
     /// answered as epoch milliseconds.
     #[serde(default)]
     pub observed_at: Option<validate::TimeInput>,
-    /// Items seen on the surface (may be empty).
+    /// Items seen on the surface (may be empty; an item listed twice counts once).
     pub items: Vec<String>,
+    /// `false`: only track — update last-seen times and presence, not μ or the counts
+    /// (the thesis's test phase). Default `true`: learn (Alg. 5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub learn: Option<bool>,
+}
+
+/// Changes to a living environment: items and surfaces added, or retired (their history
+/// and models are kept; they are no longer observed or suggested). Adding a retired name
+/// brings it back with its history.
+#[derive(Debug, Clone, Default, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentChange {
+    #[serde(default)]
+    pub add_surfaces: Vec<String>,
+    #[serde(default)]
+    pub add_items: Vec<String>,
+    #[serde(default)]
+    pub retire_surfaces: Vec<String>,
+    #[serde(default)]
+    pub retire_items: Vec<String>,
 }
 
 #[derive(Debug, Deserialize, IntoParams)]
@@ -118,19 +139,88 @@ impl App {
         self.environment_view(e).await
     }
 
-    /// The environment `id`, if `token` is its robot token.
-    pub(super) async fn robot_environment(
+    /// Adds and retires items and surfaces of an environment (admin). Names added must be
+    /// new or retired; names retired must be active; at least one surface and one item
+    /// stay active.
+    pub async fn change_environment(
         &self,
-        token: Option<&str>,
+        _: &AdminGrant,
         id: i64,
-    ) -> AppResult<EnvironmentRecord> {
-        let env = self.store.get_environment(id).await?;
-        require_token(token, &env.robot_token_hash, "robot")?;
-        Ok(env)
+        c: EnvironmentChange,
+    ) -> AppResult<EnvironmentView> {
+        let old = self.store.get_environment(id).await?;
+        let mut new = old.clone();
+        let mut named = HashSet::new();
+        let lists = [
+            ("add_surfaces", &c.add_surfaces),
+            ("retire_surfaces", &c.retire_surfaces),
+            ("add_items", &c.add_items),
+            ("retire_items", &c.retire_items),
+        ];
+        for (field, list) in lists {
+            if list.len() > 1000 {
+                return Err(AppError::invalid(
+                    format!("/{field}"),
+                    "must list at most 1000 names",
+                ));
+            }
+            for (i, n) in list.iter().enumerate() {
+                let at = format!("/{field}/{i}");
+                name(&at, n)?;
+                let kind = if field.ends_with("items") { "i" } else { "s" };
+                if !named.insert((kind, n.as_str())) {
+                    return Err(AppError::invalid(at, format!("{n:?} is named twice")));
+                }
+            }
+        }
+        fn add(active: &mut Vec<String>, retired: &mut Vec<String>, field: &str, names: &[String]) -> AppResult<()> {
+            for (i, n) in names.iter().enumerate() {
+                if active.contains(n) {
+                    return Err(AppError::invalid(
+                        format!("/{field}/{i}"),
+                        format!("{n:?} is already in the environment"),
+                    ));
+                }
+                retired.retain(|r| r != n);
+                active.push(n.clone());
+            }
+            Ok(())
+        }
+        fn retire(active: &mut Vec<String>, retired: &mut Vec<String>, field: &str, names: &[String]) -> AppResult<()> {
+            for (i, n) in names.iter().enumerate() {
+                if !active.contains(n) {
+                    return Err(AppError::invalid(
+                        format!("/{field}/{i}"),
+                        format!("{n:?} is not an active name of the environment"),
+                    ));
+                }
+                active.retain(|a| a != n);
+                retired.push(n.clone());
+            }
+            Ok(())
+        }
+        add(&mut new.surfaces, &mut new.retired_surfaces, "add_surfaces", &c.add_surfaces)?;
+        retire(&mut new.surfaces, &mut new.retired_surfaces, "retire_surfaces", &c.retire_surfaces)?;
+        add(&mut new.items, &mut new.retired_items, "add_items", &c.add_items)?;
+        retire(&mut new.items, &mut new.retired_items, "retire_items", &c.retire_items)?;
+        if new.surfaces.is_empty() {
+            return Err(AppError::invalid("/retire_surfaces", "at least one surface stays active"));
+        }
+        if new.items.is_empty() {
+            return Err(AppError::invalid("/retire_items", "at least one item stays active"));
+        }
+        if new.surfaces.len() > 1000 || new.items.len() > 1000 {
+            return Err(AppError::invalid("/add_items", "an environment has at most 1000 items and 1000 surfaces"));
+        }
+        if new != old {
+            self.store.update_environment_lists(&old, &new).await?;
+        }
+        self.environment_view(new).await
     }
 
-    /// Ingests an observation snapshot (robot token): the record and the persistence
-    /// models' update (thesis Alg. 5, `app::persistence`) commit in one transaction.
+    /// Ingests an observation snapshot (the environment's robot token or a scoped `robot`
+    /// token): the record and the persistence models' update (thesis Alg. 5, late data by
+    /// replay; `app::persistence`) commit in one transaction.
     pub async fn ingest_snapshot(
         &self,
         token: Option<&str>,
@@ -138,46 +228,21 @@ impl App {
         idempotency_key: Option<&[u8]>,
         s: SnapshotInput,
     ) -> AppResult<Ingested> {
-        let env = self.robot_environment(token, id).await?;
-        let key = validate::idempotency_key(idempotency_key)?;
-        if !env.surfaces.contains(&s.surface) {
-            return Err(AppError::invalid(
-                "surface",
-                format!("{:?} is not a surface of this environment", s.surface),
-            ));
-        }
-        let mut seen = HashSet::new();
-        for (i, it) in s.items.iter().enumerate() {
-            if !env.items.contains(it) {
-                return Err(AppError::invalid(
-                    format!("items[{i}]"),
-                    format!("{it:?} is not an item of this environment"),
-                ));
-            }
-            if !seen.insert(it) {
-                return Err(AppError::invalid(
-                    format!("items[{i}]"),
-                    format!("{it:?} is listed twice"),
-                ));
-            }
-        }
-        let observed_at = match &s.observed_at {
-            Some(t) => validate::time("observed_at", t)?,
-            None => check_time("observed_at", now_ms())?,
-        };
-        let snap = NewSnapshot {
-            surface: s.surface,
-            observed_at,
-            items: s.items,
-            kind: persistence::OBSERVATION.into(),
-            idempotency_key: key,
-        };
-        let update = persistence::snapshot_update(&env, &snap);
-        let (snapshot, created) = self
-            .store
-            .ingest_snapshot(id, &snap, std::slice::from_ref(&snap.surface), update)
-            .await?;
-        Ok(Ingested { snapshot, created })
+        let env = self.writable_environment(token, id).await?;
+        validate::idempotency_key(idempotency_key)?;
+        let time = observed_at("observed_at", s.observed_at.as_ref())?;
+        let key = idempotency_key.map(|k| (k, token));
+        let o = check(&env, "", s.surface, time, s.items, s.learn, key)?;
+        let r = self.store_observations(&env, std::slice::from_ref(&o)).await?;
+        let snapshot = r
+            .records
+            .into_iter()
+            .next()
+            .ok_or_else(|| AppError::internal("a snapshot was stored without its record"))?;
+        Ok(Ingested {
+            snapshot,
+            created: r.created.first().copied().unwrap_or(true),
+        })
     }
 
     /// Snapshots of an environment in time order.

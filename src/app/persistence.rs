@@ -25,15 +25,17 @@
 //! `surface = from` and `items = [item, to]` ([`decode_move`]).
 
 use crate::store::{
-    EnvironmentRecord, NewSnapshot, PersistenceInput, PersistenceOutput, PersistenceUpdate,
+    EnvironmentRecord, HistoryEvent, NewObservation, NewSnapshot, ObservationInput,
+    ObservationModel, ObservationOutput, PersistenceInput, PersistenceOutput, PersistenceUpdate,
     SnapshotRecord, StoredPair,
 };
 use serde::{Deserialize, Serialize};
 use spat_core::search::{
     GapStats, Millis, MoveOutcome, PairState, SearchError, SeededSampler, Snapshot,
-    SnapshotOutcome, SurfaceClock, UpdateMode, apply_snapshot, robot_moved,
+    SnapshotOutcome, SurfaceClock, SurfaceEvent, UpdateMode, apply_snapshot, rebuild_surface,
+    robot_moved,
 };
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::sync::{Arc, Mutex};
 use utoipa::ToSchema;
 
@@ -287,4 +289,185 @@ pub fn move_update(
             out_of_order: !applied,
         })
     })
+}
+
+/// The persistence-model update of a batch of observations (single snapshots, sweeps and
+/// bulk uploads all go through it), on state decoded once per batch.
+///
+/// In order: an observation not older than the newest applied record (observation or
+/// robot move) of its surface is folded in by Alg. 5 ([`apply_snapshot`], learned or only
+/// tracked). A surface with a late observation in the batch is instead rebuilt from its
+/// whole history plus the batch's observations of it, in time order
+/// ([`spat_core::search::rebuild_surface`]; every draw is seeded by (environment seed,
+/// item, surface, t_c), so the replay is exact), and the TP Random range is recomputed
+/// from every observation time ([`GapStats::from_times`]). Either way the stored state is
+/// what in-order ingestion would have given. The stored `out_of_order` flag of an
+/// observation then only says that it arrived late.
+pub struct BatchModel {
+    pub seed: u64,
+}
+
+/// For each fresh observation, whether it is older than the newest applied record of its
+/// surface so far (stored, or earlier in the batch): it arrived late. And whether any is
+/// older than the newest observation of the whole environment so far, which makes the TP
+/// Random range (gaps between consecutive observations in time order) need recomputing.
+fn lateness(stats: &EnvStats, fresh: &[&NewObservation]) -> (Vec<bool>, bool) {
+    let mut newest: HashMap<&str, Option<Millis>> = HashMap::new();
+    let mut env_newest = stats.gaps.last_time;
+    let mut gaps_late = false;
+    let late = fresh
+        .iter()
+        .map(|o| {
+            let s = o.snapshot.surface.as_str();
+            let n = newest.entry(s).or_insert_with(|| stats.newest(s));
+            let t = o.snapshot.observed_at;
+            let late = n.is_some_and(|n| t < n);
+            *n = Some(n.map_or(t, |n| n.max(t)));
+            gaps_late |= env_newest.is_some_and(|n| t < n);
+            env_newest = Some(env_newest.map_or(t, |n| n.max(t)));
+            late
+        })
+        .collect();
+    (late, gaps_late)
+}
+
+fn mode_of(learn: bool) -> UpdateMode {
+    if learn {
+        UpdateMode::Learn
+    } else {
+        UpdateMode::TrackOnly
+    }
+}
+
+fn snapshot_of(o: &NewObservation) -> Snapshot {
+    Snapshot {
+        surface: o.snapshot.surface.clone(),
+        time: o.snapshot.observed_at,
+        items: o.snapshot.items.clone(),
+    }
+}
+
+/// The applied events of `surface` in the stored history, in arrival order: every
+/// observation of it (late ones included: they are applied by replay) and every applied
+/// robot move from or to it.
+fn surface_events(surface: &str, history: &[HistoryEvent]) -> Vec<SurfaceEvent> {
+    let mut events = Vec::new();
+    for h in history {
+        match h.kind.as_str() {
+            OBSERVATION if h.surface == surface => events.push(SurfaceEvent::Observed {
+                snapshot: Snapshot {
+                    surface: h.surface.clone(),
+                    time: h.observed_at,
+                    items: h.items.clone(),
+                },
+                mode: mode_of(h.learn),
+            }),
+            ROBOT_MOVE if !h.out_of_order => {
+                if let [item, to] = h.items.as_slice() {
+                    if h.surface == surface {
+                        events.push(SurfaceEvent::MovedOff {
+                            item: item.clone(),
+                            time: h.observed_at,
+                        });
+                    } else if to == surface {
+                        events.push(SurfaceEvent::MovedOn {
+                            item: item.clone(),
+                            time: h.observed_at,
+                        });
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    events
+}
+
+impl ObservationModel for BatchModel {
+    fn needs_history(&self, stats: &str, fresh: &[&NewObservation]) -> Result<bool, String> {
+        let stats = EnvStats::parse(stats)?;
+        let (late, gaps_late) = lateness(&stats, fresh);
+        Ok(gaps_late || late.into_iter().any(|l| l))
+    }
+
+    fn apply(&self, input: ObservationInput<'_>) -> Result<ObservationOutput, String> {
+        let mut stats = EnvStats::parse(&input.stats)?;
+        let (late, gaps_late) = lateness(&stats, &input.fresh);
+        let late_surfaces: BTreeSet<&str> = input
+            .fresh
+            .iter()
+            .zip(&late)
+            .filter(|(_, l)| **l)
+            .map(|(o, _)| o.snapshot.surface.as_str())
+            .collect();
+        let mut by_surface: BTreeMap<String, Vec<PairState>> = BTreeMap::new();
+        for p in decode_pairs(&input.pairs)? {
+            by_surface.entry(p.surface.clone()).or_default().push(p);
+        }
+        let sampler = SeededSampler { seed: self.seed };
+        let mut dirty: BTreeSet<(String, usize)> = BTreeSet::new();
+        for o in &input.fresh {
+            let surface = o.snapshot.surface.as_str();
+            if late_surfaces.contains(surface) {
+                continue;
+            }
+            let pairs = by_surface.entry(surface.to_string()).or_default();
+            let mut clock = stats.clock(surface);
+            let out = apply_snapshot(
+                &mut clock,
+                &mut stats.gaps,
+                pairs,
+                &snapshot_of(o),
+                &sampler,
+                mode_of(o.learn),
+            )
+            .map_err(|e| e.to_string())?;
+            stats.clocks.insert(surface.to_string(), clock);
+            for k in out.changed.into_iter().chain(out.created) {
+                dirty.insert((surface.to_string(), k));
+            }
+        }
+        if !late_surfaces.is_empty() || gaps_late {
+            let history = input
+                .history
+                .as_deref()
+                .ok_or("late observations need the stored history")?;
+            for &surface in &late_surfaces {
+                let mut events = surface_events(surface, history);
+                let mut stale = stats.clock(surface).stale;
+                for (o, l) in input.fresh.iter().zip(&late) {
+                    if o.snapshot.surface == surface {
+                        stale += *l as u64;
+                        events.push(SurfaceEvent::Observed {
+                            snapshot: snapshot_of(o),
+                            mode: mode_of(o.learn),
+                        });
+                    }
+                }
+                let (clock, pairs) = rebuild_surface(surface, &events, &sampler, stale)
+                    .map_err(|e| e.to_string())?;
+                for k in 0..pairs.len() {
+                    dirty.insert((surface.to_string(), k));
+                }
+                stats.clocks.insert(surface.to_string(), clock);
+                by_surface.insert(surface.to_string(), pairs);
+            }
+            let times: Vec<Millis> = history
+                .iter()
+                .filter(|h| h.kind == OBSERVATION)
+                .map(|h| h.observed_at)
+                .chain(input.fresh.iter().map(|o| o.snapshot.observed_at))
+                .collect();
+            stats.gaps = GapStats::from_times(&times);
+        }
+        let pairs = dirty
+            .iter()
+            .map(|(s, k)| encode(&by_surface[s][*k]))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(ObservationOutput {
+            stats: stats_json(&stats)?,
+            pairs,
+            out_of_order: late,
+        })
+    }
 }

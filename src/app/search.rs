@@ -7,8 +7,8 @@ use super::{App, AppError, AppResult};
 use crate::store::{EnvironmentRecord, SnapshotRecord, now_ms};
 use serde::{Deserialize, Serialize};
 use spat_core::search::{
-    Curve, GapStats, PairState, QueryContext, Removal, Strategy, Suggestion, SurfaceClock,
-    default_window, persistence_curve, suggest,
+    Curve, GapStats, PairState, QueryContext, Removal, SearchOptions, Strategy, Suggestion,
+    SurfaceClock, default_window, persistence_curve, suggest_with,
 };
 use utoipa::{IntoParams, ToSchema};
 
@@ -20,10 +20,18 @@ pub struct SearchQuery {
     /// Query time: epoch milliseconds or RFC 3339 (default: now).
     #[param(value_type = Option<validate::TimeInput>)]
     pub at: Option<String>,
-    /// `tpm` (default), `last_seen`, `most_frequent`, `random`, `tp_random` or `context`.
+    /// `tpm` (thesis Eq. 7.3, the default), the baselines `last_seen`, `most_frequent`,
+    /// `random`, `tp_random`, or beyond the thesis `routine` and `context`.
+    #[param(value_type = Option<Strategy>)]
     pub strategy: Option<String>,
-    /// Seed of `random` and `tp_random` (default: the environment's seed).
+    /// Seed of `random` and `tp_random` (default: the environment's seed); TP Random's
+    /// draw also depends on the environment's own seed.
+    #[param(value_type = Option<u64>, minimum = 0)]
     pub seed: Option<String>,
+    /// Return only the best `limit` surfaces (1–1000; default: every active surface).
+    /// `ranked` in the answer says how many there were.
+    #[param(value_type = Option<u32>, minimum = 1, maximum = 1000)]
+    pub limit: Option<String>,
 }
 
 #[derive(Debug, Default, Deserialize, IntoParams)]
@@ -31,6 +39,26 @@ pub struct SearchQuery {
 pub struct ModelsQuery {
     /// Only the pairs of this item.
     pub item: Option<String>,
+    /// Only the pairs of this surface.
+    pub surface: Option<String>,
+    /// `tod`: include the 96-bin time-of-day sighting and removal histograms of each pair
+    /// (`tod`, `left_tod`); without it they are empty arrays.
+    #[param(value_type = Option<ModelsDetail>)]
+    pub detail: Option<String>,
+    /// Pairs skipped (default 0).
+    #[param(minimum = 0)]
+    pub offset: Option<i64>,
+    /// Pairs returned, 1–500 (default 50).
+    #[param(minimum = 1, maximum = 500)]
+    pub limit: Option<i64>,
+}
+
+/// Extra detail of `GET …/models`.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelsDetail {
+    /// The time-of-day histograms of every pair.
+    Tod,
 }
 
 /// The persistence models of an environment.
@@ -41,10 +69,15 @@ pub struct ModelsView {
     pub seed: i64,
     /// TP Random's gap statistics.
     pub gaps: GapStats,
-    /// One clock per surface, in the environment's order.
+    /// One clock per active surface, in the environment's order.
     pub clocks: Vec<SurfaceClock>,
-    /// Every (item, surface) model, by item then surface.
+    /// One page of the (item, surface) models that match, by item then surface (pairs of
+    /// retired items and surfaces included: their history is kept).
     pub pairs: Vec<PairState>,
+    /// How many pairs match.
+    pub total: i64,
+    pub offset: i64,
+    pub limit: i64,
 }
 
 #[derive(Debug, Default, Deserialize, IntoParams)]
@@ -60,6 +93,7 @@ pub struct CurveQuery {
     #[param(value_type = Option<validate::TimeInput>)]
     pub to: Option<String>,
     /// Number of points, 2–10000 (default 100).
+    #[param(value_type = Option<u32>, minimum = 2, maximum = 10000)]
     pub points: Option<String>,
 }
 
@@ -99,6 +133,12 @@ fn parse_time(field: &str, v: Option<&str>) -> AppResult<Option<i64>> {
 
 fn known_item(env: &EnvironmentRecord, field: &str, item: Option<&str>) -> AppResult<String> {
     let item = item.ok_or_else(|| AppError::invalid(field, "is required"))?;
+    if env.retired_items.iter().any(|i| i == item) {
+        return Err(AppError::invalid(
+            field,
+            format!("{item:?} was retired from this environment"),
+        ));
+    }
     if !env.items.iter().any(|i| i == item) {
         return Err(AppError::invalid(
             field,
@@ -108,8 +148,25 @@ fn known_item(env: &EnvironmentRecord, field: &str, item: Option<&str>) -> AppRe
     Ok(item.to_string())
 }
 
+/// A name of the environment, active or retired (the stored models keep both).
+fn any_name(active: &[String], retired: &[String], field: &str, v: &str, what: &str) -> AppResult<String> {
+    if !active.iter().chain(retired).any(|n| n == v) {
+        return Err(AppError::invalid(
+            field,
+            format!("{v:?} is not {what} of this environment"),
+        ));
+    }
+    Ok(v.to_string())
+}
+
 fn known_surface(env: &EnvironmentRecord, field: &str, surface: Option<&str>) -> AppResult<String> {
     let surface = surface.ok_or_else(|| AppError::invalid(field, "is required"))?;
+    if env.retired_surfaces.iter().any(|s| s == surface) {
+        return Err(AppError::invalid(
+            field,
+            format!("{surface:?} was retired from this environment"),
+        ));
+    }
     if !env.surfaces.iter().any(|s| s == surface) {
         return Err(AppError::invalid(
             field,
@@ -154,6 +211,13 @@ impl App {
                 .parse::<u64>()
                 .map_err(|_| AppError::invalid("seed", "must be an unsigned 64-bit integer"))?,
         };
+        let limit = match q.limit.as_deref() {
+            None => None,
+            Some(l) => match l.trim().parse::<usize>() {
+                Ok(n) if (1..=1000).contains(&n) => Some(n),
+                _ => return Err(AppError::invalid("limit", "must be a whole number from 1 to 1000")),
+            },
+        };
         let (stats, pairs) = self.load_models(id, Some(&item)).await?;
         let clocks = stats.clocks_of(&env.surfaces);
         let ctx = QueryContext {
@@ -162,38 +226,78 @@ impl App {
             gaps: &stats.gaps,
             clocks: &clocks,
         };
-        suggest(
-            &item,
-            at,
-            &env.surfaces,
-            pairs.iter().filter(|p| p.item == item),
-            &ctx,
-        )
-        .map_err(|e| AppError::internal(format!("stored models are inconsistent: {e}")))
+        // Retired surfaces keep their models but are not suggested.
+        let active = pairs
+            .iter()
+            .filter(|p| p.item == item && env.surfaces.contains(&p.surface));
+        let opts = SearchOptions {
+            env_seed: env.seed as u64,
+            limit,
+        };
+        suggest_with(&item, at, &env.surfaces, active, &ctx, &opts)
+            .map_err(|e| AppError::internal(format!("stored models are inconsistent: {e}")))
     }
 
-    /// The pair models (first/last seen, presence, μ and its history) of an environment.
+    /// The pair models (first/last seen, presence, μ and its history) of an environment,
+    /// one page at a time, of one item and/or surface if asked.
     pub async fn models(&self, id: i64, q: ModelsQuery) -> AppResult<ModelsView> {
         let env = self.store.get_environment(id).await?;
+        let page = validate::page(q.offset, q.limit)?;
         let item = match q.item.as_deref() {
-            Some(i) => Some(known_item(&env, "item", Some(i))?),
+            Some(i) => Some(any_name(&env.items, &env.retired_items, "item", i, "an item")?),
             None => None,
         };
+        let surface = match q.surface.as_deref() {
+            Some(s) => Some(any_name(&env.surfaces, &env.retired_surfaces, "surface", s, "a surface")?),
+            None => None,
+        };
+        let tod = match q.detail.as_deref() {
+            None => false,
+            Some("tod") => true,
+            Some(_) => return Err(AppError::invalid("detail", "must be `tod`")),
+        };
         let (stats, pairs) = self.load_models(id, item.as_deref()).await?;
+        let matching: Vec<PairState> = pairs
+            .into_iter()
+            .filter(|p| surface.as_ref().is_none_or(|s| &p.surface == s))
+            .collect();
+        let total = matching.len() as i64;
+        let pairs = matching
+            .into_iter()
+            .skip(page.offset as usize)
+            .take(page.limit as usize)
+            .map(|mut p| {
+                if !tod {
+                    p.tod.clear();
+                    p.left_tod.clear();
+                }
+                p
+            })
+            .collect();
         Ok(ModelsView {
             environment_id: id,
             seed: env.seed,
             gaps: stats.gaps.clone(),
             clocks: stats.clocks_of(&env.surfaces),
             pairs,
+            total,
+            offset: page.offset,
+            limit: page.limit,
         })
     }
 
     /// The persistence curve of one pair over a window.
     pub async fn curve(&self, id: i64, q: CurveQuery) -> AppResult<Curve> {
         let env = self.store.get_environment(id).await?;
-        let item = known_item(&env, "item", q.item.as_deref())?;
-        let surface = known_surface(&env, "surface", q.surface.as_deref())?;
+        // Retired names keep their models, so their curves stay readable.
+        let item = q.item.as_deref().ok_or_else(|| AppError::invalid("item", "is required"))?;
+        let item = any_name(&env.items, &env.retired_items, "item", item, "an item")?;
+        let surface = q
+            .surface
+            .as_deref()
+            .ok_or_else(|| AppError::invalid("surface", "is required"))?;
+        let surface =
+            any_name(&env.surfaces, &env.retired_surfaces, "surface", surface, "a surface")?;
         let from = parse_time("from", q.from.as_deref())?;
         let to = parse_time("to", q.to.as_deref())?;
         let points = match q.points.as_deref() {
@@ -237,7 +341,7 @@ impl App {
         idempotency_key: Option<&[u8]>,
         m: MoveInput,
     ) -> AppResult<(MoveResult, bool)> {
-        let env = self.robot_environment(token, id).await?;
+        let env = self.writable_environment(token, id).await?;
         let key = validate::idempotency_key(idempotency_key)?;
         let item = known_item(&env, "item", Some(&m.item))?;
         let from = known_surface(&env, "from", Some(&m.from))?;

@@ -2,11 +2,14 @@
 //! upload of its history, each through the same Alg. 5 update as a single snapshot
 //! (thesis Ch. 7; `app::persistence`), in one transaction per sweep or batch.
 
-use super::environments::SnapshotInput;
+use super::auth::{Action, Resource};
+use super::idempotency::{self, IdempotencyKey, KEY_TTL_MS};
 use super::persistence;
 use super::validate::{self, check_time};
 use super::{App, AppError, AppResult};
-use crate::store::{EnvironmentRecord, NewSnapshot, SnapshotRecord, now_ms};
+use crate::store::{
+    EnvironmentRecord, NewObservation, NewSnapshot, ObservationsIngested, SnapshotRecord, now_ms,
+};
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use utoipa::ToSchema;
@@ -20,6 +23,10 @@ pub struct SweepInput {
     pub observed_at: Option<validate::TimeInput>,
     /// One entry per surface looked at (items may be empty: seen empty).
     pub surfaces: Vec<SweepSurface>,
+    /// `false`: only track (update last-seen times and presence, not μ or the counts; the
+    /// thesis's test phase). Default `true`; a surface's own `learn` overrides it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub learn: Option<bool>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
@@ -27,6 +34,9 @@ pub struct SweepInput {
 pub struct SweepSurface {
     pub surface: String,
     pub items: Vec<String>,
+    /// `false`: only track this surface's observation (see [`SweepInput::learn`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub learn: Option<bool>,
 }
 
 /// The stored snapshots of a sweep or batch, and whether this call stored them.
@@ -38,52 +48,141 @@ pub struct SweepResult {
 }
 
 /// Largest number of snapshots in one bulk batch transaction.
-pub const BULK_BATCH: usize = 2000;
+pub const BULK_BATCH: usize = 5000;
 
-/// Checks one snapshot against the environment (`field` prefixes the error paths).
-fn check(
+/// What an idempotency fingerprint covers of one observation: the validated request, with
+/// the time as the client sent it (`None`: "now", so a retry later is the same request).
+#[derive(Serialize)]
+struct Validated<'a> {
+    surface: &'a str,
+    observed_at: Option<i64>,
+    items: &'a [String],
+    learn: bool,
+}
+
+/// An observation's time: the client's (validated), or now.
+pub(super) fn observed_at(
+    field: &str,
+    t: Option<&validate::TimeInput>,
+) -> AppResult<(i64, Option<i64>)> {
+    match t {
+        Some(t) => {
+            let v = validate::time(field, t)?;
+            Ok((v, Some(v)))
+        }
+        None => Ok((check_time(field, now_ms())?, None)),
+    }
+}
+
+/// Checks one snapshot against the environment (`field` prefixes the error paths) and
+/// returns it ready to store. Duplicate items count once (the first occurrence is kept),
+/// as the persistence model reads them. `key`: the raw idempotency key and the caller's
+/// token, when the request carries one.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn check(
     env: &EnvironmentRecord,
     field: &str,
-    s: SnapshotInput,
-    key: Option<String>,
-) -> AppResult<NewSnapshot> {
-    if !env.surfaces.contains(&s.surface) {
+    surface: String,
+    (at, given): (i64, Option<i64>),
+    items: Vec<String>,
+    learn: Option<bool>,
+    key: Option<(&[u8], Option<&str>)>,
+) -> AppResult<NewObservation> {
+    if !env.surfaces.contains(&surface) {
+        let why = if env.retired_surfaces.contains(&surface) {
+            "was retired from this environment"
+        } else {
+            "is not a surface of this environment"
+        };
         return Err(AppError::invalid(
             format!("{field}surface"),
-            format!("{:?} is not a surface of this environment", s.surface),
+            format!("{surface:?} {why}"),
         ));
     }
     let mut seen = HashSet::new();
-    for (i, it) in s.items.iter().enumerate() {
-        if !env.items.contains(it) {
+    let mut kept = Vec::with_capacity(items.len());
+    for (i, it) in items.into_iter().enumerate() {
+        if !env.items.contains(&it) {
+            let why = if env.retired_items.contains(&it) {
+                "was retired from this environment"
+            } else {
+                "is not an item of this environment"
+            };
             return Err(AppError::invalid(
                 format!("{field}items[{i}]"),
-                format!("{it:?} is not an item of this environment"),
+                format!("{it:?} {why}"),
             ));
         }
-        if !seen.insert(it) {
-            return Err(AppError::invalid(
-                format!("{field}items[{i}]"),
-                format!("{it:?} is listed twice"),
-            ));
+        if seen.insert(it.clone()) {
+            kept.push(it);
         }
     }
-    let observed_at = match &s.observed_at {
-        Some(t) => validate::time(&format!("{field}observed_at"), t)?,
-        None => check_time(&format!("{field}observed_at"), now_ms())?,
+    let mut o = NewObservation {
+        snapshot: NewSnapshot {
+            surface,
+            observed_at: at,
+            items: kept,
+            kind: persistence::OBSERVATION.into(),
+            idempotency_key: None,
+        },
+        learn: learn.unwrap_or(true),
+        fingerprint: None,
     };
-    Ok(NewSnapshot {
-        surface: s.surface,
-        observed_at,
-        items: s.items,
-        kind: persistence::OBSERVATION.into(),
-        idempotency_key: key,
-    })
+    if let Some((raw, token)) = key {
+        let v = validated(&o, given);
+        if let Some(k) = IdempotencyKey::of(Some(raw), token, &v)? {
+            o.snapshot.idempotency_key = Some(k.stored());
+            o.fingerprint = Some(k.fingerprint);
+        }
+    }
+    Ok(o)
+}
+
+fn validated(o: &NewObservation, given: Option<i64>) -> Validated<'_> {
+    Validated {
+        surface: &o.snapshot.surface,
+        observed_at: given,
+        items: &o.snapshot.items,
+        learn: o.learn,
+    }
 }
 
 impl App {
+    /// The environment `id` if `token` may post observations to it (its robot token or a
+    /// scoped `robot` token; docs/access.md).
+    pub(super) async fn writable_environment(
+        &self,
+        token: Option<&str>,
+        id: i64,
+    ) -> AppResult<EnvironmentRecord> {
+        self.authorize(token, Resource::Environment(id), Action::Write)
+            .await?;
+        Ok(self.store.get_environment(id).await?)
+    }
+
+    /// Stores a batch of observations through the one persistence path (`app::persistence`
+    /// [`persistence::BatchModel`]). A key reused for another request refuses the batch.
+    pub(super) async fn store_observations(
+        &self,
+        env: &EnvironmentRecord,
+        batch: &[NewObservation],
+    ) -> AppResult<ObservationsIngested> {
+        let model = persistence::BatchModel {
+            seed: env.seed as u64,
+        };
+        let r = self
+            .store
+            .ingest_observations(env.id, batch, &model, KEY_TTL_MS)
+            .await?;
+        if r.reused.is_some() {
+            return Err(idempotency::reused());
+        }
+        Ok(r)
+    }
+
     /// Ingests a sweep (robot token) in one transaction. With an idempotency key `k`, the
-    /// surfaces are stored under `k#0`, `k#1`, …; a retry returns the stored sweep.
+    /// surfaces are stored under `k#0`, `k#1`, … with the fingerprint of the whole sweep;
+    /// a retry returns the stored sweep, the same key with another sweep is refused.
     pub async fn ingest_sweep(
         &self,
         token: Option<&str>,
@@ -91,8 +190,8 @@ impl App {
         idempotency_key: Option<&[u8]>,
         s: SweepInput,
     ) -> AppResult<SweepResult> {
-        let env = self.robot_environment(token, id).await?;
-        let key = validate::idempotency_key(idempotency_key)?;
+        let env = self.writable_environment(token, id).await?;
+        validate::idempotency_key(idempotency_key)?;
         if s.surfaces.is_empty() || s.surfaces.len() > env.surfaces.len() {
             return Err(AppError::invalid(
                 "surfaces",
@@ -100,10 +199,7 @@ impl App {
             ));
         }
         // One time for the whole sweep (validated once, then shared by every surface).
-        let observed_at = Some(validate::TimeInput::Millis(match &s.observed_at {
-            Some(t) => validate::time("observed_at", t)?,
-            None => now_ms(),
-        }));
+        let time = observed_at("observed_at", s.observed_at.as_ref())?;
         let mut seen = HashSet::new();
         let mut batch = Vec::with_capacity(s.surfaces.len());
         for (i, part) in s.surfaces.into_iter().enumerate() {
@@ -113,87 +209,69 @@ impl App {
                     format!("{:?} is listed twice", part.surface),
                 ));
             }
-            let input = SnapshotInput {
-                surface: part.surface,
-                observed_at: observed_at.clone(),
-                items: part.items,
-            };
-            let k = key.as_ref().map(|k| format!("{k}#{i}"));
-            batch.push(check(&env, &format!("surfaces[{i}]."), input, k)?);
+            let learn = part.learn.or(s.learn);
+            let field = format!("surfaces[{i}].");
+            batch.push(check(&env, &field, part.surface, time, part.items, learn, None)?);
         }
-        self.store_batch(&env, batch).await
+        let whole: Vec<Validated<'_>> = batch.iter().map(|o| validated(o, time.1)).collect();
+        if let Some(k) = IdempotencyKey::of(idempotency_key, token, &whole)? {
+            let stored = k.stored();
+            for (i, o) in batch.iter_mut().enumerate() {
+                o.snapshot.idempotency_key = Some(format!("{stored}#{i}"));
+                o.fingerprint = Some(k.fingerprint.clone());
+            }
+        }
+        let r = self.store_observations(&env, &batch).await?;
+        Ok(SweepResult {
+            created: r.created.iter().any(|&c| c),
+            snapshots: r.records,
+        })
     }
 
     /// Ingests a robot's history (robot token): snapshots in the order given, in
-    /// transactions of up to [`BULK_BATCH`]. Each line may carry its own
-    /// `idempotency_key`, so a retried upload does not duplicate. Returns how many were
-    /// stored and how many were replays.
+    /// transactions of up to [`BULK_BATCH`]. Every line is checked before anything is
+    /// stored. Each line may carry its own `idempotency_key`, so a retried upload does not
+    /// duplicate. Returns how many were stored and how many were replays.
     pub async fn ingest_bulk(
         &self,
         token: Option<&str>,
         id: i64,
         lines: Vec<BulkLine>,
     ) -> AppResult<BulkResult> {
-        let env = self.robot_environment(token, id).await?;
-        let mut result = BulkResult::default();
-        let mut batch = Vec::with_capacity(BULK_BATCH.min(lines.len()));
+        let env = self.writable_environment(token, id).await?;
+        let mut all = Vec::with_capacity(lines.len());
         for (n, line) in lines.into_iter().enumerate() {
-            let key = validate::idempotency_key(line.idempotency_key.as_deref().map(str::as_bytes))
-                .map_err(|e| prefix(e, n))?;
-            let s = SnapshotInput {
-                surface: line.surface,
-                observed_at: line.observed_at,
-                items: line.items,
-            };
-            let snap = check(&env, &format!("line {}: ", n + 1), s, key)?;
-            if snap.idempotency_key.is_some() {
-                // Keyed lines go one by one so a replay is recognised per line.
-                self.flush(&env, &mut batch, &mut result).await?;
-                let r = self.store_batch(&env, vec![snap]).await?;
-                if r.created {
+            let raw = line.idempotency_key.as_deref().map(str::as_bytes);
+            validate::idempotency_key(raw).map_err(|e| prefix(e, n))?;
+            let field = format!("line {}: ", n + 1);
+            let time = observed_at(&format!("{field}observed_at"), line.observed_at.as_ref())?;
+            let key = raw.map(|r| (r, token));
+            let o = check(&env, &field, line.surface, time, line.items, line.learn, key)
+                .map_err(|e| prefix_other(e, n))?;
+            all.push(o);
+        }
+        let mut result = BulkResult::default();
+        for batch in all.chunks(BULK_BATCH) {
+            let r = self.store_observations(&env, batch).await?;
+            for c in r.created {
+                if c {
                     result.stored += 1;
                 } else {
                     result.replayed += 1;
                 }
-                continue;
-            }
-            batch.push(snap);
-            if batch.len() >= BULK_BATCH {
-                self.flush(&env, &mut batch, &mut result).await?;
             }
         }
-        self.flush(&env, &mut batch, &mut result).await?;
         Ok(result)
     }
+}
 
-    async fn flush(
-        &self,
-        env: &EnvironmentRecord,
-        batch: &mut Vec<NewSnapshot>,
-        result: &mut BulkResult,
-    ) -> AppResult<()> {
-        if batch.is_empty() {
-            return Ok(());
+/// Errors of a line that `check` did not name a field for (a key that is not valid).
+fn prefix_other(e: AppError, n: usize) -> AppError {
+    match e {
+        AppError::Invalid { field, detail } if !field.starts_with("line ") => {
+            prefix(AppError::Invalid { field, detail }, n)
         }
-        let r = self.store_batch(env, std::mem::take(batch)).await?;
-        result.stored += r.snapshots.len();
-        Ok(())
-    }
-
-    async fn store_batch(
-        &self,
-        env: &EnvironmentRecord,
-        batch: Vec<NewSnapshot>,
-    ) -> AppResult<SweepResult> {
-        let with_updates = batch
-            .into_iter()
-            .map(|s| {
-                let u = persistence::snapshot_update(env, &s);
-                (s, u)
-            })
-            .collect();
-        let (snapshots, created) = self.store.ingest_snapshots(env.id, with_updates).await?;
-        Ok(SweepResult { snapshots, created })
+        other => other,
     }
 }
 
@@ -217,6 +295,9 @@ pub struct BulkLine {
     pub items: Vec<String>,
     #[serde(default)]
     pub idempotency_key: Option<String>,
+    /// `false`: only track (see [`SnapshotInput::learn`](super::environments::SnapshotInput)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub learn: Option<bool>,
 }
 
 /// What a bulk upload stored.

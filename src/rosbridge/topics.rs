@@ -142,6 +142,7 @@ pub async fn ingest(app: &App, token: Option<&str>, msg: Value) -> AppResult<usi
                 surface,
                 observed_at: m.observed_at,
                 items,
+                learn: None,
             };
             app.ingest_snapshot(token, m.environment_id, key, s).await?;
             Ok(1)
@@ -154,8 +155,10 @@ pub async fn ingest(app: &App, token: Option<&str>, msg: Value) -> AppResult<usi
                     .map(|s| SweepSurface {
                         surface: s.surface,
                         items: s.items,
+                        learn: None,
                     })
                     .collect(),
+                learn: None,
             };
             let r = app
                 .ingest_sweep(token, m.environment_id, key, sweep)

@@ -121,6 +121,13 @@ pub struct EnvironmentRecord {
     /// Seed of the environment's removal-time samples (Alg. 5), so replays are exact.
     pub seed: i64,
     pub created_at: i64,
+    /// Surfaces retired from the environment: their history is kept, they are no longer
+    /// observed or suggested.
+    #[serde(default)]
+    pub retired_surfaces: Vec<String>,
+    /// Items retired from the environment: history kept, no longer observed or searched.
+    #[serde(default)]
+    pub retired_items: Vec<String>,
 }
 
 /// A stored observation snapshot.
@@ -320,4 +327,68 @@ pub struct Pin {
     pub reference_kind: String,
     pub reference_name: String,
     pub created_at: i64,
+}
+
+/// An observation snapshot for the batch path ([`super::Store::ingest_observations`]).
+#[derive(Debug, Clone)]
+pub struct NewObservation {
+    /// The record (kind `observation`); its `idempotency_key` is the stored (scoped) key.
+    pub snapshot: NewSnapshot,
+    /// Learned from (Alg. 5) or only tracked (the thesis's test phase).
+    pub learn: bool,
+    /// Fingerprint of the request the idempotency key names.
+    pub fingerprint: Option<String>,
+}
+
+/// One stored snapshot record as the late-data replay reads it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HistoryEvent {
+    pub surface: String,
+    pub observed_at: i64,
+    pub items: Vec<String>,
+    pub kind: String,
+    pub learn: bool,
+    pub out_of_order: bool,
+}
+
+/// What the model of a batch of observations is given inside the write transaction.
+pub struct ObservationInput<'a> {
+    /// Environment-level state (JSON).
+    pub stats: String,
+    /// Every stored pair of the surfaces the fresh observations are of.
+    pub pairs: Vec<StoredPair>,
+    /// The observations to apply (idempotent replays left out), in the order given.
+    pub fresh: Vec<&'a NewObservation>,
+    /// Every stored record of the environment in arrival (id) order, when the model asked
+    /// for it ([`ObservationModel::needs_history`]).
+    pub history: Option<Vec<HistoryEvent>>,
+}
+
+/// What the model of a batch wants written back.
+#[derive(Debug, Clone)]
+pub struct ObservationOutput {
+    pub stats: String,
+    /// New or changed pairs (each at most once).
+    pub pairs: Vec<StoredPair>,
+    /// Per fresh observation: it arrived after a newer record of its surface.
+    pub out_of_order: Vec<bool>,
+}
+
+/// The persistence-model update of a batch of observations, run inside its transaction.
+pub trait ObservationModel: Send + Sync {
+    /// Whether [`ObservationModel::apply`] needs the stored history (late data).
+    fn needs_history(&self, stats: &str, fresh: &[&NewObservation]) -> Result<bool, String>;
+    fn apply(&self, input: ObservationInput<'_>) -> Result<ObservationOutput, String>;
+}
+
+/// What a batch of observations stored.
+#[derive(Debug, Clone, Default)]
+pub struct ObservationsIngested {
+    /// One record per observation given, in order (replays: the stored record).
+    pub records: Vec<SnapshotRecord>,
+    /// Per observation: stored by this call (false: an idempotent replay).
+    pub created: Vec<bool>,
+    /// The index of an observation whose key was used for another request; when set,
+    /// nothing was written and `records` is empty.
+    pub reused: Option<usize>,
 }

@@ -15,7 +15,8 @@ pub(super) const UPSERT_PAIR_SQL: &str = "INSERT INTO persistence_pairs \
      VALUES ($1, $2, $3, $4, $5) ON CONFLICT (environment_id, item, surface) \
      DO UPDATE SET state = excluded.state, updated_at = excluded.updated_at";
 
-const ENVIRONMENT_COLUMNS: &str = "id, name, surfaces, items, robot_token_hash, seed, created_at";
+const ENVIRONMENT_COLUMNS: &str = "id, name, surfaces, items, robot_token_hash, seed, created_at, \
+     retired_surfaces, retired_items";
 const SNAPSHOT_COLUMNS: &str =
     "id, environment_id, surface, observed_at, items, kind, out_of_order, created_at";
 const PAIR_COLUMNS: &str = "item, surface, state";
@@ -30,6 +31,8 @@ struct EnvironmentRow {
     robot_token_hash: String,
     seed: i64,
     created_at: i64,
+    retired_surfaces: String,
+    retired_items: String,
 }
 
 impl TryFrom<EnvironmentRow> for EnvironmentRecord {
@@ -43,6 +46,8 @@ impl TryFrom<EnvironmentRow> for EnvironmentRecord {
             robot_token_hash: r.robot_token_hash,
             seed: r.seed,
             created_at: r.created_at,
+            retired_surfaces: serde_json::from_str(&r.retired_surfaces)?,
+            retired_items: serde_json::from_str(&r.retired_items)?,
         })
     }
 }
@@ -118,7 +123,58 @@ impl Store {
             robot_token_hash: robot_token_hash.to_string(),
             seed,
             created_at: now,
+            retired_surfaces: Vec::new(),
+            retired_items: Vec::new(),
         })
+    }
+
+    /// Replaces the active and retired item and surface lists of `old` (a living
+    /// environment), if nobody changed them since `old` was read: otherwise a conflict.
+    #[tracing::instrument(skip_all)]
+    pub async fn update_environment_lists(
+        &self,
+        old: &EnvironmentRecord,
+        new: &EnvironmentRecord,
+    ) -> Result<(), StoreError> {
+        let json = |v: &Vec<String>| serde_json::to_string(v);
+        let (os, oi, ors, ori) = (
+            json(&old.surfaces)?,
+            json(&old.items)?,
+            json(&old.retired_surfaces)?,
+            json(&old.retired_items)?,
+        );
+        let (ns, ni, nrs, nri) = (
+            json(&new.surfaces)?,
+            json(&new.items)?,
+            json(&new.retired_surfaces)?,
+            json(&new.retired_items)?,
+        );
+        let n = with_pool!(&self.pool, |p| {
+            sqlx::query(
+                "UPDATE environments SET surfaces = $2, items = $3, retired_surfaces = $4, \
+                 retired_items = $5 WHERE id = $1 AND surfaces = $6 AND items = $7 \
+                 AND retired_surfaces = $8 AND retired_items = $9",
+            )
+            .bind(old.id)
+            .bind(&ns)
+            .bind(&ni)
+            .bind(&nrs)
+            .bind(&nri)
+            .bind(&os)
+            .bind(&oi)
+            .bind(&ors)
+            .bind(&ori)
+            .execute(p)
+            .await?
+            .rows_affected()
+        });
+        if n == 0 {
+            self.get_environment(old.id).await?;
+            return Err(StoreError::Conflict(
+                "the environment was changed by another request; read it again".into(),
+            ));
+        }
+        Ok(())
     }
 
     #[tracing::instrument(skip_all)]

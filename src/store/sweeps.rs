@@ -1,16 +1,23 @@
-//! Many snapshots of one environment in one transaction: a robot's sweep (one time, many
-//! surfaces) or a batch of its history. Each snapshot goes through the same persistence
-//! update as a single one (thesis Alg. 5, in order), so the stored models are the same as
-//! after ingesting them one by one; only the round trips are shared: the environment is
-//! locked once, each surface's pairs are read once, each changed pair is written once.
+//! Many observation snapshots of one environment in one transaction: a single snapshot, a
+//! robot's sweep (one time, many surfaces) or a batch of its history (thesis Ch. 7).
+//!
+//! The environment row is locked once; idempotency keys are looked up in chunks; the pairs
+//! of every surface observed are read once and handed, with the fresh observations, to
+//! one [`ObservationModel`] call (Alg. 5 on decoded state, `app::persistence`); the records
+//! and the changed pairs are written back with multi-row statements. When the model says
+//! an observation is late it is also given the environment's stored history, so it can
+//! replay the late surfaces exactly.
 
 use super::backend::Backend;
-use super::error::conflict_on_unique;
+use super::error::{conflict_on_unique, not_found};
 use super::{
-    NewSnapshot, PersistenceInput, PersistenceUpdate, SnapshotRecord, Store, StoreError,
-    StoredPair, now_ms, with_pool,
+    HistoryEvent, NewObservation, ObservationInput, ObservationModel, ObservationsIngested,
+    SnapshotRecord, Store, StoreError, StoredPair, now_ms, with_pool,
 };
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeSet, HashMap};
+
+/// Rows per multi-row statement (well under both backends' bind-parameter limits).
+const CHUNK: usize = 400;
 
 #[derive(sqlx::FromRow)]
 struct KeyedSnapshot {
@@ -21,160 +28,309 @@ struct KeyedSnapshot {
     kind: String,
     out_of_order: i64,
     created_at: i64,
+    idempotency_key: Option<String>,
+    fingerprint: Option<String>,
+}
+
+#[derive(sqlx::FromRow)]
+struct HistoryRow {
+    surface: String,
+    observed_at: i64,
+    items: String,
+    kind: String,
+    learn: i64,
+    out_of_order: i64,
+}
+
+/// `$from, $from+1, …` groups of `width` placeholders for `rows` rows.
+fn placeholders(rows: usize, width: usize, from: usize) -> String {
+    let mut s = String::with_capacity(rows * width * 5);
+    for r in 0..rows {
+        if r > 0 {
+            s.push_str(", ");
+        }
+        s.push('(');
+        for c in 0..width {
+            if c > 0 {
+                s.push_str(", ");
+            }
+            s.push('$');
+            s.push_str(&(from + r * width + c).to_string());
+        }
+        s.push(')');
+    }
+    s
 }
 
 impl Store {
-    /// Stores `snapshots` in order in one transaction, each with its update. When the
-    /// first snapshot's idempotency key is already stored, the snapshots stored under the
-    /// batch's keys are returned with `false` and nothing is written.
+    /// Stores `batch` in order in one transaction with the update `model` computes.
+    ///
+    /// Idempotency: an observation whose stored key (`snapshot.idempotency_key`) is already
+    /// stored within `key_ttl_ms` of `now` with the same fingerprint is a replay (its
+    /// stored record is returned, nothing applied); with another fingerprint the whole
+    /// batch is refused (`reused`, nothing written); a key older than the TTL is cleared
+    /// from the old record and the observation is stored as new.
     #[tracing::instrument(skip_all)]
-    pub async fn ingest_snapshots(
+    pub async fn ingest_observations(
         &self,
         environment_id: i64,
-        snapshots: Vec<(NewSnapshot, PersistenceUpdate)>,
-    ) -> Result<(Vec<SnapshotRecord>, bool), StoreError> {
+        batch: &[NewObservation],
+        model: &dyn ObservationModel,
+        key_ttl_ms: i64,
+    ) -> Result<ObservationsIngested, StoreError> {
         let now = now_ms();
-        const BY_KEY: &str = "SELECT id, surface, observed_at, items, kind, out_of_order, \
-             created_at FROM snapshots WHERE environment_id = $1 AND idempotency_key = $2";
-        const PAIRS: &str = "SELECT item, surface, state FROM persistence_pairs \
-             WHERE environment_id = $1 AND surface = $2 ORDER BY item";
-        const NEWEST: &str = "SELECT MAX(observed_at) FROM snapshots \
-             WHERE environment_id = $1 AND surface = $2";
         with_pool!(&self.pool, |p| {
             let mut tx = p.begin_write().await?;
             let stats: Option<String> = sqlx::query_scalar(p.lock_environment_sql())
                 .bind(environment_id)
                 .fetch_optional(&mut *tx)
                 .await?;
-            let mut stats =
-                stats.ok_or_else(|| super::error::not_found("environment", environment_id))?;
-            // The updates are `Send` but not `Sync`: no borrow of them is held across awaits.
-            let keys: Vec<Option<String>> = snapshots
+            let stats = stats.ok_or_else(|| not_found("environment", environment_id))?;
+
+            // Idempotency keys, in chunks.
+            let keyed: Vec<&str> = batch
                 .iter()
-                .map(|s| s.0.idempotency_key.clone())
+                .filter_map(|o| o.snapshot.idempotency_key.as_deref())
                 .collect();
-            if let Some(key) = keys.first().cloned().flatten() {
-                let prior: Option<KeyedSnapshot> = sqlx::query_as(BY_KEY)
-                    .bind(environment_id)
-                    .bind(&key)
-                    .fetch_optional(&mut *tx)
-                    .await?;
-                if prior.is_some() {
-                    let mut out = Vec::new();
-                    for k in keys.iter().flatten() {
-                        let row: Option<KeyedSnapshot> = sqlx::query_as(BY_KEY)
-                            .bind(environment_id)
-                            .bind(k)
-                            .fetch_optional(&mut *tx)
-                            .await?;
-                        if let Some(r) = row {
-                            out.push(SnapshotRecord {
-                                id: r.id,
-                                environment_id,
-                                surface: r.surface,
-                                observed_at: r.observed_at,
-                                items: serde_json::from_str(&r.items)?,
-                                kind: r.kind,
-                                out_of_order: r.out_of_order != 0,
-                                created_at: r.created_at,
-                            });
-                        }
+            let mut prior: HashMap<String, KeyedSnapshot> = HashMap::new();
+            for chunk in keyed.chunks(CHUNK) {
+                let sql = format!(
+                    "SELECT id, surface, observed_at, items, kind, out_of_order, created_at, \
+                     idempotency_key, fingerprint FROM snapshots \
+                     WHERE environment_id = $1 AND idempotency_key IN ({})",
+                    (0..chunk.len())
+                        .map(|k| format!("${}", k + 2))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                );
+                let mut q = sqlx::query_as::<_, KeyedSnapshot>(sqlx::AssertSqlSafe(sql))
+                    .bind(environment_id);
+                for k in chunk {
+                    q = q.bind(*k);
+                }
+                for row in q.fetch_all(&mut *tx).await? {
+                    if let Some(k) = row.idempotency_key.clone() {
+                        prior.insert(k, row);
                     }
-                    tx.commit().await?;
-                    return Ok((out, false));
                 }
             }
-            // Per surface: its pairs by item, and its newest observation time.
-            let mut pairs: HashMap<String, BTreeMap<String, StoredPair>> = HashMap::new();
-            let mut newest: HashMap<String, Option<i64>> = HashMap::new();
-            let mut dirty: BTreeMap<(String, String), ()> = BTreeMap::new();
-            let mut records = Vec::with_capacity(snapshots.len());
-            for (s, update) in snapshots {
-                if !pairs.contains_key(&s.surface) {
-                    let rows: Vec<StoredPair> = sqlx::query_as(PAIRS)
-                        .bind(environment_id)
-                        .bind(&s.surface)
-                        .fetch_all(&mut *tx)
-                        .await?;
-                    let n: Option<i64> = sqlx::query_scalar(NEWEST)
-                        .bind(environment_id)
-                        .bind(&s.surface)
-                        .fetch_one(&mut *tx)
-                        .await?;
-                    pairs.insert(
-                        s.surface.clone(),
-                        rows.into_iter().map(|r| (r.item.clone(), r)).collect(),
-                    );
-                    newest.insert(s.surface.clone(), n);
-                }
-                let surface_pairs = pairs.get_mut(&s.surface).expect("loaded above");
-                let last = newest.get_mut(&s.surface).expect("loaded above");
-                let input = PersistenceInput {
-                    stats: std::mem::take(&mut stats),
-                    pairs: surface_pairs.values().cloned().collect(),
-                    out_of_order: last.is_some_and(|n| s.observed_at < n),
-                };
-                let out = update(input).map_err(StoreError::Invalid)?;
-                stats = out.stats;
-                for pair in out.pairs {
-                    if pair.surface != s.surface {
-                        // An update reads and writes its own surface's pairs only.
-                        return Err(StoreError::Invalid(format!(
-                            "the update of surface {:?} wrote a pair of {:?}",
-                            s.surface, pair.surface
-                        )));
-                    }
-                    dirty.insert((pair.surface.clone(), pair.item.clone()), ());
-                    surface_pairs.insert(pair.item.clone(), pair);
-                }
-                *last = Some(last.map_or(s.observed_at, |n| n.max(s.observed_at)));
-                let id: i64 = sqlx::query_scalar(
-                    "INSERT INTO snapshots (environment_id, surface, observed_at, items, kind, \
-                     out_of_order, idempotency_key, created_at) \
-                     VALUES ($1, $2, $3, $4, $5, $6, $7, $8) RETURNING id",
-                )
-                .bind(environment_id)
-                .bind(&s.surface)
-                .bind(s.observed_at)
-                .bind(serde_json::to_string(&s.items)?)
-                .bind(&s.kind)
-                .bind(out.out_of_order as i64)
-                .bind(&s.idempotency_key)
-                .bind(now)
-                .fetch_one(&mut *tx)
-                .await
-                .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
-                records.push(SnapshotRecord {
-                    id,
-                    environment_id,
-                    surface: s.surface,
-                    observed_at: s.observed_at,
-                    items: s.items,
-                    kind: s.kind,
-                    out_of_order: out.out_of_order,
-                    created_at: now,
-                });
-            }
-            for (surface, item) in dirty.keys() {
-                let Some(pair) = pairs.get(surface).and_then(|m| m.get(item)) else {
+            let mut replays: Vec<Option<SnapshotRecord>> = vec![None; batch.len()];
+            let mut forgotten = Vec::new();
+            let mut in_batch: HashMap<&str, usize> = HashMap::new();
+            for (i, o) in batch.iter().enumerate() {
+                let Some(k) = o.snapshot.idempotency_key.as_deref() else {
                     continue;
                 };
-                sqlx::query(super::robots::UPSERT_PAIR_SQL)
-                    .bind(environment_id)
-                    .bind(&pair.item)
-                    .bind(&pair.surface)
-                    .bind(&pair.state)
-                    .bind(now)
-                    .execute(&mut *tx)
-                    .await?;
+                if in_batch.insert(k, i).is_some() {
+                    // The same key twice in one request names two different observations.
+                    tx.rollback().await?;
+                    return Ok(ObservationsIngested {
+                        reused: Some(i),
+                        ..Default::default()
+                    });
+                }
+                let Some(row) = prior.get(k) else { continue };
+                if now.saturating_sub(row.created_at) >= key_ttl_ms {
+                    forgotten.push(row.id);
+                    continue;
+                }
+                if row.fingerprint != o.fingerprint {
+                    tx.rollback().await?;
+                    return Ok(ObservationsIngested {
+                        reused: Some(i),
+                        ..Default::default()
+                    });
+                }
+                replays[i] = Some(SnapshotRecord {
+                    id: row.id,
+                    environment_id,
+                    surface: row.surface.clone(),
+                    observed_at: row.observed_at,
+                    items: serde_json::from_str(&row.items)?,
+                    kind: row.kind.clone(),
+                    out_of_order: row.out_of_order != 0,
+                    created_at: row.created_at,
+                });
+            }
+            for id in forgotten {
+                sqlx::query(
+                    "UPDATE snapshots SET idempotency_key = NULL, fingerprint = NULL \
+                     WHERE id = $1",
+                )
+                .bind(id)
+                .execute(&mut *tx)
+                .await?;
+            }
+            let fresh: Vec<&NewObservation> = batch
+                .iter()
+                .zip(&replays)
+                .filter(|(_, r)| r.is_none())
+                .map(|(o, _)| o)
+                .collect();
+            if fresh.is_empty() {
+                tx.commit().await?;
+                let n = batch.len();
+                return Ok(ObservationsIngested {
+                    records: replays.into_iter().flatten().collect(),
+                    created: vec![false; n],
+                    reused: None,
+                });
+            }
+
+            // The pairs of every surface observed, and the history if the model needs it.
+            let surfaces: BTreeSet<&str> =
+                fresh.iter().map(|o| o.snapshot.surface.as_str()).collect();
+            let mut pairs: Vec<StoredPair> = Vec::new();
+            for chunk in surfaces.iter().collect::<Vec<_>>().chunks(CHUNK) {
+                let sql = format!(
+                    "SELECT item, surface, state FROM persistence_pairs \
+                     WHERE environment_id = $1 AND surface IN ({}) ORDER BY surface, item",
+                    (0..chunk.len())
+                        .map(|k| format!("${}", k + 2))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                );
+                let mut q =
+                    sqlx::query_as::<_, StoredPair>(sqlx::AssertSqlSafe(sql)).bind(environment_id);
+                for s in chunk {
+                    q = q.bind(**s);
+                }
+                pairs.extend(q.fetch_all(&mut *tx).await?);
+            }
+            let history = if model
+                .needs_history(&stats, &fresh)
+                .map_err(StoreError::Invalid)?
+            {
+                let rows: Vec<HistoryRow> = sqlx::query_as(
+                    "SELECT surface, observed_at, items, kind, learn, out_of_order \
+                     FROM snapshots WHERE environment_id = $1 ORDER BY id",
+                )
+                .bind(environment_id)
+                .fetch_all(&mut *tx)
+                .await?;
+                let mut events = Vec::with_capacity(rows.len());
+                for r in rows {
+                    events.push(HistoryEvent {
+                        surface: r.surface,
+                        observed_at: r.observed_at,
+                        items: serde_json::from_str(&r.items)?,
+                        kind: r.kind,
+                        learn: r.learn != 0,
+                        out_of_order: r.out_of_order != 0,
+                    });
+                }
+                Some(events)
+            } else {
+                None
+            };
+            let n_fresh = fresh.len();
+            let out = model
+                .apply(ObservationInput {
+                    stats,
+                    pairs,
+                    fresh,
+                    history,
+                })
+                .map_err(StoreError::Invalid)?;
+            if out.out_of_order.len() != n_fresh {
+                return Err(StoreError::Invalid(format!(
+                    "the model flagged {} of {n_fresh} observations",
+                    out.out_of_order.len()
+                )));
+            }
+
+            // Records, in order, many rows per statement; ids come back in insert order.
+            let fresh_idx: Vec<usize> = (0..batch.len()).filter(|&i| replays[i].is_none()).collect();
+            let mut ids: Vec<i64> = Vec::with_capacity(n_fresh);
+            let mut encoded_items = Vec::with_capacity(n_fresh);
+            for &i in &fresh_idx {
+                encoded_items.push(serde_json::to_string(&batch[i].snapshot.items)?);
+            }
+            for (c, chunk) in fresh_idx.chunks(CHUNK).enumerate() {
+                let sql = format!(
+                    "INSERT INTO snapshots (environment_id, surface, observed_at, items, kind, \
+                     out_of_order, idempotency_key, created_at, learn, fingerprint) \
+                     VALUES {} RETURNING id",
+                    placeholders(chunk.len(), 10, 1)
+                );
+                let mut q = sqlx::query_scalar::<_, i64>(sqlx::AssertSqlSafe(sql));
+                for (k, &i) in chunk.iter().enumerate() {
+                    let o = &batch[i];
+                    q = q
+                        .bind(environment_id)
+                        .bind(&o.snapshot.surface)
+                        .bind(o.snapshot.observed_at)
+                        .bind(&encoded_items[c * CHUNK + k])
+                        .bind(&o.snapshot.kind)
+                        .bind(out.out_of_order[c * CHUNK + k] as i64)
+                        .bind(&o.snapshot.idempotency_key)
+                        .bind(now)
+                        .bind(o.learn as i64)
+                        .bind(&o.fingerprint);
+                }
+                let mut got = q
+                    .fetch_all(&mut *tx)
+                    .await
+                    .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
+                got.sort_unstable();
+                ids.extend(got);
+            }
+            for chunk in out.pairs.chunks(CHUNK) {
+                let sql = format!(
+                    "INSERT INTO persistence_pairs (environment_id, item, surface, state, \
+                     updated_at) VALUES {} ON CONFLICT (environment_id, item, surface) \
+                     DO UPDATE SET state = excluded.state, updated_at = excluded.updated_at",
+                    placeholders(chunk.len(), 5, 1)
+                );
+                let mut q = sqlx::query(sqlx::AssertSqlSafe(sql));
+                for pair in chunk {
+                    q = q
+                        .bind(environment_id)
+                        .bind(&pair.item)
+                        .bind(&pair.surface)
+                        .bind(&pair.state)
+                        .bind(now);
+                }
+                q.execute(&mut *tx).await?;
             }
             sqlx::query("UPDATE environments SET stats = $2 WHERE id = $1")
                 .bind(environment_id)
-                .bind(&stats)
+                .bind(&out.stats)
                 .execute(&mut *tx)
                 .await?;
             tx.commit().await?;
-            Ok((records, true))
+
+            let mut records = Vec::with_capacity(batch.len());
+            let mut created = Vec::with_capacity(batch.len());
+            let mut next = 0;
+            for (i, replay) in replays.into_iter().enumerate() {
+                match replay {
+                    Some(r) => {
+                        records.push(r);
+                        created.push(false);
+                    }
+                    None => {
+                        let s = &batch[i].snapshot;
+                        records.push(SnapshotRecord {
+                            id: ids[next],
+                            environment_id,
+                            surface: s.surface.clone(),
+                            observed_at: s.observed_at,
+                            items: s.items.clone(),
+                            kind: s.kind.clone(),
+                            out_of_order: out.out_of_order[next],
+                            created_at: now,
+                        });
+                        created.push(true);
+                        next += 1;
+                    }
+                }
+            }
+            Ok(ObservationsIngested {
+                records,
+                created,
+                reused: None,
+            })
         })
     }
 }

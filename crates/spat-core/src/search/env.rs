@@ -173,9 +173,18 @@ impl Environment {
         if snap.items.iter().any(String::is_empty) {
             return Err(SearchError::EmptyName("item"));
         }
-        let late = self.clocks[s]
-            .last_snapshot
-            .is_some_and(|last| snap.time < last);
+        // With a history, a snapshot older than a robot move touching its surface is late
+        // as well: applied in place it would undo the move (e.g. mark the moved item gone).
+        let moved_after = self.history.as_ref().is_some_and(|h| {
+            h[s].iter().any(|e| {
+                matches!(e, SurfaceEvent::MovedOff { .. } | SurfaceEvent::MovedOn { .. })
+                    && snap.time < e.time()
+            })
+        });
+        let late = moved_after
+            || self.clocks[s]
+                .last_snapshot
+                .is_some_and(|last| snap.time < last);
         if late && let Some(history) = &mut self.history {
             history[s].push(SurfaceEvent::Observed {
                 snapshot: snap.clone(),
