@@ -28,9 +28,9 @@ pub struct SearchQuery {
     /// draw also depends on the environment's own seed.
     #[param(value_type = Option<u64>, minimum = 0)]
     pub seed: Option<String>,
-    /// Return only the best `limit` surfaces (1–1000; default: every active surface).
+    /// Return only the best `limit` surfaces (1–500; default: every active surface).
     /// `ranked` in the answer says how many there were.
-    #[param(value_type = Option<u32>, minimum = 1, maximum = 1000)]
+    #[param(value_type = Option<u32>, minimum = 1, maximum = 500)]
     pub limit: Option<String>,
 }
 
@@ -43,7 +43,7 @@ pub struct ModelsQuery {
     pub surface: Option<String>,
     /// `tod`: include the 96-bin time-of-day sighting and removal histograms of each pair
     /// (`tod`, `left_tod`); without it they are empty arrays.
-    #[param(value_type = Option<ModelsDetail>)]
+    #[param(inline, value_type = Option<ModelsDetail>)]
     pub detail: Option<String>,
     /// Pairs skipped (default 0).
     #[param(minimum = 0)]
@@ -214,8 +214,8 @@ impl App {
         let limit = match q.limit.as_deref() {
             None => None,
             Some(l) => match l.trim().parse::<usize>() {
-                Ok(n) if (1..=1000).contains(&n) => Some(n),
-                _ => return Err(AppError::invalid("limit", "must be a whole number from 1 to 1000")),
+                Ok(n) if (1..=500).contains(&n) => Some(n),
+                _ => return Err(AppError::invalid("limit", "must be a whole number from 1 to 500")),
             },
         };
         let (stats, pairs) = self.load_models(id, Some(&item)).await?;
