@@ -77,9 +77,9 @@ fn expected(policy: Policy, cred: Cred) -> Outcome {
             Admin | Robot1 | ReadEnv1 | RobotScopedEnv1 => Admitted,
             _ => refuse,
         },
-        // Posting observations is the robot's. A scoped robot token passes the policy (the
-        // `{}` body is refused after it); the use case then asks for the environment's
-        // own robot token (docs/access.md, "Known gaps").
+        // Posting observations is the robot's: its own token or a scoped robot token (the
+        // `{}` body is refused after the policy; tests/living_environments.rs posts real
+        // ones with a scoped token). The admin's token is not the robot's: 401.
         Policy::Environment(_) => match cred {
             Robot1 | RobotScopedEnv1 => Admitted,
             Admin => Unauthorized,

@@ -10,16 +10,19 @@
 //! transaction of the snapshot (or robot move) they belong to.
 //!
 //! # Order
-//! An observation is applied (Alg. 5, [`apply_snapshot`]) unless it is older than the
-//! newest applied observation of its surface (the library's reading, see
-//! [`spat_core::search::apply_snapshot`]) or older than the newest applied robot move touching
-//! that surface. A robot move is applied ([`robot_moved`], exact removal time) unless it is
-//! older than the newest applied observation or move of its `from` or `to` surface. What is
-//! not applied is still stored, with `out_of_order = true`, and changes nothing but the
-//! surface clock's `stale` count. So the stored flag says exactly which records the models
-//! contain, and replaying the unflagged records in arrival (id) order through the library
-//! ([`spat_core::search::Environment::ingest`] / [`spat_core::search::Environment::robot_moved`])
-//! gives the stored pair states.
+//! Observations (single snapshots, sweeps, bulk lines) go through [`BatchModel`]: one
+//! that is not older than the newest applied record (observation or robot move) of its
+//! surface is folded in by Alg. 5 ([`apply_snapshot`], learned or only tracked, as the
+//! stored `learn` column says); a late one makes its surface be rebuilt from the stored
+//! history in time order ([`spat_core::search::rebuild_surface`]), so the models always
+//! equal in-order ingestion. An observation's `out_of_order` flag says only that it
+//! arrived late. A robot move is applied ([`robot_moved`], exact removal time) unless it
+//! is older than the newest applied observation or move of its `from` or `to` surface;
+//! such a move is stored with `out_of_order = true` and changes nothing but the surface
+//! clock's `stale` count, so for moves the flag says exactly which are in the models.
+//! Replaying every observation and the unflagged moves in arrival (id) order through the
+//! library ([`spat_core::search::Environment`] with
+//! [`spat_core::search::Environment::keep_history`]) gives the stored pair states.
 //!
 //! A robot move is stored as a snapshot record of kind [`ROBOT_MOVE`] with
 //! `surface = from` and `items = [item, to]` ([`decode_move`]).
@@ -124,8 +127,10 @@ fn stats_json(stats: &EnvStats) -> Result<String, String> {
     serde_json::to_string(stats).map_err(|e| e.to_string())
 }
 
-/// Alg. 5 for one observation, in place (`pairs`: stored states of `snap.surface`).
-/// Not applied (see the module docs) → only the clock's `stale` count changes.
+/// Alg. 5 for one observation, in place (`pairs`: stored states of `snap.surface`), for
+/// the single-record path the demo loader uses (observations in time order). Older than
+/// the surface's newest observation or move → not applied, only the clock's `stale`
+/// count changes; the service's own path is [`BatchModel`], which replays instead.
 pub fn apply_observation(
     stats: &mut EnvStats,
     pairs: &mut Vec<PairState>,
