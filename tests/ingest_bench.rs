@@ -108,7 +108,17 @@ async fn report(t: &TestApp) {
         "| path | snapshots | wall s | snapshots/s | CPU ms per snapshot |\n|---|---:|---:|---:|---:|\n",
     );
     let mut rates = Vec::new();
-    for (mode, n_sweeps) in [("single", 300), ("sweep", 300), ("bulk", 3_000), ("bulk", 30_000)] {
+    // SPAT_BENCH_INGEST=single,bulk (for example) runs only the runs named
+    // (single, sweep, bulk, bulk-large).
+    let only = std::env::var("SPAT_BENCH_INGEST").unwrap_or_default();
+    let runs = [
+        ("single", "single", 300),
+        ("sweep", "sweep", 300),
+        ("bulk", "bulk", 3_000),
+        ("bulk-large", "bulk", 30_000),
+    ];
+    let picked = |name: &str| only.is_empty() || only.split(',').any(|o| o == name);
+    for (_, mode, n_sweeps) in runs.into_iter().filter(|(name, _, _)| picked(name)) {
         let (n, wall, cpu) = run(t, mode, n_sweeps).await;
         rates.push(n as f64 / wall);
         out.push_str(&format!(
@@ -118,11 +128,13 @@ async fn report(t: &TestApp) {
         ));
     }
     println!(
-        "\n### Ingest ({} backend, in-process, {} build)\n\n{out}\nsweep / single rate: {:.1}x\n",
+        "\n### Ingest ({} backend, in-process, {} build)\n\n{out}",
         t.backend,
         if cfg!(debug_assertions) { "debug" } else { "release" },
-        rates[1] / rates[0]
     );
+    if rates.len() >= 2 && only.is_empty() {
+        println!("sweep / single rate: {:.1}x\n", rates[1] / rates[0]);
+    }
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

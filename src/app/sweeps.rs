@@ -2,13 +2,14 @@
 //! upload of its history, each through the same Alg. 5 update as a single snapshot
 //! (thesis Ch. 7; `app::persistence`), in one transaction per sweep or batch.
 
-use super::auth::{Action, Resource};
+use super::auth::{Action, Grant, Resource, token_matches};
 use super::idempotency::{self, IdempotencyKey, KEY_TTL_MS};
 use super::persistence;
 use super::validate::{self, check_time};
 use super::{App, AppError, AppResult};
 use crate::store::{
-    EnvironmentRecord, NewObservation, NewSnapshot, ObservationsIngested, SnapshotRecord, now_ms,
+    EnvironmentRecord, NewObservation, NewSnapshot, ObservationsIngested, SnapshotRecord,
+    StoreError, now_ms,
 };
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
@@ -155,9 +156,22 @@ impl App {
         token: Option<&str>,
         id: i64,
     ) -> AppResult<EnvironmentRecord> {
-        self.authorize(token, Resource::Environment(id), Action::Write)
-            .await?;
-        Ok(self.store.get_environment(id).await?)
+        let (resource, action) = (Resource::Environment(id), Action::Write);
+        let env = match self.store.get_environment(id).await {
+            Ok(e) => Some(e),
+            Err(StoreError::NotFound(_)) => None,
+            Err(e) => return Err(e.into()),
+        };
+        // The environment's own robot token, decided from the row just read (the common
+        // case: saves the token-table and second environment reads of `authorize`).
+        if let (Some(env), Some(t)) = (&env, token)
+            && token_matches(t, &env.robot_token_hash)
+            && (Grant::Robot { environment_id: id }).permits(resource, action)
+        {
+            return Ok(env.clone());
+        }
+        self.authorize(token, resource, action).await?;
+        env.ok_or_else(|| AppError::not_found(format!("environment {id} does not exist")))
     }
 
     /// Stores a batch of observations through the one persistence path (`app::persistence`

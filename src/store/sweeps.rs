@@ -42,9 +42,11 @@ struct HistoryRow {
     out_of_order: i64,
 }
 
-/// `$from, $from+1, …` groups of `width` placeholders for `rows` rows.
-fn placeholders(rows: usize, width: usize, from: usize) -> String {
-    let mut s = String::with_capacity(rows * width * 5);
+/// Bind placeholders for `rows` rows of `width` values, numbered from `from`
+/// (`($from, $from+1, …), …`), or anonymous (`(?, ?, …)`) for SQLite, whose lookup of
+/// numbered parameters by name costs time quadratic in their count.
+fn placeholders(rows: usize, width: usize, from: usize, anonymous: bool) -> String {
+    let mut s = String::with_capacity(rows * width * 6);
     for r in 0..rows {
         if r > 0 {
             s.push_str(", ");
@@ -54,12 +56,23 @@ fn placeholders(rows: usize, width: usize, from: usize) -> String {
             if c > 0 {
                 s.push_str(", ");
             }
-            s.push('$');
-            s.push_str(&(from + r * width + c).to_string());
+            if anonymous {
+                s.push('?');
+            } else {
+                s.push('$');
+                s.push_str(&(from + r * width + c).to_string());
+            }
         }
         s.push(')');
     }
     s
+}
+
+/// `environment_id = P AND column IN (P, …)` for `n` values, placeholders as above.
+fn env_and_in(column: &str, n: usize, anonymous: bool) -> String {
+    let env = if anonymous { "?" } else { "$1" };
+    let list = placeholders(1, n, 2, anonymous);
+    format!("environment_id = {env} AND {column} IN {list}")
 }
 
 impl Store {
@@ -79,6 +92,7 @@ impl Store {
         key_ttl_ms: i64,
     ) -> Result<ObservationsIngested, StoreError> {
         let now = now_ms();
+        let anon = self.backend() == "sqlite";
         with_pool!(&self.pool, |p| {
             let mut tx = p.begin_write().await?;
             let stats: Option<String> = sqlx::query_scalar(p.lock_environment_sql())
@@ -96,12 +110,8 @@ impl Store {
             for chunk in keyed.chunks(CHUNK) {
                 let sql = format!(
                     "SELECT id, surface, observed_at, items, kind, out_of_order, created_at, \
-                     idempotency_key, fingerprint FROM snapshots \
-                     WHERE environment_id = $1 AND idempotency_key IN ({})",
-                    (0..chunk.len())
-                        .map(|k| format!("${}", k + 2))
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                     idempotency_key, fingerprint FROM snapshots WHERE {}",
+                    env_and_in("idempotency_key", chunk.len(), anon)
                 );
                 let mut q = sqlx::query_as::<_, KeyedSnapshot>(sqlx::AssertSqlSafe(sql))
                     .bind(environment_id);
@@ -183,12 +193,9 @@ impl Store {
             let mut pairs: Vec<StoredPair> = Vec::new();
             for chunk in surfaces.iter().collect::<Vec<_>>().chunks(CHUNK) {
                 let sql = format!(
-                    "SELECT item, surface, state FROM persistence_pairs \
-                     WHERE environment_id = $1 AND surface IN ({}) ORDER BY surface, item",
-                    (0..chunk.len())
-                        .map(|k| format!("${}", k + 2))
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    "SELECT item, surface, state FROM persistence_pairs WHERE {} \
+                     ORDER BY surface, item",
+                    env_and_in("surface", chunk.len(), anon)
                 );
                 let mut q =
                     sqlx::query_as::<_, StoredPair>(sqlx::AssertSqlSafe(sql)).bind(environment_id);
@@ -251,7 +258,7 @@ impl Store {
                     "INSERT INTO snapshots (environment_id, surface, observed_at, items, kind, \
                      out_of_order, idempotency_key, created_at, learn, fingerprint) \
                      VALUES {} RETURNING id",
-                    placeholders(chunk.len(), 10, 1)
+                    placeholders(chunk.len(), 10, 1, anon)
                 );
                 let mut q = sqlx::query_scalar::<_, i64>(sqlx::AssertSqlSafe(sql));
                 for (k, &i) in chunk.iter().enumerate() {
@@ -280,7 +287,7 @@ impl Store {
                     "INSERT INTO persistence_pairs (environment_id, item, surface, state, \
                      updated_at) VALUES {} ON CONFLICT (environment_id, item, surface) \
                      DO UPDATE SET state = excluded.state, updated_at = excluded.updated_at",
-                    placeholders(chunk.len(), 5, 1)
+                    placeholders(chunk.len(), 5, 1, anon)
                 );
                 let mut q = sqlx::query(sqlx::AssertSqlSafe(sql));
                 for pair in chunk {
