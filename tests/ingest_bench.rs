@@ -52,7 +52,12 @@ async fn run(t: &TestApp, mode: &str, n_sweeps: usize) -> (usize, f64, f64) {
                 for (j, s) in SURFACES.iter().enumerate() {
                     let body = json!({"surface": s, "observed_at": T0 + k as i64 * 60_000, "items": seen(k, j)});
                     let r = t
-                        .call(Method::POST, &format!("/api/v1/environments/{id}/snapshots"), Some(&tok), Some(body))
+                        .call(
+                            Method::POST,
+                            &format!("/api/v1/environments/{id}/snapshots"),
+                            Some(&tok),
+                            Some(body),
+                        )
                         .await;
                     assert_eq!(r.status, 201, "{}", r.text);
                 }
@@ -67,7 +72,12 @@ async fn run(t: &TestApp, mode: &str, n_sweeps: usize) -> (usize, f64, f64) {
                     .collect();
                 let body = json!({"observed_at": T0 + k as i64 * 60_000, "surfaces": sf});
                 let r = t
-                    .call(Method::POST, &format!("/api/v1/environments/{id}/sweeps"), Some(&tok), Some(body))
+                    .call(
+                        Method::POST,
+                        &format!("/api/v1/environments/{id}/sweeps"),
+                        Some(&tok),
+                        Some(body),
+                    )
                     .await;
                 assert_eq!(r.status, 201, "{}", r.text);
             }
@@ -84,11 +94,12 @@ async fn run(t: &TestApp, mode: &str, n_sweeps: usize) -> (usize, f64, f64) {
                         nd.push('\n');
                     }
                 }
-                let req = axum::http::Request::post(format!("/api/v1/environments/{id}/snapshots/bulk"))
-                    .header("authorization", format!("Bearer {tok}"))
-                    .header("content-type", "application/x-ndjson")
-                    .body(axum::body::Body::from(nd))
-                    .unwrap();
+                let req =
+                    axum::http::Request::post(format!("/api/v1/environments/{id}/snapshots/bulk"))
+                        .header("authorization", format!("Bearer {tok}"))
+                        .header("content-type", "application/x-ndjson")
+                        .body(axum::body::Body::from(nd))
+                        .unwrap();
                 let r = t.raw(req).await;
                 assert_eq!(r.status, 200, "{}", r.text);
                 k = end;
@@ -97,7 +108,18 @@ async fn run(t: &TestApp, mode: &str, n_sweeps: usize) -> (usize, f64, f64) {
     }
     let n = n_sweeps * SURFACES.len();
     assert_eq!(
-        t.store.list_snapshots(id, None, spat::store::Page { offset: 0, limit: 1 }).await.unwrap().1,
+        t.store
+            .list_snapshots(
+                id,
+                None,
+                spat::store::Page {
+                    offset: 0,
+                    limit: 1
+                }
+            )
+            .await
+            .unwrap()
+            .1,
         n as i64
     );
     (n, w0.elapsed().as_secs_f64(), cpu_seconds() - c0)
@@ -130,7 +152,11 @@ async fn report(t: &TestApp) {
     println!(
         "\n### Ingest ({} backend, in-process, {} build)\n\n{out}",
         t.backend,
-        if cfg!(debug_assertions) { "debug" } else { "release" },
+        if cfg!(debug_assertions) {
+            "debug"
+        } else {
+            "release"
+        },
     );
     if rates.len() >= 2 && only.is_empty() {
         println!("sweep / single rate: {:.1}x\n", rates[1] / rates[0]);

@@ -178,7 +178,10 @@ async fn late_data_equals_in_order(t: &TestApp) {
         assert_eq!(r.status, 201, "{}", r.text);
         flagged += r.body["snapshots"][0]["out_of_order"].as_bool().unwrap() as usize;
     }
-    assert!(flagged > 5, "the shuffle made only {flagged} snapshots late");
+    assert!(
+        flagged > 5,
+        "the shuffle made only {flagged} snapshots late"
+    );
     let (a, b) = (state(t, &ordered).await, state(t, &shuffled).await);
     assert_same_models(&a, &b);
     assert!(pairs(&a).iter().map(|p| p.removals).sum::<u64>() > 5);
@@ -187,10 +190,20 @@ async fn late_data_equals_in_order(t: &TestApp) {
         for strategy in ["tpm", "routine", "last_seen", "most_frequent", "tp_random"] {
             let q = format!("search?item={item}&at={}&strategy={strategy}", end + 30 * M);
             let x = t
-                .call(Method::GET, &format!("/api/v1/environments/{}/{q}", ordered.id), Some(&ordered.token), None)
+                .call(
+                    Method::GET,
+                    &format!("/api/v1/environments/{}/{q}", ordered.id),
+                    Some(&ordered.token),
+                    None,
+                )
                 .await;
             let y = t
-                .call(Method::GET, &format!("/api/v1/environments/{}/{q}", shuffled.id), Some(&shuffled.token), None)
+                .call(
+                    Method::GET,
+                    &format!("/api/v1/environments/{}/{q}", shuffled.id),
+                    Some(&shuffled.token),
+                    None,
+                )
                 .await;
             assert_eq!(x.status, 200, "{}", x.text);
             assert_eq!(x.body["surfaces"], y.body["surfaces"], "{item} {strategy}");
@@ -202,11 +215,16 @@ async fn late_data_equals_in_order(t: &TestApp) {
 /// `learn: false` updates last-seen times and presence, never μ or the counts.
 async fn track_only_keeps_mu(t: &TestApp) {
     let e = created(t, "track", &["Table", "Shelf"], &["Cup"]).await;
-    let s = |at: i64, items: Value, learn: bool| {
-        json!({"surface": "Table", "observed_at": at, "items": items, "learn": learn})
-    };
-    for (at, items) in [(T0, json!(["Cup"])), (T0 + 10 * M, json!([])), (T0 + 20 * M, json!(["Cup"]))] {
-        assert_eq!(post(t, &e, "snapshots", s(at, items, true)).await.status, 201);
+    let s = |at: i64, items: Value, learn: bool| json!({"surface": "Table", "observed_at": at, "items": items, "learn": learn});
+    for (at, items) in [
+        (T0, json!(["Cup"])),
+        (T0 + 10 * M, json!([])),
+        (T0 + 20 * M, json!(["Cup"])),
+    ] {
+        assert_eq!(
+            post(t, &e, "snapshots", s(at, items, true)).await.status,
+            201
+        );
     }
     let learned = pair(&pairs(&state(t, &e).await), "Cup", "Table").clone();
     assert_eq!((learned.observations, learned.removals), (2, 1));
@@ -216,7 +234,10 @@ async fn track_only_keeps_mu(t: &TestApp) {
     assert_eq!(r.status, 201, "{}", r.text);
     let p = pair(&pairs(&state(t, &e).await), "Cup", "Table").clone();
     assert!(!p.present);
-    assert_eq!((p.mu.to_bits(), p.removals, p.observations), (learned.mu.to_bits(), 1, 2));
+    assert_eq!(
+        (p.mu.to_bits(), p.removals, p.observations),
+        (learned.mu.to_bits(), 1, 2)
+    );
     let sweep = json!({"observed_at": T0 + 40 * M, "learn": false,
         "surfaces": [{"surface": "Table", "items": ["Cup"]}, {"surface": "Shelf", "items": [], "learn": true}]});
     assert_eq!(post(t, &e, "sweeps", sweep).await.status, 201);
@@ -225,45 +246,97 @@ async fn track_only_keeps_mu(t: &TestApp) {
     let p = pair(&pairs(&state(t, &e).await), "Cup", "Table").clone();
     assert!(p.present);
     assert_eq!(p.last_seen, T0 + 50 * M);
-    assert_eq!((p.mu.to_bits(), p.removals, p.observations), (learned.mu.to_bits(), 1, 2));
+    assert_eq!(
+        (p.mu.to_bits(), p.removals, p.observations),
+        (learned.mu.to_bits(), 1, 2)
+    );
     assert_eq!(p.mu_history, learned.mu_history);
     assert_eq!(p.tod, learned.tod);
     // A learned snapshot learns again.
-    assert_eq!(post(t, &e, "snapshots", s(T0 + 60 * M, json!([]), true)).await.status, 201);
-    assert_eq!(pair(&pairs(&state(t, &e).await), "Cup", "Table").removals, 2);
+    assert_eq!(
+        post(t, &e, "snapshots", s(T0 + 60 * M, json!([]), true))
+            .await
+            .status,
+        201
+    );
+    assert_eq!(
+        pair(&pairs(&state(t, &e).await), "Cup", "Table").removals,
+        2
+    );
     // `learn` must be a boolean.
-    let r = post(t, &e, "snapshots", json!({"surface": "Table", "items": [], "learn": "no"})).await;
+    let r = post(
+        t,
+        &e,
+        "snapshots",
+        json!({"surface": "Table", "items": [], "learn": "no"}),
+    )
+    .await;
     assert!(r.status == 400 || r.status == 422, "{}", r.text);
 }
 
 async fn patch(t: &TestApp, e: &Env, token: Option<&str>, body: Value) -> Reply {
-    t.call(Method::PATCH, &format!("/api/v1/environments/{}", e.id), token, Some(body))
-        .await
+    t.call(
+        Method::PATCH,
+        &format!("/api/v1/environments/{}", e.id),
+        token,
+        Some(body),
+    )
+    .await
 }
 
 /// Items and surfaces added and retired; history kept; retired ones not suggested.
 async fn living_environment(t: &TestApp) {
     let e = created(t, "flat", &["Table", "Counter"], &["Cup"]).await;
     let cup = |s: &str, at: i64| json!({"surface": s, "observed_at": at, "items": ["Cup"]});
-    assert_eq!(post(t, &e, "snapshots", cup("Counter", T0)).await.status, 201);
-    assert_eq!(post(t, &e, "snapshots", cup("Table", T0 + M)).await.status, 201);
+    assert_eq!(
+        post(t, &e, "snapshots", cup("Counter", T0)).await.status,
+        201
+    );
+    assert_eq!(
+        post(t, &e, "snapshots", cup("Table", T0 + M)).await.status,
+        201
+    );
     // Only the admin changes an environment.
-    assert_problem(&patch(t, &e, Some(&e.token), json!({"add_items": ["Plant"]})).await, 401);
-    assert_problem(&patch(t, &e, None, json!({"add_items": ["Plant"]})).await, 401);
-    let r = patch(t, &e, Some(ADMIN), json!({"add_items": ["Plant"], "add_surfaces": ["Shelf"]})).await;
+    assert_problem(
+        &patch(t, &e, Some(&e.token), json!({"add_items": ["Plant"]})).await,
+        401,
+    );
+    assert_problem(
+        &patch(t, &e, None, json!({"add_items": ["Plant"]})).await,
+        401,
+    );
+    let r = patch(
+        t,
+        &e,
+        Some(ADMIN),
+        json!({"add_items": ["Plant"], "add_surfaces": ["Shelf"]}),
+    )
+    .await;
     assert_eq!(r.status, 200, "{}", r.text);
     assert_eq!(r.body["items"], json!(["Cup", "Plant"]));
     assert_eq!(r.body["surfaces"], json!(["Table", "Counter", "Shelf"]));
-    let r = post(t, &e, "snapshots", json!({"surface": "Shelf", "observed_at": T0 + 2 * M, "items": ["Plant", "Plant"]})).await;
+    let r = post(
+        t,
+        &e,
+        "snapshots",
+        json!({"surface": "Shelf", "observed_at": T0 + 2 * M, "items": ["Plant", "Plant"]}),
+    )
+    .await;
     assert_eq!(r.status, 201, "{}", r.text);
     // Listed twice counts once (as the persistence model reads it).
     assert_eq!(r.body["items"], json!(["Plant"]));
-    assert_eq!(pair(&pairs(&state(t, &e).await), "Plant", "Shelf").observations, 1);
+    assert_eq!(
+        pair(&pairs(&state(t, &e).await), "Plant", "Shelf").observations,
+        1
+    );
     // Bad changes: 422 with a JSON pointer, nothing changed.
     for (body, field) in [
         (json!({"add_items": ["Cup"]}), "/add_items/0"),
         (json!({"retire_surfaces": ["Roof"]}), "/retire_surfaces/0"),
-        (json!({"add_items": ["Lamp"], "retire_items": ["Lamp"]}), "/retire_items/0"),
+        (
+            json!({"add_items": ["Lamp"], "retire_items": ["Lamp"]}),
+            "/retire_items/0",
+        ),
         (json!({"add_surfaces": [""]}), "/add_surfaces/0"),
         (json!({"retire_items": ["Cup", "Plant"]}), "/retire_items"),
     ] {
@@ -279,47 +352,137 @@ async fn living_environment(t: &TestApp) {
     assert_eq!(r.status, 200, "{}", r.text);
     assert_eq!(r.body["retired_surfaces"], json!(["Counter"]));
     assert_eq!(state(t, &e).await, before);
-    let r = t.get(&format!("/api/v1/environments/{}/search?item=Cup&at={}", e.id, T0 + 3 * M)).await;
+    let r = t
+        .get(&format!(
+            "/api/v1/environments/{}/search?item=Cup&at={}",
+            e.id,
+            T0 + 3 * M
+        ))
+        .await;
     assert_eq!(r.status, 200, "{}", r.text);
-    let names: Vec<&str> = r.body["surfaces"].as_array().unwrap().iter().map(|s| s["surface"].as_str().unwrap()).collect();
+    let names: Vec<&str> = r.body["surfaces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["surface"].as_str().unwrap())
+        .collect();
     assert_eq!(names, ["Table", "Shelf"], "{}", r.text);
     let r = post(t, &e, "snapshots", cup("Counter", T0 + 4 * M)).await;
     assert_problem(&r, 422);
-    assert!(r.body["detail"].as_str().unwrap().contains("retired"), "{}", r.text);
-    let r = t.get(&format!("/api/v1/environments/{}/models?surface=Counter", e.id)).await;
+    assert!(
+        r.body["detail"].as_str().unwrap().contains("retired"),
+        "{}",
+        r.text
+    );
+    let r = t
+        .get(&format!(
+            "/api/v1/environments/{}/models?surface=Counter",
+            e.id
+        ))
+        .await;
     assert_eq!(r.status, 200, "{}", r.text);
     assert_eq!(r.body["total"], 1, "{}", r.text);
-    let r = t.get(&format!("/api/v1/environments/{}/curve?item=Cup&surface=Counter", e.id)).await;
+    let r = t
+        .get(&format!(
+            "/api/v1/environments/{}/curve?item=Cup&surface=Counter",
+            e.id
+        ))
+        .await;
     assert_eq!(r.status, 200, "{}", r.text);
     // Retired items: not searched, not observed; back again with their history.
     let r = patch(t, &e, Some(ADMIN), json!({"retire_items": ["Plant"]})).await;
     assert_eq!(r.status, 200, "{}", r.text);
-    assert_problem(&t.get(&format!("/api/v1/environments/{}/search?item=Plant", e.id)).await, 422);
-    let r = patch(t, &e, Some(ADMIN), json!({"add_items": ["Plant"], "add_surfaces": ["Counter"]})).await;
+    assert_problem(
+        &t.get(&format!("/api/v1/environments/{}/search?item=Plant", e.id))
+            .await,
+        422,
+    );
+    let r = patch(
+        t,
+        &e,
+        Some(ADMIN),
+        json!({"add_items": ["Plant"], "add_surfaces": ["Counter"]}),
+    )
+    .await;
     assert_eq!(r.status, 200, "{}", r.text);
     assert_eq!(r.body["retired_items"], json!([]));
     assert_eq!(r.body["retired_surfaces"], json!([]));
-    let r = t.get(&format!("/api/v1/environments/{}/search?item=Cup&at={}", e.id, T0 + 3 * M)).await;
-    assert_eq!(r.body["surfaces"].as_array().unwrap().len(), 3, "{}", r.text);
-    assert_eq!(post(t, &e, "snapshots", cup("Counter", T0 + 5 * M)).await.status, 201);
-    assert_eq!(pair(&pairs(&state(t, &e).await), "Cup", "Counter").observations, 2);
-    assert_problem(&t.call(Method::PATCH, "/api/v1/environments/987654", Some(ADMIN), Some(json!({}))).await, 404);
+    let r = t
+        .get(&format!(
+            "/api/v1/environments/{}/search?item=Cup&at={}",
+            e.id,
+            T0 + 3 * M
+        ))
+        .await;
+    assert_eq!(
+        r.body["surfaces"].as_array().unwrap().len(),
+        3,
+        "{}",
+        r.text
+    );
+    assert_eq!(
+        post(t, &e, "snapshots", cup("Counter", T0 + 5 * M))
+            .await
+            .status,
+        201
+    );
+    assert_eq!(
+        pair(&pairs(&state(t, &e).await), "Cup", "Counter").observations,
+        2
+    );
+    assert_problem(
+        &t.call(
+            Method::PATCH,
+            "/api/v1/environments/987654",
+            Some(ADMIN),
+            Some(json!({})),
+        )
+        .await,
+        404,
+    );
 }
 
 /// `/models` paged and filtered, time-of-day detail on request; `/search?limit=`.
 async fn models_paged_and_search_limited(t: &TestApp) {
     let e = created(t, "paged", &["A", "B", "C"], &["x", "y"]).await;
     for (k, s) in ["A", "B", "C"].iter().enumerate() {
-        let r = post(t, &e, "snapshots", json!({"surface": s, "observed_at": T0 + k as i64 * M, "items": ["x", "y"]})).await;
+        let r = post(
+            t,
+            &e,
+            "snapshots",
+            json!({"surface": s, "observed_at": T0 + k as i64 * M, "items": ["x", "y"]}),
+        )
+        .await;
         assert_eq!(r.status, 201, "{}", r.text);
     }
     let get = |q: String| async move { t.get(&format!("/api/v1/environments/{}/{q}", e.id)).await };
     let r = get("models".into()).await;
     assert_eq!(r.status, 200, "{}", r.text);
-    assert_eq!((r.body["total"].as_i64(), r.body["pairs"].as_array().unwrap().len()), (Some(6), 6));
-    assert_eq!(r.body["pairs"][0]["tod"], json!([]), "no time-of-day detail by default");
+    assert_eq!(
+        (
+            r.body["total"].as_i64(),
+            r.body["pairs"].as_array().unwrap().len()
+        ),
+        (Some(6), 6)
+    );
+    assert_eq!(
+        r.body["pairs"][0]["tod"],
+        json!([]),
+        "no time-of-day detail by default"
+    );
     let r = get("models?limit=2&offset=1".into()).await;
-    let page: Vec<String> = r.body["pairs"].as_array().unwrap().iter().map(|p| format!("{}@{}", p["item"].as_str().unwrap(), p["surface"].as_str().unwrap())).collect();
+    let page: Vec<String> = r.body["pairs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            format!(
+                "{}@{}",
+                p["item"].as_str().unwrap(),
+                p["surface"].as_str().unwrap()
+            )
+        })
+        .collect();
     assert_eq!(page, ["x@B", "x@C"], "{}", r.text);
     assert_eq!(r.body["total"], 6);
     let r = get("models?item=y&surface=C&detail=tod".into()).await;
@@ -366,16 +529,34 @@ async fn idempotent_writes(t: &TestApp) {
     let other = json!({"surface": "Table", "observed_at": T0, "items": []});
     let c = keyed(t, &e.token, &uri("snapshots"), "k-1", other).await;
     assert_problem(&c, 422);
-    assert!(c.body["type"].as_str().unwrap().contains("idempotency-key-reused"), "{}", c.text);
+    assert!(
+        c.body["type"]
+            .as_str()
+            .unwrap()
+            .contains("idempotency-key-reused"),
+        "{}",
+        c.text
+    );
     assert_eq!(t.counts().await.snapshots, snapshots);
     // Another caller (a scoped robot token of the same environment) has its own keys.
     let minted = t
-        .call(Method::POST, "/api/v1/tokens", Some(ADMIN),
-            Some(json!({"name": "second robot", "scope": "robot", "environment_id": e.id})))
+        .call(
+            Method::POST,
+            "/api/v1/tokens",
+            Some(ADMIN),
+            Some(json!({"name": "second robot", "scope": "robot", "environment_id": e.id})),
+        )
         .await;
     assert_eq!(minted.status, 201, "{}", minted.text);
     let second = minted.body["token"].as_str().unwrap().to_string();
-    let d = keyed(t, &second, &uri("snapshots"), "k-1", json!({"surface": "Table", "observed_at": T0 + M, "items": []})).await;
+    let d = keyed(
+        t,
+        &second,
+        &uri("snapshots"),
+        "k-1",
+        json!({"surface": "Table", "observed_at": T0 + M, "items": []}),
+    )
+    .await;
     assert_eq!(d.status, 201, "{}", d.text);
     // A sweep: replayed whole, refused with another body.
     let sweep = json!({"observed_at": T0 + 2 * M, "surfaces": [{"surface": "Table", "items": []}, {"surface": "Shelf", "items": ["Cup"]}]});
@@ -385,8 +566,14 @@ async fn idempotent_writes(t: &TestApp) {
     assert_eq!(s2.status, 200, "{}", s2.text);
     assert_eq!(s1.body["snapshots"], s2.body["snapshots"]);
     assert_eq!(s2.body["created"], false);
-    let s3 = keyed(t, &e.token, &uri("sweeps"), "sweep-1",
-        json!({"observed_at": T0 + 2 * M, "surfaces": [{"surface": "Table", "items": ["Cup"]}]})).await;
+    let s3 = keyed(
+        t,
+        &e.token,
+        &uri("sweeps"),
+        "sweep-1",
+        json!({"observed_at": T0 + 2 * M, "surfaces": [{"surface": "Table", "items": ["Cup"]}]}),
+    )
+    .await;
     assert_problem(&s3, 422);
     // A sweep without a time is "now": its retry is the same request.
     let now_sweep = json!({"surfaces": [{"surface": "Shelf", "items": ["Cup"]}]});
@@ -397,21 +584,40 @@ async fn idempotent_writes(t: &TestApp) {
     // Bulk lines with keys: replays counted, a reused key refuses the upload.
     let line = |k: &str, at: i64| json!({"surface": "Shelf", "observed_at": at, "items": [], "idempotency_key": k});
     let r = bulk(t, &e, &[line("l-1", T0 + 5 * M), line("l-2", T0 + 6 * M)]).await;
-    assert_eq!((r.status.as_u16(), &r.body), (200, &json!({"stored": 2, "replayed": 0})), "{}", r.text);
-    let r = bulk(t, &e, &[line("l-1", T0 + 5 * M), line("l-2", T0 + 6 * M), line("l-3", T0 + 7 * M)]).await;
+    assert_eq!(
+        (r.status.as_u16(), &r.body),
+        (200, &json!({"stored": 2, "replayed": 0})),
+        "{}",
+        r.text
+    );
+    let r = bulk(
+        t,
+        &e,
+        &[
+            line("l-1", T0 + 5 * M),
+            line("l-2", T0 + 6 * M),
+            line("l-3", T0 + 7 * M),
+        ],
+    )
+    .await;
     assert_eq!(r.body, json!({"stored": 1, "replayed": 2}), "{}", r.text);
     let snapshots = t.counts().await.snapshots;
     let r = bulk(t, &e, &[line("l-4", T0 + 8 * M), line("l-1", T0 + 9 * M)]).await;
     assert_problem(&r, 422);
     let r = bulk(t, &e, &[line("l-5", T0 + 8 * M), line("l-5", T0 + 9 * M)]).await;
     assert_problem(&r, 422);
-    assert_eq!(t.counts().await.snapshots, snapshots, "a refused upload stores nothing");
+    assert_eq!(
+        t.counts().await.snapshots,
+        snapshots,
+        "a refused upload stores nothing"
+    );
     // Past its time to live a key is forgotten: the same key names a new request.
     let env = t.store.get_environment(e.id).await.unwrap();
-    let stored_key = spat::app::idempotency::IdempotencyKey::of(Some(b"k-1"), Some(&e.token), &json!({}))
-        .unwrap()
-        .unwrap()
-        .stored();
+    let stored_key =
+        spat::app::idempotency::IdempotencyKey::of(Some(b"k-1"), Some(&e.token), &json!({}))
+            .unwrap()
+            .unwrap()
+            .stored();
     let o = NewObservation {
         snapshot: NewSnapshot {
             surface: "Table".into(),
@@ -423,11 +629,25 @@ async fn idempotent_writes(t: &TestApp) {
         learn: true,
         fingerprint: Some("another request".into()),
     };
-    let model = BatchModel { seed: env.seed as u64 };
-    let r = t.store.ingest_observations(e.id, std::slice::from_ref(&o), &model, 24 * 3600 * 1000).await.unwrap();
+    let model = BatchModel {
+        seed: env.seed as u64,
+    };
+    let r = t
+        .store
+        .ingest_observations(e.id, std::slice::from_ref(&o), &model, 24 * 3600 * 1000)
+        .await
+        .unwrap();
     assert_eq!(r.reused, Some(0), "remembered within the TTL");
-    let r = t.store.ingest_observations(e.id, std::slice::from_ref(&o), &model, 0).await.unwrap();
-    assert_eq!((r.reused, r.created.clone()), (None, vec![true]), "forgotten after the TTL");
+    let r = t
+        .store
+        .ingest_observations(e.id, std::slice::from_ref(&o), &model, 0)
+        .await
+        .unwrap();
+    assert_eq!(
+        (r.reused, r.created.clone()),
+        (None, vec![true]),
+        "forgotten after the TTL"
+    );
     assert_ne!(r.records[0].id, a.body["id"].as_i64().unwrap());
 }
 
@@ -435,28 +655,73 @@ async fn idempotent_writes(t: &TestApp) {
 /// and the admin do not (docs/access.md).
 async fn scoped_robot_token_posts(t: &TestApp) {
     let e = created(t, "scoped", &["Table", "Shelf"], &["Cup"]).await;
-    let mint = |scope: &str| {
-        json!({"name": format!("{scope} token"), "scope": scope, "environment_id": e.id})
-    };
-    let robot = t.call(Method::POST, "/api/v1/tokens", Some(ADMIN), Some(mint("robot"))).await;
-    let read = t.call(Method::POST, "/api/v1/tokens", Some(ADMIN), Some(mint("read"))).await;
-    let (robot, read) = (robot.body["token"].as_str().unwrap(), read.body["token"].as_str().unwrap());
+    let mint = |scope: &str| json!({"name": format!("{scope} token"), "scope": scope, "environment_id": e.id});
+    let robot = t
+        .call(
+            Method::POST,
+            "/api/v1/tokens",
+            Some(ADMIN),
+            Some(mint("robot")),
+        )
+        .await;
+    let read = t
+        .call(
+            Method::POST,
+            "/api/v1/tokens",
+            Some(ADMIN),
+            Some(mint("read")),
+        )
+        .await;
+    let (robot, read) = (
+        robot.body["token"].as_str().unwrap(),
+        read.body["token"].as_str().unwrap(),
+    );
     let uri = |p: &str| format!("/api/v1/environments/{}/{p}", e.id);
     let snap = json!({"surface": "Table", "observed_at": T0, "items": ["Cup"]});
-    let r = t.call(Method::POST, &uri("snapshots"), Some(robot), Some(snap.clone())).await;
+    let r = t
+        .call(
+            Method::POST,
+            &uri("snapshots"),
+            Some(robot),
+            Some(snap.clone()),
+        )
+        .await;
     assert_eq!(r.status, 201, "{}", r.text);
     let sweep = json!({"observed_at": T0 + M, "surfaces": [{"surface": "Shelf", "items": []}]});
-    assert_eq!(t.call(Method::POST, &uri("sweeps"), Some(robot), Some(sweep)).await.status, 201);
+    assert_eq!(
+        t.call(Method::POST, &uri("sweeps"), Some(robot), Some(sweep))
+            .await
+            .status,
+        201
+    );
     let mv = json!({"item": "Cup", "from": "Table", "to": "Shelf", "at": T0 + 2 * M});
-    let r = t.call(Method::POST, &uri("moves"), Some(robot), Some(mv)).await;
+    let r = t
+        .call(Method::POST, &uri("moves"), Some(robot), Some(mv))
+        .await;
     assert_eq!(r.status, 201, "{}", r.text);
     let req = axum::http::Request::post(uri("snapshots/bulk"))
         .header("authorization", format!("Bearer {robot}"))
-        .body(axum::body::Body::from(format!("{}\n", json!({"surface": "Table", "observed_at": T0 + 3 * M, "items": []}))))
+        .body(axum::body::Body::from(format!(
+            "{}\n",
+            json!({"surface": "Table", "observed_at": T0 + 3 * M, "items": []})
+        )))
         .unwrap();
     assert_eq!(t.raw(req).await.status, 200);
-    assert_problem(&t.call(Method::POST, &uri("snapshots"), Some(read), Some(snap.clone())).await, 403);
-    assert_problem(&t.call(Method::POST, &uri("snapshots"), Some(ADMIN), Some(snap)).await, 401);
+    assert_problem(
+        &t.call(
+            Method::POST,
+            &uri("snapshots"),
+            Some(read),
+            Some(snap.clone()),
+        )
+        .await,
+        403,
+    );
+    assert_problem(
+        &t.call(Method::POST, &uri("snapshots"), Some(ADMIN), Some(snap))
+            .await,
+        401,
+    );
     assert_eq!(t.counts().await.snapshots, 4);
 }
 
@@ -469,18 +734,43 @@ async fn tp_random_per_environment(t: &TestApp) {
     for e in [&one, &two] {
         for (k, s) in surfaces.iter().enumerate() {
             let at = T0 + k as i64 * 7 * M;
-            let r = post(t, e, "snapshots", json!({"surface": s, "observed_at": at, "items": ["x"]})).await;
+            let r = post(
+                t,
+                e,
+                "snapshots",
+                json!({"surface": s, "observed_at": at, "items": ["x"]}),
+            )
+            .await;
             assert_eq!(r.status, 201, "{}", r.text);
-            let r = post(t, e, "snapshots", json!({"surface": s, "observed_at": at + (k as i64 + 1) * 3 * M, "items": []})).await;
+            let r = post(
+                t,
+                e,
+                "snapshots",
+                json!({"surface": s, "observed_at": at + (k as i64 + 1) * 3 * M, "items": []}),
+            )
+            .await;
             assert_eq!(r.status, 201, "{}", r.text);
         }
     }
-    let q = |e: &Env| format!("/api/v1/environments/{}/search?item=x&strategy=tp_random&seed=5&at={}", e.id, T0 + 60 * M);
+    let q = |e: &Env| {
+        format!(
+            "/api/v1/environments/{}/search?item=x&strategy=tp_random&seed=5&at={}",
+            e.id,
+            T0 + 60 * M
+        )
+    };
     let a = t.get(&q(&one)).await;
     let b = t.get(&q(&two)).await;
     let again = t.get(&q(&one)).await;
     assert_eq!(a.status, 200, "{}", a.text);
-    let mus = |r: &Reply| r.body["surfaces"].as_array().unwrap().iter().map(|s| s["mu"].clone()).collect::<Vec<_>>();
+    let mus = |r: &Reply| {
+        r.body["surfaces"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["mu"].clone())
+            .collect::<Vec<_>>()
+    };
     assert_eq!(mus(&a), mus(&again), "deterministic per environment");
     assert_ne!(mus(&a), mus(&b), "two environments must not share draws");
 }

@@ -611,7 +611,10 @@ fn cpu_seconds() -> f64 {
 }
 
 async fn body_of(t: &common::TestApp, uri: &str, encoding: Option<&str>) -> Vec<u8> {
-    let mut b = axum::http::Request::builder().uri(uri);
+    // The admin reads everything (private task data included; docs/access.md).
+    let mut b = axum::http::Request::builder()
+        .uri(uri)
+        .header("authorization", format!("Bearer {}", common::ADMIN));
     if let Some(e) = encoding {
         b = b.header("accept-encoding", e);
     }

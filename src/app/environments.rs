@@ -173,7 +173,12 @@ impl App {
                 }
             }
         }
-        fn add(active: &mut Vec<String>, retired: &mut Vec<String>, field: &str, names: &[String]) -> AppResult<()> {
+        fn add(
+            active: &mut Vec<String>,
+            retired: &mut Vec<String>,
+            field: &str,
+            names: &[String],
+        ) -> AppResult<()> {
             for (i, n) in names.iter().enumerate() {
                 if active.contains(n) {
                     return Err(AppError::invalid(
@@ -186,7 +191,12 @@ impl App {
             }
             Ok(())
         }
-        fn retire(active: &mut Vec<String>, retired: &mut Vec<String>, field: &str, names: &[String]) -> AppResult<()> {
+        fn retire(
+            active: &mut Vec<String>,
+            retired: &mut Vec<String>,
+            field: &str,
+            names: &[String],
+        ) -> AppResult<()> {
             for (i, n) in names.iter().enumerate() {
                 if !active.contains(n) {
                     return Err(AppError::invalid(
@@ -199,18 +209,47 @@ impl App {
             }
             Ok(())
         }
-        add(&mut new.surfaces, &mut new.retired_surfaces, "add_surfaces", &c.add_surfaces)?;
-        retire(&mut new.surfaces, &mut new.retired_surfaces, "retire_surfaces", &c.retire_surfaces)?;
-        add(&mut new.items, &mut new.retired_items, "add_items", &c.add_items)?;
-        retire(&mut new.items, &mut new.retired_items, "retire_items", &c.retire_items)?;
+        add(
+            &mut new.surfaces,
+            &mut new.retired_surfaces,
+            "add_surfaces",
+            &c.add_surfaces,
+        )?;
+        retire(
+            &mut new.surfaces,
+            &mut new.retired_surfaces,
+            "retire_surfaces",
+            &c.retire_surfaces,
+        )?;
+        add(
+            &mut new.items,
+            &mut new.retired_items,
+            "add_items",
+            &c.add_items,
+        )?;
+        retire(
+            &mut new.items,
+            &mut new.retired_items,
+            "retire_items",
+            &c.retire_items,
+        )?;
         if new.surfaces.is_empty() {
-            return Err(AppError::invalid("/retire_surfaces", "at least one surface stays active"));
+            return Err(AppError::invalid(
+                "/retire_surfaces",
+                "at least one surface stays active",
+            ));
         }
         if new.items.is_empty() {
-            return Err(AppError::invalid("/retire_items", "at least one item stays active"));
+            return Err(AppError::invalid(
+                "/retire_items",
+                "at least one item stays active",
+            ));
         }
         if new.surfaces.len() > 1000 || new.items.len() > 1000 {
-            return Err(AppError::invalid("/add_items", "an environment has at most 1000 items and 1000 surfaces"));
+            return Err(AppError::invalid(
+                "/add_items",
+                "an environment has at most 1000 items and 1000 surfaces",
+            ));
         }
         if new != old {
             self.store.update_environment_lists(&old, &new).await?;
@@ -233,7 +272,9 @@ impl App {
         let time = observed_at("observed_at", s.observed_at.as_ref())?;
         let key = idempotency_key.map(|k| (k, token));
         let o = check(&env, "", s.surface, time, s.items, s.learn, key)?;
-        let r = self.store_observations(&env, std::slice::from_ref(&o)).await?;
+        let r = self
+            .store_observations(&env, std::slice::from_ref(&o))
+            .await?;
         let snapshot = r
             .records
             .into_iter()

@@ -149,7 +149,13 @@ fn known_item(env: &EnvironmentRecord, field: &str, item: Option<&str>) -> AppRe
 }
 
 /// A name of the environment, active or retired (the stored models keep both).
-fn any_name(active: &[String], retired: &[String], field: &str, v: &str, what: &str) -> AppResult<String> {
+fn any_name(
+    active: &[String],
+    retired: &[String],
+    field: &str,
+    v: &str,
+    what: &str,
+) -> AppResult<String> {
     if !active.iter().chain(retired).any(|n| n == v) {
         return Err(AppError::invalid(
             field,
@@ -215,7 +221,12 @@ impl App {
             None => None,
             Some(l) => match l.trim().parse::<usize>() {
                 Ok(n) if (1..=500).contains(&n) => Some(n),
-                _ => return Err(AppError::invalid("limit", "must be a whole number from 1 to 500")),
+                _ => {
+                    return Err(AppError::invalid(
+                        "limit",
+                        "must be a whole number from 1 to 500",
+                    ));
+                }
             },
         };
         let (stats, pairs) = self.load_models(id, Some(&item)).await?;
@@ -244,11 +255,23 @@ impl App {
         let env = self.store.get_environment(id).await?;
         let page = validate::page(q.offset, q.limit)?;
         let item = match q.item.as_deref() {
-            Some(i) => Some(any_name(&env.items, &env.retired_items, "item", i, "an item")?),
+            Some(i) => Some(any_name(
+                &env.items,
+                &env.retired_items,
+                "item",
+                i,
+                "an item",
+            )?),
             None => None,
         };
         let surface = match q.surface.as_deref() {
-            Some(s) => Some(any_name(&env.surfaces, &env.retired_surfaces, "surface", s, "a surface")?),
+            Some(s) => Some(any_name(
+                &env.surfaces,
+                &env.retired_surfaces,
+                "surface",
+                s,
+                "a surface",
+            )?),
             None => None,
         };
         let tod = match q.detail.as_deref() {
@@ -290,14 +313,22 @@ impl App {
     pub async fn curve(&self, id: i64, q: CurveQuery) -> AppResult<Curve> {
         let env = self.store.get_environment(id).await?;
         // Retired names keep their models, so their curves stay readable.
-        let item = q.item.as_deref().ok_or_else(|| AppError::invalid("item", "is required"))?;
+        let item = q
+            .item
+            .as_deref()
+            .ok_or_else(|| AppError::invalid("item", "is required"))?;
         let item = any_name(&env.items, &env.retired_items, "item", item, "an item")?;
         let surface = q
             .surface
             .as_deref()
             .ok_or_else(|| AppError::invalid("surface", "is required"))?;
-        let surface =
-            any_name(&env.surfaces, &env.retired_surfaces, "surface", surface, "a surface")?;
+        let surface = any_name(
+            &env.surfaces,
+            &env.retired_surfaces,
+            "surface",
+            surface,
+            "a surface",
+        )?;
         let from = parse_time("from", q.from.as_deref())?;
         let to = parse_time("to", q.to.as_deref())?;
         let points = match q.points.as_deref() {

@@ -225,7 +225,15 @@ impl App {
             }
             let learn = part.learn.or(s.learn);
             let field = format!("surfaces[{i}].");
-            batch.push(check(&env, &field, part.surface, time, part.items, learn, None)?);
+            batch.push(check(
+                &env,
+                &field,
+                part.surface,
+                time,
+                part.items,
+                learn,
+                None,
+            )?);
         }
         let whole: Vec<Validated<'_>> = batch.iter().map(|o| validated(o, time.1)).collect();
         if let Some(k) = IdempotencyKey::of(idempotency_key, token, &whole)? {
@@ -260,8 +268,16 @@ impl App {
             let field = format!("line {}: ", n + 1);
             let time = observed_at(&format!("{field}observed_at"), line.observed_at.as_ref())?;
             let key = raw.map(|r| (r, token));
-            let o = check(&env, &field, line.surface, time, line.items, line.learn, key)
-                .map_err(|e| prefix_other(e, n))?;
+            let o = check(
+                &env,
+                &field,
+                line.surface,
+                time,
+                line.items,
+                line.learn,
+                key,
+            )
+            .map_err(|e| prefix_other(e, n))?;
             all.push(o);
         }
         let mut result = BulkResult::default();

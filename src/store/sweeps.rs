@@ -247,7 +247,8 @@ impl Store {
             }
 
             // Records, in order, many rows per statement; ids come back in insert order.
-            let fresh_idx: Vec<usize> = (0..batch.len()).filter(|&i| replays[i].is_none()).collect();
+            let fresh_idx: Vec<usize> =
+                (0..batch.len()).filter(|&i| replays[i].is_none()).collect();
             let mut ids: Vec<i64> = Vec::with_capacity(n_fresh);
             let mut encoded_items = Vec::with_capacity(n_fresh);
             for &i in &fresh_idx {

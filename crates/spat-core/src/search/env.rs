@@ -177,8 +177,10 @@ impl Environment {
         // as well: applied in place it would undo the move (e.g. mark the moved item gone).
         let moved_after = self.history.as_ref().is_some_and(|h| {
             h[s].iter().any(|e| {
-                matches!(e, SurfaceEvent::MovedOff { .. } | SurfaceEvent::MovedOn { .. })
-                    && snap.time < e.time()
+                matches!(
+                    e,
+                    SurfaceEvent::MovedOff { .. } | SurfaceEvent::MovedOn { .. }
+                ) && snap.time < e.time()
             })
         });
         let late = moved_after
