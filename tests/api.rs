@@ -757,7 +757,9 @@ async fn robot_snapshots(t: &TestApp) {
             Method::POST,
             &url,
             Some(&robot),
-            Some(snap("Shelf", 4_000_000, json!(["Cup", "Cup"]))),
+            // An item listed twice counts once (tests/living_environments.rs); one that is
+            // not the environment's is refused.
+            Some(snap("Shelf", 4_000_000, json!(["Cup", ""]))),
         )
         .await,
         422,

@@ -26,7 +26,10 @@ fn cpu_seconds() -> f64 {
 
 /// What sweep `k` saw on surface `j` (the transport bench's pattern: every third).
 fn seen(k: usize, j: usize) -> Vec<&'static str> {
-    ITEMS.into_iter().filter(|_| (k + j).is_multiple_of(3)).collect()
+    ITEMS
+        .into_iter()
+        .filter(|_| (k + j).is_multiple_of(3))
+        .collect()
 }
 
 async fn env(t: &TestApp, name: &str) -> (i64, String) {
