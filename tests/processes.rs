@@ -395,10 +395,12 @@ async fn metrics_after_training_and_ingest() {
         1.0,
         "{text}"
     );
-    // The ingest counter is exposed per process, one child per way in.
+    // The ingest counter is exposed per process, one child per way in; the three
+    // snapshots above came one by one.
     assert_eq!(kind("spat_snapshots_ingested"), "counter");
-    for via in ["single", "sweep", "bulk"] {
-        assert!(one("spat_snapshots_ingested_total", "via", via) >= 0.0);
+    assert_eq!(one("spat_snapshots_ingested_total", "via", "single"), 3.0, "{text}");
+    for via in ["sweep", "bulk"] {
+        assert_eq!(one("spat_snapshots_ingested_total", "via", via), 0.0, "{text}");
     }
 }
 
