@@ -454,7 +454,7 @@ async fn lifecycle(t: TestApp) {
             )
             .await;
         assert_problem(&r, 422);
-        assert_eq!(r.body["field"], field, "{body}");
+        assert_eq!(r.body["field"], format!("/{field}"), "{body}");
     }
     let list = t.get("/api/v1/tokens").await;
     assert_eq!(list.body, json!([]));

@@ -207,7 +207,7 @@ async fn crowd_flow(t: &TestApp) {
         )
         .await;
     assert_problem(&off, 422);
-    assert_eq!(off.body["field"], "pose");
+    assert_eq!(off.body["field"], "/pose");
     assert_problem(
         &t.call(
             Method::POST,
@@ -490,10 +490,7 @@ async fn bad_input_is_rejected_and_not_stored(t: &TestApp) {
         .await;
     assert_problem(&r, 422);
     assert!(
-        r.body["field"]
-            .as_str()
-            .unwrap()
-            .contains("surface[1].name"),
+        r.body["field"].as_str().unwrap().contains("surface/1/name"),
         "{}",
         r.text
     );
@@ -582,7 +579,7 @@ async fn import_is_all_or_nothing(t: &TestApp) {
         .admin_post(&url, json!([good("u1"), good("u2"), bad]))
         .await;
     assert_problem(&r, 422);
-    assert_eq!(r.body["field"], "[2].placements[1].pose");
+    assert_eq!(r.body["field"], "/2/placements/1/pose");
     assert_eq!(t.counts().await.placements, 0);
     assert_eq!(t.counts().await.sessions, 0);
     // Unauthenticated, unknown task, unknown configuration, repeated seq.

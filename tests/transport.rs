@@ -449,7 +449,7 @@ async fn sweeps_replay_single_snapshots(t: &common::TestApp) {
         )
         .await;
     common::assert_problem(&bad, 422);
-    assert_eq!(bad.body["field"], "surfaces[1].surface", "{}", bad.text);
+    assert_eq!(bad.body["field"], "/surfaces/1/surface", "{}", bad.text);
     let wrong = t
         .call(
             Method::POST,

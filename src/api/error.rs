@@ -3,31 +3,16 @@
 //! not JSON, too large, malformed; rate limits).
 
 use crate::app::AppError;
+use crate::app::error::pointer;
 use crate::store::StoreError;
 use axum::body::Bytes;
 use axum::extract::{FromRequest, Request};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::de::DeserializeOwned;
-use serde::{Deserialize, Serialize};
-use utoipa::ToSchema;
 
-/// An RFC 9457 problem document.
-#[derive(Debug, Clone, Serialize, Deserialize, ToSchema, PartialEq)]
-pub struct Problem {
-    /// A URI naming the problem type.
-    #[serde(rename = "type")]
-    pub problem_type: String,
-    pub title: String,
-    pub status: u16,
-    pub detail: String,
-    /// The request field the problem is about, as a JSON pointer-like path, when known.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub field: Option<String>,
-    /// The request's id (`X-Request-Id`), to quote when reporting a problem.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub request_id: Option<String>,
-}
+/// The RFC 9457 problem document, shared with every transport (`app/error.rs`).
+pub use crate::app::error::Problem;
 
 tokio::task_local! {
     /// The id of the request being served (set by the request-id layer in `api/mod.rs`).
@@ -91,19 +76,14 @@ impl ApiError {
         self
     }
 
+    /// The problem document; `field` as a JSON pointer whatever form it was given in.
     pub fn problem(&self) -> Problem {
-        Problem {
-            problem_type: format!("https://spat.dev/problems/{}", self.kind),
-            title: self
-                .status
-                .canonical_reason()
-                .unwrap_or("Error")
-                .to_string(),
-            status: self.status.as_u16(),
-            detail: self.detail.clone(),
-            field: self.field.clone(),
-            request_id: current_request_id(),
+        let mut p = Problem::new(self.kind, self.status.as_u16(), self.detail.clone());
+        if let Some(f) = &self.field {
+            p = p.with_field(f);
         }
+        p.request_id = current_request_id();
+        p
     }
 }
 
@@ -140,23 +120,18 @@ impl IntoResponse for ApiError {
 }
 
 impl From<AppError> for ApiError {
+    /// The status, type and field come from the application's own mapping
+    /// ([`AppError::problem`]), so REST and rosbridge present an error alike.
     fn from(e: AppError) -> Self {
-        use StatusCode as S;
-        match e {
-            AppError::NotFound(d) => ApiError::not_found(d),
-            AppError::Invalid { field, detail } => ApiError::invalid(field, detail),
-            AppError::Unprocessable { kind, detail } => {
-                ApiError::new(S::UNPROCESSABLE_ENTITY, kind, detail)
-            }
-            AppError::BadRequest(d) => ApiError::bad_request(d),
-            AppError::Conflict(d) => ApiError::conflict(d),
-            AppError::Unauthorized(d) => ApiError::unauthorized(d),
-            AppError::Forbidden(d) => ApiError::new(S::FORBIDDEN, "forbidden", d),
-            AppError::TooLarge(d) => ApiError::new(S::PAYLOAD_TOO_LARGE, "body-too-large", d),
-            AppError::Unavailable { kind, detail } => {
-                ApiError::new(S::SERVICE_UNAVAILABLE, kind, detail)
-            }
-            AppError::Internal(d) => ApiError::internal(d),
+        let (kind, status) = e.kind_and_status();
+        ApiError {
+            status: StatusCode::from_u16(status).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR),
+            kind,
+            detail: e.detail().to_string(),
+            field: match &e {
+                AppError::Invalid { field, .. } => Some(pointer(field)),
+                _ => None,
+            },
         }
     }
 }
@@ -221,34 +196,52 @@ pub async fn read_body<S: Send + Sync>(req: Request, state: &S) -> ApiResult<Byt
     })
 }
 
-/// Parses JSON, naming the position and reason of the first error.
+/// Parses JSON, naming the position and reason of the first error; a value of the wrong
+/// shape names its field as a JSON pointer (`/rooms/0/surface/1/position/x`).
 pub fn parse_json<T: DeserializeOwned>(bytes: &[u8]) -> ApiResult<T> {
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(ApiError::bad_request("the request body is empty"));
     }
-    serde_json::from_slice(bytes).map_err(|e| {
-        let kind = if e.is_data() {
-            "invalid-field"
-        } else {
-            "malformed-json"
-        };
-        let status = if e.is_data() {
-            StatusCode::UNPROCESSABLE_ENTITY
-        } else {
-            StatusCode::BAD_REQUEST
-        };
-        let mut err = ApiError::new(status, kind, e.to_string());
-        if let Some(field) = field_of(&e.to_string()) {
-            err.field = Some(field);
-        }
-        err
-    })
+    let mut de = serde_json::Deserializer::from_slice(bytes);
+    let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = json_pointer(e.path());
+        decode_error(path, e.into_inner())
+    })?;
+    // Trailing characters after the value are a syntax error like any other.
+    de.end().map_err(|e| decode_error(String::new(), e))?;
+    Ok(value)
 }
 
-/// Pulls the field name out of serde's "missing field `x`" / "unknown field `x`" messages.
-fn field_of(msg: &str) -> Option<String> {
-    let start = msg.find('`')?;
-    let rest = &msg[start + 1..];
-    let end = rest.find('`')?;
-    Some(rest[..end].to_string())
+/// A body that is not JSON is a 400; JSON of the wrong shape a 422 naming the field.
+fn decode_error(path: String, e: serde_json::Error) -> ApiError {
+    if !e.is_data() {
+        return ApiError::new(StatusCode::BAD_REQUEST, "malformed-json", e.to_string());
+    }
+    let msg = e.to_string();
+    // A missing member is reported at the object that lacks it: name the member.
+    let field = match msg
+        .strip_prefix("missing field `")
+        .and_then(|r| r.split_once('`'))
+    {
+        Some((name, _)) => format!("{path}/{}", escape(name)),
+        None => path,
+    };
+    ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "invalid-field", msg).with_field(field)
+}
+
+/// serde's path to a value as a JSON pointer (RFC 6901).
+fn json_pointer(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    path.iter()
+        .filter_map(|s| match s {
+            Segment::Seq { index } => Some(format!("/{index}")),
+            Segment::Map { key } => Some(format!("/{}", escape(key))),
+            Segment::Enum { .. } | Segment::Unknown => None,
+        })
+        .collect()
+}
+
+/// Escapes one pointer segment (`~` → `~0`, `/` → `~1`).
+fn escape(segment: &str) -> String {
+    segment.replace('~', "~0").replace('/', "~1")
 }

@@ -187,8 +187,8 @@ fn complete(doc: &mut Value) {
             "status": {"type": "integer", "format": "int32", "minimum": 100, "maximum": 599},
             "detail": {"type": "string", "description": "What went wrong, for a human."},
             "field": {"type": ["string", "null"],
-                "description": "The request field the problem is about, as a JSON pointer into the body or the name of the parameter, when known.",
-                "example": "/rooms/0/surfaces/1/name"},
+                "description": "The request field the problem is about, when known: a JSON pointer (RFC 6901) into the request's input. Body members and array elements as in the body (`/configurations/0/rooms/1/surface/2/name`, `/items/2`), the lines of an NDJSON body counted from 0 like array elements (`/3/surface`), query parameters and headers as one segment named as documented (`/limit`, `/at`, `/Idempotency-Key`); the empty string is the whole body.",
+                "example": "/configurations/0/rooms/0/surface/1/name"},
             "request_id": {"type": ["string", "null"], "description": "The request id (the `X-Request-Id` response header), when one was assigned."}
         },
         "additionalProperties": true

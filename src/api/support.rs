@@ -17,8 +17,7 @@ pub fn bearer(headers: &HeaderMap) -> Option<&str> {
         .get(axum::http::header::AUTHORIZATION)?
         .to_str()
         .ok()?;
-    let (scheme, token) = v.split_once(' ')?;
-    scheme.eq_ignore_ascii_case("bearer").then(|| token.trim())
+    crate::app::validate::bearer_credential(v)
 }
 
 /// A token-bucket rate limiter keyed by string (session id, client address).

@@ -4,7 +4,7 @@
 use super::error::{ApiJson, ApiResult};
 use super::support::{PageQuery, Paged};
 use super::{Admin, AppState};
-use crate::app::worlds::{NewConfiguration, NewItem, NewWorld};
+use crate::app::worlds::{NewConfiguration, NewItem, NewWorld, WorldView};
 use crate::store::{ConfigurationRecord, ItemRecord, WorldRecord};
 use axum::Json;
 use axum::extract::{Path, Query, State};
@@ -32,13 +32,14 @@ pub async fn list_worlds(
     Ok(Json(st.app.list_worlds(q.page()?).await?))
 }
 
-/// Read a world.
+/// Read a world with every configuration's layout, in the shape `POST /api/v1/worlds`
+/// takes back.
 #[utoipa::path(get, path = "/api/v1/worlds/{id}", tag = "worlds", params(("id" = i64, Path)),
-    responses((status = 200, body = WorldRecord)))]
+    responses((status = 200, body = WorldView)))]
 pub async fn get_world(
     State(st): State<AppState>,
     Path(id): Path<i64>,
-) -> ApiResult<Json<WorldRecord>> {
+) -> ApiResult<Json<WorldView>> {
     Ok(Json(st.app.get_world(id).await?))
 }
 

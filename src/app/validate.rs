@@ -359,3 +359,10 @@ mod time_tests {
         }
     }
 }
+
+/// The token of an `Authorization: Bearer <token>` credential (scheme case-insensitive),
+/// as every transport receives it; None for another scheme or a malformed value.
+pub fn bearer_credential(authorization: &str) -> Option<&str> {
+    let (scheme, token) = authorization.split_once(' ')?;
+    scheme.eq_ignore_ascii_case("bearer").then(|| token.trim())
+}

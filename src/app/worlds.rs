@@ -4,25 +4,151 @@ use super::validate::{self, footprint, name};
 use super::{AdminGrant, App, AppError, AppResult, Paged};
 use crate::store::{ConfigurationRecord, ItemRecord, Page, WorldRecord};
 use serde::{Deserialize, Serialize};
-use spat_core::model::{Footprint, Layout};
+use spat_core::geometry::Pose;
+use spat_core::model::{Footprint, Layout, Poi, Room, Surface};
 use std::collections::HashSet;
 use utoipa::ToSchema;
 
-/// A world configuration to create: a name and the thesis's layout JSON.
+/// Footprint of a surface posted without one (thesis §4.2.2 gives none): 1 m × 1 m. The
+/// placement check of a crowd placement (it must lie on its surface) uses it.
+pub const DEFAULT_SURFACE_FOOTPRINT: Footprint = Footprint {
+    width: 1.0,
+    depth: 1.0,
+};
+/// Footprint of a POI posted without one: 0.1 m × 0.1 m (only drawn; no check uses it).
+pub const DEFAULT_POI_FOOTPRINT: Footprint = Footprint {
+    width: 0.1,
+    depth: 0.1,
+};
+/// Type of a POI posted without one: its datasets are built per type (Alg. 2), so
+/// untyped POIs share the one type `poi`.
+pub const DEFAULT_POI_TYPE: &str = "poi";
+/// Name of the configuration of a world posted as one bare thesis layout.
+pub const DEFAULT_CONFIGURATION: &str = "default";
+
+/// A point of interest as the thesis writes it (`name`, `position`); `type` and
+/// `footprint` are optional.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct PoiInput {
+    pub name: String,
+    /// The POI type datasets are built over (default `poi`).
+    #[serde(rename = "type", default, skip_serializing_if = "Option::is_none")]
+    pub poi_type: Option<String>,
+    /// Pose in the surface frame.
+    pub position: Pose,
+    /// Default 0.1 m × 0.1 m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub footprint: Option<Footprint>,
+}
+
+/// A surface as the thesis writes it; `footprint` optional.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct SurfaceInput {
+    pub name: String,
+    /// Pose in the room frame.
+    pub position: Pose,
+    /// Default 1 m × 1 m; crowd placements must lie on it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub footprint: Option<Footprint>,
+    #[serde(default)]
+    pub poi: Vec<PoiInput>,
+}
+
+/// A room (area) as the thesis writes it.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct RoomInput {
+    pub name: String,
+    /// Pose in the world frame.
+    pub position: Pose,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub footprint: Option<Footprint>,
+    #[serde(default)]
+    pub surface: Vec<SurfaceInput>,
+}
+
+impl RoomInput {
+    fn into_room(self) -> Room {
+        Room {
+            name: self.name,
+            position: self.position,
+            footprint: self.footprint,
+            surface: self
+                .surface
+                .into_iter()
+                .map(|s| Surface {
+                    name: s.name,
+                    position: s.position,
+                    footprint: s.footprint.unwrap_or(DEFAULT_SURFACE_FOOTPRINT),
+                    poi: s
+                        .poi
+                        .into_iter()
+                        .map(|p| Poi {
+                            name: p.name,
+                            poi_type: p.poi_type.unwrap_or_else(|| DEFAULT_POI_TYPE.into()),
+                            position: p.position,
+                            footprint: p.footprint.unwrap_or(DEFAULT_POI_FOOTPRINT),
+                        })
+                        .collect(),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// A world configuration to create: a name and the thesis's layout JSON (`rooms` →
+/// `surface` → `poi`). An `id` (as `GET` returns it) is ignored.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 pub struct NewConfiguration {
     pub name: String,
-    #[serde(flatten)]
-    pub layout: Layout,
+    pub rooms: Vec<RoomInput>,
 }
 
-/// A world to create, with at least one configuration.
+impl NewConfiguration {
+    fn layout(self) -> (String, Layout) {
+        let rooms = self.rooms.into_iter().map(RoomInput::into_room).collect();
+        (self.name, Layout { rooms })
+    }
+}
+
+/// A world to create: a name and its configurations, or the thesis's world JSON (one
+/// configuration's `rooms`, optionally with a `name`). What `GET /api/v1/worlds/{id}`
+/// returns can be posted back as is (`id`, `created_at` and the configurations' ids are
+/// ignored).
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 pub struct NewWorld {
-    pub name: String,
+    /// Required with `configurations`; for a bare thesis layout the default is
+    /// `World <first 8 hex digits of the layout's SHA-256>`, so posting the same layout
+    /// twice is a conflict.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
     #[serde(default)]
     pub description: String,
-    pub configurations: Vec<NewConfiguration>,
+    /// One or more configurations (the thesis's crowd study has 16).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub configurations: Option<Vec<NewConfiguration>>,
+    /// The thesis's world JSON: one configuration, named `default`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rooms: Option<Vec<RoomInput>>,
+}
+
+/// A world as `GET /api/v1/worlds/{id}` returns it: every configuration with its layout,
+/// in the shape `POST /api/v1/worlds` takes.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema, PartialEq)]
+pub struct WorldView {
+    pub id: i64,
+    pub name: String,
+    pub description: String,
+    /// Epoch milliseconds.
+    pub created_at: i64,
+    pub configurations: Vec<ConfigurationView>,
+}
+
+/// One configuration of a [`WorldView`]: its id, name and the thesis layout.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema, PartialEq)]
+pub struct ConfigurationView {
+    pub id: i64,
+    pub name: String,
+    pub rooms: Vec<Room>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
@@ -33,32 +159,69 @@ pub struct NewItem {
 }
 
 impl App {
-    /// Creates a world with its configurations.
+    /// Creates a world with its configurations (or from one bare thesis layout).
     pub async fn create_world(&self, _: &AdminGrant, w: NewWorld) -> AppResult<WorldRecord> {
-        name("name", &w.name)?;
         validate::description(&w.description)?;
-        if w.configurations.is_empty() || w.configurations.len() > 1000 {
+        // Paths of layout errors follow the body: `/rooms/…` for a bare thesis layout.
+        let bare = w.rooms.is_some();
+        let (world_name, configurations) = match (w.configurations, w.rooms) {
+            (Some(_), Some(_)) => {
+                return Err(AppError::invalid(
+                    "/rooms",
+                    "give either `configurations` or one layout's `rooms`, not both",
+                ));
+            }
+            (None, None) => {
+                return Err(AppError::invalid(
+                    "/configurations",
+                    "a world needs `configurations` (or the thesis's `rooms`)",
+                ));
+            }
+            (Some(c), None) => {
+                let name = w
+                    .name
+                    .ok_or_else(|| AppError::invalid("/name", "a world needs a name"))?;
+                (name, c.into_iter().map(NewConfiguration::layout).collect())
+            }
+            (None, Some(rooms)) => {
+                let (_, layout) = NewConfiguration {
+                    name: DEFAULT_CONFIGURATION.into(),
+                    rooms,
+                }
+                .layout();
+                let name = match w.name {
+                    Some(n) => n,
+                    None => default_world_name(&layout)?,
+                };
+                (name, vec![(DEFAULT_CONFIGURATION.to_string(), layout)])
+            }
+        };
+        name("/name", &world_name)?;
+        if configurations.is_empty() || configurations.len() > 1000 {
             return Err(AppError::invalid(
-                "configurations",
+                "/configurations",
                 "a world needs 1 to 1000 configurations",
             ));
         }
         let mut seen = HashSet::new();
-        let mut configs = Vec::with_capacity(w.configurations.len());
-        for (i, c) in w.configurations.into_iter().enumerate() {
-            name(&format!("configurations[{i}].name"), &c.name)?;
-            if !seen.insert(c.name.clone()) {
+        for (i, (cname, layout)) in configurations.iter().enumerate() {
+            name(&format!("configurations[{i}].name"), cname)?;
+            if !seen.insert(cname.clone()) {
                 return Err(AppError::invalid(
                     format!("configurations[{i}].name"),
                     "is used twice",
                 ));
             }
-            validate::layout(&format!("configurations[{i}]"), &c.layout)?;
-            configs.push((c.name, c.layout));
+            let at = if bare {
+                String::new()
+            } else {
+                format!("configurations[{i}]")
+            };
+            validate::layout(&at, layout)?;
         }
         Ok(self
             .store
-            .create_world(&w.name, &w.description, &configs)
+            .create_world(&world_name, &w.description, &configurations)
             .await?)
     }
 
@@ -67,8 +230,27 @@ impl App {
         Ok(Paged::new(items, total, page))
     }
 
-    pub async fn get_world(&self, id: i64) -> AppResult<WorldRecord> {
-        Ok(self.store.get_world(id).await?)
+    /// A world with every configuration's layout (see [`WorldView`]).
+    pub async fn get_world(&self, id: i64) -> AppResult<WorldView> {
+        let world = self.store.get_world(id).await?;
+        let configurations = self
+            .store
+            .list_configurations(id)
+            .await?
+            .into_iter()
+            .map(|c| ConfigurationView {
+                id: c.id,
+                name: c.name,
+                rooms: c.layout.rooms,
+            })
+            .collect();
+        Ok(WorldView {
+            id: world.id,
+            name: world.name,
+            description: world.description,
+            created_at: world.created_at,
+            configurations,
+        })
     }
 
     /// Deletes a world, its configurations, tasks and their placements.
@@ -82,11 +264,12 @@ impl App {
         world_id: i64,
         c: NewConfiguration,
     ) -> AppResult<ConfigurationRecord> {
-        name("name", &c.name)?;
-        validate::layout("", &c.layout)?;
+        let (cname, layout) = c.layout();
+        name("name", &cname)?;
+        validate::layout("", &layout)?;
         Ok(self
             .store
-            .add_configuration(world_id, &c.name, &c.layout)
+            .add_configuration(world_id, &cname, &layout)
             .await?)
     }
 
@@ -110,4 +293,13 @@ impl App {
         let (items, total) = self.store.list_items(page).await?;
         Ok(Paged::new(items, total, page))
     }
+}
+
+/// `World <8 hex digits>`: the start of the SHA-256 of the layout's JSON.
+fn default_world_name(layout: &Layout) -> AppResult<String> {
+    use sha2::{Digest, Sha256};
+    let json = serde_json::to_vec(layout)
+        .map_err(|e| AppError::internal(format!("a layout did not serialise: {e}")))?;
+    let digest = Sha256::digest(&json);
+    Ok(format!("World {}", hex::encode(&digest[..4])))
 }

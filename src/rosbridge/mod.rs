@@ -16,7 +16,6 @@ pub mod protocol;
 pub mod services;
 pub mod topics;
 
-use crate::api::error::ApiError;
 use crate::app::{App, AppError};
 use axum::Router;
 use axum::extract::State;
@@ -24,7 +23,7 @@ use axum::extract::ws::WebSocketUpgrade;
 use axum::http::HeaderMap;
 use axum::response::Response;
 use axum::routing::get;
-use serde_json::{Value, json};
+use serde_json::Value;
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -72,7 +71,11 @@ pub fn routes<S: Clone + Send + Sync + 'static>(
 }
 
 async fn upgrade(State(b): State<Bridge>, headers: HeaderMap, ws: WebSocketUpgrade) -> Response {
-    let token = crate::api::support::bearer(&headers).map(str::to_string);
+    let token = headers
+        .get(axum::http::header::AUTHORIZATION)
+        .and_then(|v| v.to_str().ok())
+        .and_then(crate::app::validate::bearer_credential)
+        .map(str::to_string);
     // The socket's own limit sits above ours, so an oversized message is answered with a
     // `status` error instead of a closed connection.
     let hard = b.config.max_message.saturating_mul(4);
@@ -83,21 +86,13 @@ async fn upgrade(State(b): State<Bridge>, headers: HeaderMap, ws: WebSocketUpgra
 
 /// A rosbridge `status` error for an application error, with the REST problem document.
 pub fn status_of(e: &AppError, id: Option<&str>) -> Value {
-    let problem = ApiError::from(e.clone()).problem();
+    let problem = e.problem();
     let msg = problem.detail.clone();
     protocol::status("error", id, &msg, serde_json::to_value(problem).ok())
 }
 
 /// A `status` error of the bridge itself (`kind` as the REST problem types name it).
 pub fn status_error(kind: &'static str, status: u16, id: Option<&str>, detail: &str) -> Value {
-    let problem = json!({
-        "type": format!("https://spat.dev/problems/{kind}"),
-        "title": axum::http::StatusCode::from_u16(status)
-            .ok()
-            .and_then(|s| s.canonical_reason())
-            .unwrap_or("Error"),
-        "status": status,
-        "detail": detail,
-    });
-    protocol::status("error", id, detail, Some(problem))
+    let problem = crate::app::error::Problem::new(kind, status, detail);
+    protocol::status("error", id, detail, serde_json::to_value(problem).ok())
 }
