@@ -270,7 +270,11 @@ async fn readme_curl_examples_do_what_they_say() {
         .map(|s| {
             (
                 s["item"].as_str().unwrap().to_string(),
-                s["reference"].as_str().unwrap().to_string(),
+                s["reference"]
+                    .as_str()
+                    .or_else(|| s["reference"]["name"].as_str())
+                    .unwrap_or_else(|| panic!("a step's reference: {s}"))
+                    .to_string(),
             )
         })
         .collect();
