@@ -272,7 +272,18 @@ async fn fuzz(url: &str, backend: &str) {
             format!("[[operations]]\n{how}-path-regex = '{re}'\nheaders = {{ Authorization = \"Bearer {token}\" }}\n")
         })
         .collect();
+    // positive_data_acceptance: a schema-valid request may still be refused for what no
+    // JSON Schema can state — a snapshot naming a surface the environment lacks, a name
+    // used twice in a layout (422), a task or world that is not there (404), a name that
+    // exists already or an unfinished session (409), an unknown credential (401) or one
+    // that may not do this (403), a stale ETag (412), the per-token limit (429). Each is
+    // checked only where the operation documents it (status_code_conformance covers the
+    // rest); 5xx is never accepted.
+    let text = format!(
+        "[checks.positive_data_acceptance]\nexpected-statuses = [\"2xx\", \"304\", \"401\", \"403\", \"404\", \"409\", \"412\", \"422\", \"429\"]\n\n{text}"
+    );
     std::fs::write(&config, text).unwrap();
+    let move_log = dir.path().join("moves.log");
     let hooks = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/python");
     let out = Command::new(python())
         // Schemathesis keeps a cache in its working directory: the temporary one.
@@ -282,16 +293,13 @@ async fn fuzz(url: &str, backend: &str) {
         .env("SPAT_BASE", &base)
         .env("SPAT_ADMIN", ADMIN)
         .env("SPAT_FIXTURES", fixtures.to_string())
+        .env("SPAT_MOVE_LOG", &move_log)
         .args(["-m", "schemathesis.cli", "--config-file"])
         .arg(&config)
         .arg("run")
         .arg(&doc)
         .args(["--url", &base])
         .args(["--checks", "all"])
-        // Schema-valid bodies that break a rule no JSON Schema can state (a snapshot
-        // naming a surface the environment lacks, a name used twice in a layout) are
-        // rightly a 422; that check would call them failures.
-        .args(["--exclude-checks", "positive_data_acceptance"])
         .args(["--phases", "examples,coverage,fuzzing,stateful"])
         // Server-Sent Event streams never end, so a fuzzer's request would only time out;
         // tests/transport.rs drives them.
@@ -311,6 +319,14 @@ async fn fuzz(url: &str, backend: &str) {
         }
     }
     eprintln!("schemathesis on {backend}:\n{stdout}");
+    let refused_moves = std::fs::read_to_string(&move_log).unwrap_or_default();
+    eprintln!(
+        "refused robot moves on {backend} (first 5 of {}):",
+        refused_moves.lines().count()
+    );
+    for line in refused_moves.lines().take(5) {
+        eprintln!("  {line}");
+    }
     eprintln!("2xx per write operation on {backend}:");
     for (op, n) in &counts {
         eprintln!("  {n:>6}  {op}");

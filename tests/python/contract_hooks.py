@@ -138,3 +138,17 @@ def before_add_examples(context, examples):
             kwargs["body"] = body
             kwargs["media_type"] = "application/json"
         examples.append(op.Case(**kwargs))
+
+
+@schemathesis.hook
+def after_call(context, case, response):
+    """Keeps the refused robot moves (status and problem) for the test to print: the move
+    is the write most sensitive to what the fuzzer stored before it."""
+    log = os.environ.get("SPAT_MOVE_LOG")
+    if not log or not case.operation.path.endswith("/moves") or response.status_code < 400:
+        return
+    if response.status_code == 401:
+        return  # the auth checks take the token away on purpose
+    with open(log, "a") as f:
+        f.write(json.dumps({"status": response.status_code, "body": case.body,
+                            "problem": response.text[:300]}, default=str) + "\n")
