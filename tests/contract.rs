@@ -324,7 +324,10 @@ async fn fuzz(url: &str, backend: &str) {
         "refused robot moves on {backend} (first 5 of {}):",
         refused_moves.lines().count()
     );
-    for line in refused_moves.lines().take(5) {
+    // The hook's own example first (it is marked `ours`), then what the fuzzer made.
+    let mut lines: Vec<&str> = refused_moves.lines().collect();
+    lines.sort_by_key(|l| !l.contains("\"ours\": true"));
+    for line in lines.iter().take(5) {
         eprintln!("  {line}");
     }
     eprintln!("2xx per write operation on {backend}:");

@@ -193,6 +193,26 @@ fn complete(doc: &mut Value) {
         },
         "additionalProperties": true
     });
+    // Every time a response carries is epoch milliseconds (UTC): say so on each, so a
+    // client needs no guess. (Times taken as input are `TimeInput`: epoch ms or RFC 3339.)
+    for (_, v) in schemas.as_object_mut().into_iter().flatten() {
+        let props = v.get_mut("properties").and_then(Value::as_object_mut);
+        for (k, p) in props.into_iter().flatten() {
+            let time_like =
+                k.ends_with("_at") || matches!(k.as_str(), "at" | "first_seen" | "last_seen");
+            let millis = p["$ref"] == "#/components/schemas/i64"
+                || p["type"] == "integer"
+                || p["type"] == json!(["integer", "null"]);
+            let said = p["description"]
+                .as_str()
+                .is_some_and(|d| d.to_ascii_lowercase().contains("epoch"));
+            if time_like && millis && !said {
+                let d = p["description"].as_str().unwrap_or("").trim().to_string();
+                let sep = if d.is_empty() { "" } else { " " };
+                p["description"] = json!(format!("{d}{sep}Epoch milliseconds (UTC)."));
+            }
+        }
+    }
     // Names follow `app/validate.rs::name`: 1–200 characters, not blank, no control
     // characters.
     for (k, v) in schemas.as_object_mut().into_iter().flatten() {

@@ -145,10 +145,14 @@ def after_call(context, case, response):
     """Keeps the refused robot moves (status and problem) for the test to print: the move
     is the write most sensitive to what the fuzzer stored before it."""
     log = os.environ.get("SPAT_MOVE_LOG")
-    if not log or not case.operation.path.endswith("/moves") or response.status_code < 400:
+    if not log or not case.operation.path.endswith("/moves"):
         return
-    if response.status_code == 401:
-        return  # the auth checks take the token away on purpose
+    f = fixtures()
+    ours = isinstance(case.body, dict) and case.body.get("from") == f["surfaces"][0]
+    if (response.status_code < 400 or response.status_code in (400, 401, 405)) and not ours:
+        return  # bad ids, taken tokens and other methods are probed on purpose
     with open(log, "a") as f:
-        f.write(json.dumps({"status": response.status_code, "body": case.body,
+        f.write(json.dumps({"status": response.status_code, "body": case.body, "ours": ours,
+                            "headers": {k: v for k, v in (case.headers or {}).items()},
+                            "path": case.path_parameters,
                             "problem": response.text[:300]}, default=str) + "\n")
