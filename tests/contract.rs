@@ -136,7 +136,7 @@ async fn write_successes(server: &Server) -> BTreeMap<String, u64> {
             continue;
         }
         let op = format!("{method} {route}");
-        if !WRITES.contains(&op.as_str()) && !WRITES_PRINTED.contains(&op.as_str()) {
+        if !WRITES.contains(&op.as_str()) {
             continue;
         }
         if !status.starts_with('2') {
@@ -364,11 +364,8 @@ const WRITES: &[&str] = &[
     "DELETE /api/v1/tasks/{id}/pins/{item}",
     "POST /api/v1/environments",
     "POST /api/v1/environments/{id}/snapshots",
+    "POST /api/v1/environments/{id}/moves",
 ];
-
-/// Counted and printed, not yet required: the example move is answered 422 in the run
-/// (it succeeds when sent alone); the cause is still open.
-const WRITES_PRINTED: &[&str] = &["POST /api/v1/environments/{id}/moves"];
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn schemathesis_finds_nothing_on_sqlite() {

@@ -129,15 +129,27 @@ def examples_for(method, path, f):
     return table.get((method, path), [])
 
 
+# The fixtures are made now, as schemathesis loads this module, and not the first time an
+# operation asks for examples: they train a template, and schemathesis charges the time an
+# operation spends producing its examples to that operation's share of --max-time. An
+# operation whose share ran out keeps only the examples produced so far, so the one that
+# happened to make the fixtures lost its valid example (it was the robot move's).
+fixtures()
+
+
 @schemathesis.hook
 def before_add_examples(context, examples):
     op = context.operation
+    ours = []
     for params, headers, body in examples_for(op.method.upper(), op.path, fixtures()):
         kwargs = {"path_parameters": params, "headers": dict(headers)}
         if body is not None:
             kwargs["body"] = body
             kwargs["media_type"] = "application/json"
-        examples.append(op.Case(**kwargs))
+        ours.append(op.Case(**kwargs))
+    # First in the list, so a share that runs out while the schema's own examples are
+    # produced still keeps them.
+    examples[:0] = ours
 
 
 @schemathesis.hook
@@ -147,8 +159,7 @@ def after_call(context, case, response):
     log = os.environ.get("SPAT_MOVE_LOG")
     if not log or not case.operation.path.endswith("/moves"):
         return
-    f = fixtures()
-    ours = isinstance(case.body, dict) and case.body.get("from") == f["surfaces"][0]
+    ours = isinstance(case.body, dict) and case.body.get("from") == fixtures()["surfaces"][0]
     if (response.status_code < 400 or response.status_code in (400, 401, 405)) and not ours:
         return  # bad ids, taken tokens and other methods are probed on purpose
     with open(log, "a") as f:
