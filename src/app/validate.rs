@@ -319,6 +319,13 @@ fn rfc3339_ms(s: &str) -> Option<i64> {
     Some(secs * 1000 + ms)
 }
 
+/// The token of an `Authorization: Bearer <token>` credential (scheme case-insensitive),
+/// as every transport receives it; None for another scheme or a malformed value.
+pub fn bearer_credential(authorization: &str) -> Option<&str> {
+    let (scheme, token) = authorization.split_once(' ')?;
+    scheme.eq_ignore_ascii_case("bearer").then(|| token.trim())
+}
+
 #[cfg(test)]
 mod time_tests {
     use super::*;
@@ -358,11 +365,4 @@ mod time_tests {
             }
         }
     }
-}
-
-/// The token of an `Authorization: Bearer <token>` credential (scheme case-insensitive),
-/// as every transport receives it; None for another scheme or a malformed value.
-pub fn bearer_credential(authorization: &str) -> Option<&str> {
-    let (scheme, token) = authorization.split_once(' ')?;
-    scheme.eq_ignore_ascii_case("bearer").then(|| token.trim())
 }
