@@ -232,9 +232,8 @@ async fn readme_curl_examples_do_what_they_say() {
     let (first, retry) = (calls[2].json(), calls[6].json());
     assert_eq!(first["id"], retry["id"], "{first} / {retry}");
     assert_eq!(retry["seq"], 0);
-    assert_eq!(
+    assert!(
         calls[7].json()["completed_at"].is_i64(),
-        true,
         "{}",
         calls[7].body
     );
