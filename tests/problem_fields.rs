@@ -3,6 +3,8 @@
 //! field as `/…`, and a set of known mistakes name exactly the member, element, query
 //! parameter or header at fault. Thesis-format worlds (§4.2.2) post as the thesis writes
 //! them, and a world read back posts again as is. Both backends.
+// The thesis's world example (§4.2.2) writes a bed's heading as -3.14, not π.
+#![allow(clippy::approx_constant)]
 
 mod common;
 
