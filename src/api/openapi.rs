@@ -189,12 +189,32 @@ fn complete(doc: &mut Value) {
             "status": {"type": "integer", "format": "int32", "minimum": 100, "maximum": 599},
             "detail": {"type": "string", "description": "What went wrong, for a human."},
             "field": {"type": ["string", "null"],
-                "description": "The request field the problem is about, as a JSON pointer into the body or the name of the parameter, when known.",
-                "example": "/rooms/0/surfaces/1/name"},
+                "description": "The request field the problem is about, when known: a JSON pointer (RFC 6901) into the request's input. Body members and array elements as in the body (`/configurations/0/rooms/1/surface/2/name`, `/items/2`), the lines of an NDJSON body counted from 0 like array elements (`/3/surface`), query parameters and headers as one segment named as documented (`/limit`, `/at`, `/Idempotency-Key`); the empty string is the whole body.",
+                "example": "/configurations/0/rooms/0/surface/1/name"},
             "request_id": {"type": ["string", "null"], "description": "The request id (the `X-Request-Id` response header), when one was assigned."}
         },
         "additionalProperties": true
     });
+    // Every time a response carries is epoch milliseconds (UTC): say so on each, so a
+    // client needs no guess. (Times taken as input are `TimeInput`: epoch ms or RFC 3339.)
+    for (_, v) in schemas.as_object_mut().into_iter().flatten() {
+        let props = v.get_mut("properties").and_then(Value::as_object_mut);
+        for (k, p) in props.into_iter().flatten() {
+            let time_like =
+                k.ends_with("_at") || matches!(k.as_str(), "at" | "first_seen" | "last_seen");
+            let millis = p["$ref"] == "#/components/schemas/i64"
+                || p["type"] == "integer"
+                || p["type"] == json!(["integer", "null"]);
+            let said = p["description"]
+                .as_str()
+                .is_some_and(|d| d.to_ascii_lowercase().contains("epoch"));
+            if time_like && millis && !said {
+                let d = p["description"].as_str().unwrap_or("").trim().to_string();
+                let sep = if d.is_empty() { "" } else { " " };
+                p["description"] = json!(format!("{d}{sep}Epoch milliseconds (UTC)."));
+            }
+        }
+    }
     // Names follow `app/validate.rs::name`: 1–200 characters, not blank, no control
     // characters.
     for (k, v) in schemas.as_object_mut().into_iter().flatten() {
