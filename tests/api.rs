@@ -920,6 +920,37 @@ async fn openapi_document_is_committed() {
     );
 }
 
+/// Every `$ref` of the document names a schema it defines (a generator skips an operation
+/// whose parameter points at nothing).
+#[test]
+fn openapi_references_resolve() {
+    fn refs(v: &Value, out: &mut Vec<String>) {
+        match v {
+            Value::Object(m) => {
+                if let Some(Value::String(r)) = m.get("$ref") {
+                    out.push(r.clone());
+                }
+                m.values().for_each(|x| refs(x, out));
+            }
+            Value::Array(a) => a.iter().for_each(|x| refs(x, out)),
+            _ => {}
+        }
+    }
+    let doc: Value = serde_json::to_value(spat::api::openapi()).unwrap();
+    let mut all = Vec::new();
+    refs(&doc, &mut all);
+    assert!(!all.is_empty());
+    for r in all {
+        let pointer = r
+            .strip_prefix('#')
+            .unwrap_or_else(|| panic!("external $ref {r}"));
+        assert!(
+            doc.pointer(pointer).is_some(),
+            "{r} names nothing in the document"
+        );
+    }
+}
+
 #[tokio::test]
 async fn placement_rate_limit() {
     let cfg = spat::api::ApiConfig {

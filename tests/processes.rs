@@ -398,9 +398,17 @@ async fn metrics_after_training_and_ingest() {
     // The ingest counter is exposed per process, one child per way in; the three
     // snapshots above came one by one.
     assert_eq!(kind("spat_snapshots_ingested"), "counter");
-    assert_eq!(one("spat_snapshots_ingested_total", "via", "single"), 3.0, "{text}");
+    assert_eq!(
+        one("spat_snapshots_ingested_total", "via", "single"),
+        3.0,
+        "{text}"
+    );
     for via in ["sweep", "bulk"] {
-        assert_eq!(one("spat_snapshots_ingested_total", "via", via), 0.0, "{text}");
+        assert_eq!(
+            one("spat_snapshots_ingested_total", "via", via),
+            0.0,
+            "{text}"
+        );
     }
 }
 

@@ -220,7 +220,10 @@ async fn roslibpy_reads_templates_posts_sweeps_and_follows_suggestions() {
     assert!(
         // As on REST: a token that does not reach a task cannot tell a private task from
         // a missing one.
-        out["missing_task"].as_str().unwrap().contains("unauthorized"),
+        out["missing_task"]
+            .as_str()
+            .unwrap()
+            .contains("unauthorized"),
         "{out}"
     );
     assert!(

@@ -189,15 +189,18 @@ pub async fn list_jobs(
 }
 
 #[derive(OpenApi)]
-#[openapi(paths(
-    get_template,
-    list_versions,
-    get_datasets,
-    train,
-    get_job,
-    list_jobs,
-    get_diff
-))]
+#[openapi(
+    paths(
+        get_template,
+        list_versions,
+        get_datasets,
+        train,
+        get_job,
+        list_jobs,
+        get_diff
+    ),
+    components(schemas(Format))
+)]
 pub struct TemplatesApi;
 
 /// Routes of the template endpoints.

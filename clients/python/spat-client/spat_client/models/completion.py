@@ -22,7 +22,7 @@ T = TypeVar("T", bound="Completion")
 class Completion:
     """ 
         Attributes:
-            completed_at (int):
+            completed_at (int): Epoch milliseconds (UTC).
             completion_code (str): Code the crowd worker reports to be paid.
             session_id (int):
      """

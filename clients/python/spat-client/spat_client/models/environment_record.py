@@ -8,6 +8,7 @@ from attrs import field as _attrs_field
 
 from ..types import UNSET, Unset
 
+from ..types import UNSET, Unset
 from typing import cast
 
 
@@ -23,12 +24,17 @@ T = TypeVar("T", bound="EnvironmentRecord")
 class EnvironmentRecord:
     """ 
         Attributes:
-            created_at (int):
+            created_at (int): Epoch milliseconds (UTC).
             id (int):
             items (list[str]):
             name (str):
             seed (int): Seed of the environment's removal-time samples (Alg. 5), so replays are exact.
             surfaces (list[str]):
+            retired_items (list[str] | Unset): Items retired from the environment: history kept, no longer observed or
+                searched.
+            retired_surfaces (list[str] | Unset): Surfaces retired from the environment: their history is kept, they are no
+                longer
+                observed or suggested.
      """
 
     created_at: int
@@ -37,6 +43,8 @@ class EnvironmentRecord:
     name: str
     seed: int
     surfaces: list[str]
+    retired_items: list[str] | Unset = UNSET
+    retired_surfaces: list[str] | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
 
@@ -60,6 +68,18 @@ class EnvironmentRecord:
 
 
 
+        retired_items: list[str] | Unset = UNSET
+        if not isinstance(self.retired_items, Unset):
+            retired_items = self.retired_items
+
+
+
+        retired_surfaces: list[str] | Unset = UNSET
+        if not isinstance(self.retired_surfaces, Unset):
+            retired_surfaces = self.retired_surfaces
+
+
+
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
@@ -71,6 +91,10 @@ class EnvironmentRecord:
             "seed": seed,
             "surfaces": surfaces,
         })
+        if retired_items is not UNSET:
+            field_dict["retired_items"] = retired_items
+        if retired_surfaces is not UNSET:
+            field_dict["retired_surfaces"] = retired_surfaces
 
         return field_dict
 
@@ -93,6 +117,12 @@ class EnvironmentRecord:
         surfaces = cast(list[str], d.pop("surfaces"))
 
 
+        retired_items = cast(list[str], d.pop("retired_items", UNSET))
+
+
+        retired_surfaces = cast(list[str], d.pop("retired_surfaces", UNSET))
+
+
         environment_record = cls(
             created_at=created_at,
             id=id,
@@ -100,6 +130,8 @@ class EnvironmentRecord:
             name=name,
             seed=seed,
             surfaces=surfaces,
+            retired_items=retired_items,
+            retired_surfaces=retired_surfaces,
         )
 
 

@@ -13,6 +13,7 @@ from typing import cast
 
 if TYPE_CHECKING:
   from ..models.placement_input import PlacementInput
+  from ..models.thesis_placement import ThesisPlacement
 
 
 
@@ -28,12 +29,15 @@ class ImportSessionInput:
 
         Attributes:
             configuration_id (int):
-            placements (list[PlacementInput]):
+            placements (list[PlacementInput | ThesisPlacement]): In order: today's shape (`item`, `surface`, `pose`, `seq`),
+                or the thesis's
+                (`{"surface": {"name"}, "item": {"name", "position": {x, y, theta}}}`, whose `seq` is
+                its place in the list unless given).
             external_id (None | str | Unset): The researcher's own id for the demonstration; unique per task.
      """
 
     configuration_id: int
-    placements: list[PlacementInput]
+    placements: list[PlacementInput | ThesisPlacement]
     external_id: None | str | Unset = UNSET
 
 
@@ -42,11 +46,17 @@ class ImportSessionInput:
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.placement_input import PlacementInput # noqa: PLC0415
+        from ..models.thesis_placement import ThesisPlacement # noqa: PLC0415
         configuration_id = self.configuration_id
 
         placements = []
         for placements_item_data in self.placements:
-            placements_item = placements_item_data.to_dict()
+            placements_item: dict[str, Any]
+            if isinstance(placements_item_data, PlacementInput):
+                placements_item = placements_item_data.to_dict()
+            else:
+                placements_item = placements_item_data.to_dict()
+
             placements.append(placements_item)
 
 
@@ -74,15 +84,33 @@ class ImportSessionInput:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.placement_input import PlacementInput # noqa: PLC0415
+        from ..models.thesis_placement import ThesisPlacement # noqa: PLC0415
         d = dict(src_dict)
         configuration_id = d.pop("configuration_id")
 
         placements = []
         _placements = d.pop("placements")
         for placements_item_data in (_placements):
-            placements_item = PlacementInput.from_dict(placements_item_data)
+            def _parse_placements_item(data: object) -> PlacementInput | ThesisPlacement:
+                try:
+                    if not isinstance(data, dict):
+                        raise TypeError()
+                    componentsschemas_import_placement_type_0 = PlacementInput.from_dict(data)
 
 
+
+                    return componentsschemas_import_placement_type_0
+                except (TypeError, ValueError, AttributeError, KeyError):
+                    pass
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_import_placement_type_1 = ThesisPlacement.from_dict(data)
+
+
+
+                return componentsschemas_import_placement_type_1
+
+            placements_item = _parse_placements_item(placements_item_data)
 
             placements.append(placements_item)
 

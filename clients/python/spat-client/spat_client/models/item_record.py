@@ -25,7 +25,7 @@ T = TypeVar("T", bound="ItemRecord")
 class ItemRecord:
     """ 
         Attributes:
-            created_at (int):
+            created_at (int): Epoch milliseconds (UTC).
             footprint (Footprint): Extent of a surface or POI, centred on its frame's origin: `width` along x, `depth` along
                 y.
             id (int):

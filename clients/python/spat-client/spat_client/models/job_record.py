@@ -28,15 +28,15 @@ class JobRecord:
 
         Attributes:
             attempts (int):
-            created_at (int):
+            created_at (int): Epoch milliseconds (UTC).
             id (int):
             kind (str): `retrain`.
             max_attempts (int):
             run_at (int): Not before this time (epoch ms).
             state (str): `pending`, `running`, `succeeded` or `failed`.
             task_id (int):
-            updated_at (int):
-            finished_at (int | None | Unset):
+            updated_at (int): Epoch milliseconds (UTC).
+            finished_at (int | None | Unset): Epoch milliseconds (UTC).
             last_error (None | str | Unset):
             locked_until (int | None | Unset): The lease of a running job.
             owner (None | str | Unset): The worker holding the lease.

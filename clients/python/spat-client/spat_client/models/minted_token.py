@@ -25,7 +25,7 @@ class MintedToken:
     """ A minted token: the secret (shown once) and what it grants.
 
         Attributes:
-            created_at (int):
+            created_at (int): Epoch milliseconds (UTC).
             id (int):
             name (str): What the admin called it (who holds it, what for).
             scope (str): `read`, `robot` or `researcher`.

@@ -28,19 +28,26 @@ class ModelsView:
     """ The persistence models of an environment.
 
         Attributes:
-            clocks (list[SurfaceClock]): One clock per surface, in the environment's order.
+            clocks (list[SurfaceClock]): One clock per active surface, in the environment's order.
             environment_id (int):
             gaps (GapStats): Environment-level gap statistics for TP Random: the smallest and largest positive gap
                 between consecutive applied snapshots (any surface), in arrival order.
-            pairs (list[PairState]): Every (item, surface) model, by item then surface.
+            limit (int):
+            offset (int):
+            pairs (list[PairState]): One page of the (item, surface) models that match, by item then surface (pairs of
+                retired items and surfaces included: their history is kept).
             seed (int): Seed of the removal-time draws.
+            total (int): How many pairs match.
      """
 
     clocks: list[SurfaceClock]
     environment_id: int
     gaps: GapStats
+    limit: int
+    offset: int
     pairs: list[PairState]
     seed: int
+    total: int
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
 
@@ -62,6 +69,10 @@ class ModelsView:
 
         gaps = self.gaps.to_dict()
 
+        limit = self.limit
+
+        offset = self.offset
+
         pairs = []
         for pairs_item_data in self.pairs:
             pairs_item = pairs_item_data.to_dict()
@@ -71,6 +82,8 @@ class ModelsView:
 
         seed = self.seed
 
+        total = self.total
+
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
@@ -78,8 +91,11 @@ class ModelsView:
             "clocks": clocks,
             "environment_id": environment_id,
             "gaps": gaps,
+            "limit": limit,
+            "offset": offset,
             "pairs": pairs,
             "seed": seed,
+            "total": total,
         })
 
         return field_dict
@@ -109,6 +125,10 @@ class ModelsView:
 
 
 
+        limit = d.pop("limit")
+
+        offset = d.pop("offset")
+
         pairs = []
         _pairs = d.pop("pairs")
         for pairs_item_data in (_pairs):
@@ -121,12 +141,17 @@ class ModelsView:
 
         seed = d.pop("seed")
 
+        total = d.pop("total")
+
         models_view = cls(
             clocks=clocks,
             environment_id=environment_id,
             gaps=gaps,
+            limit=limit,
+            offset=offset,
             pairs=pairs,
             seed=seed,
+            total=total,
         )
 
 

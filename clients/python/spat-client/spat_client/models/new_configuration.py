@@ -11,7 +11,7 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
-  from ..models.room import Room
+  from ..models.room_input import RoomInput
 
 
 
@@ -23,15 +23,16 @@ T = TypeVar("T", bound="NewConfiguration")
 
 @_attrs_define
 class NewConfiguration:
-    """ A world configuration to create: a name and the thesis's layout JSON.
+    """ A world configuration to create: a name and the thesis's layout JSON (`rooms` →
+    `surface` → `poi`). An `id` (as `GET` returns it) is ignored.
 
         Attributes:
-            rooms (list[Room]):
             name (str):
+            rooms (list[RoomInput]):
      """
 
-    rooms: list[Room]
     name: str
+    rooms: list[RoomInput]
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
 
@@ -39,7 +40,9 @@ class NewConfiguration:
 
 
     def to_dict(self) -> dict[str, Any]:
-        from ..models.room import Room # noqa: PLC0415
+        from ..models.room_input import RoomInput # noqa: PLC0415
+        name = self.name
+
         rooms = []
         for rooms_item_data in self.rooms:
             rooms_item = rooms_item_data.to_dict()
@@ -47,14 +50,12 @@ class NewConfiguration:
 
 
 
-        name = self.name
-
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update({
-            "rooms": rooms,
             "name": name,
+            "rooms": rooms,
         })
 
         return field_dict
@@ -63,23 +64,23 @@ class NewConfiguration:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.room import Room # noqa: PLC0415
+        from ..models.room_input import RoomInput # noqa: PLC0415
         d = dict(src_dict)
+        name = d.pop("name")
+
         rooms = []
         _rooms = d.pop("rooms")
         for rooms_item_data in (_rooms):
-            rooms_item = Room.from_dict(rooms_item_data)
+            rooms_item = RoomInput.from_dict(rooms_item_data)
 
 
 
             rooms.append(rooms_item)
 
 
-        name = d.pop("name")
-
         new_configuration = cls(
-            rooms=rooms,
             name=name,
+            rooms=rooms,
         )
 
 

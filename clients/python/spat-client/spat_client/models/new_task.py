@@ -12,6 +12,7 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
+  from ..models.learn_params import LearnParams
   from ..models.task_item import TaskItem
 
 
@@ -30,18 +31,24 @@ class NewTask:
             name (str):
             world_id (int):
             description (str | Unset):
+            params (LearnParams | None | Unset):
+            public (bool | Unset): Whether the task's template, plans and placement answers are readable without a
+                token (default false: they need the admin or a token scoped to the task).
      """
 
     items: list[TaskItem]
     name: str
     world_id: int
     description: str | Unset = UNSET
+    params: LearnParams | None | Unset = UNSET
+    public: bool | Unset = UNSET
 
 
 
 
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.learn_params import LearnParams # noqa: PLC0415
         from ..models.task_item import TaskItem # noqa: PLC0415
         items = []
         for items_item_data in self.items:
@@ -56,6 +63,16 @@ class NewTask:
 
         description = self.description
 
+        params: dict[str, Any] | None | Unset
+        if isinstance(self.params, Unset):
+            params = UNSET
+        elif isinstance(self.params, LearnParams):
+            params = self.params.to_dict()
+        else:
+            params = self.params
+
+        public = self.public
+
 
         field_dict: dict[str, Any] = {}
 
@@ -66,6 +83,10 @@ class NewTask:
         })
         if description is not UNSET:
             field_dict["description"] = description
+        if params is not UNSET:
+            field_dict["params"] = params
+        if public is not UNSET:
+            field_dict["public"] = public
 
         return field_dict
 
@@ -73,6 +94,7 @@ class NewTask:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.learn_params import LearnParams # noqa: PLC0415
         from ..models.task_item import TaskItem # noqa: PLC0415
         d = dict(src_dict)
         items = []
@@ -91,11 +113,35 @@ class NewTask:
 
         description = d.pop("description", UNSET)
 
+        def _parse_params(data: object) -> LearnParams | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                params_type_0 = LearnParams.from_dict(data)
+
+
+
+                return params_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(LearnParams | None | Unset, data)
+
+        params = _parse_params(d.pop("params", UNSET))
+
+
+        public = d.pop("public", UNSET)
+
         new_task = cls(
             items=items,
             name=name,
             world_id=world_id,
             description=description,
+            params=params,
+            public=public,
         )
 
         return new_task

@@ -8,6 +8,7 @@ from attrs import field as _attrs_field
 
 from ..types import UNSET, Unset
 
+from ..types import UNSET, Unset
 from typing import cast
 
 
@@ -24,13 +25,18 @@ class PagedEnvironmentViewItemsItem:
     """ An environment with its snapshot count.
 
         Attributes:
-            created_at (int):
+            created_at (int): Epoch milliseconds (UTC).
             id (int):
             items (list[str]):
             name (str):
             seed (int): Seed of the environment's removal-time samples (Alg. 5), so replays are exact.
             surfaces (list[str]):
             snapshots (int):
+            retired_items (list[str] | Unset): Items retired from the environment: history kept, no longer observed or
+                searched.
+            retired_surfaces (list[str] | Unset): Surfaces retired from the environment: their history is kept, they are no
+                longer
+                observed or suggested.
      """
 
     created_at: int
@@ -40,6 +46,8 @@ class PagedEnvironmentViewItemsItem:
     seed: int
     surfaces: list[str]
     snapshots: int
+    retired_items: list[str] | Unset = UNSET
+    retired_surfaces: list[str] | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
 
@@ -65,6 +73,18 @@ class PagedEnvironmentViewItemsItem:
 
         snapshots = self.snapshots
 
+        retired_items: list[str] | Unset = UNSET
+        if not isinstance(self.retired_items, Unset):
+            retired_items = self.retired_items
+
+
+
+        retired_surfaces: list[str] | Unset = UNSET
+        if not isinstance(self.retired_surfaces, Unset):
+            retired_surfaces = self.retired_surfaces
+
+
+
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
@@ -77,6 +97,10 @@ class PagedEnvironmentViewItemsItem:
             "surfaces": surfaces,
             "snapshots": snapshots,
         })
+        if retired_items is not UNSET:
+            field_dict["retired_items"] = retired_items
+        if retired_surfaces is not UNSET:
+            field_dict["retired_surfaces"] = retired_surfaces
 
         return field_dict
 
@@ -101,6 +125,12 @@ class PagedEnvironmentViewItemsItem:
 
         snapshots = d.pop("snapshots")
 
+        retired_items = cast(list[str], d.pop("retired_items", UNSET))
+
+
+        retired_surfaces = cast(list[str], d.pop("retired_surfaces", UNSET))
+
+
         paged_environment_view_items_item = cls(
             created_at=created_at,
             id=id,
@@ -109,6 +139,8 @@ class PagedEnvironmentViewItemsItem:
             seed=seed,
             surfaces=surfaces,
             snapshots=snapshots,
+            retired_items=retired_items,
+            retired_surfaces=retired_surfaces,
         )
 
 

@@ -23,7 +23,7 @@ class Pin:
     """ A caller's preferred hypothesis for an item of a task.
 
         Attributes:
-            created_at (int):
+            created_at (int): Epoch milliseconds (UTC).
             item (str):
             reference_kind (str): `surface`, `poi` or `item`.
             reference_name (str):

@@ -25,7 +25,7 @@ T = TypeVar("T", bound="PlacementRecord")
 class PlacementRecord:
     """ 
         Attributes:
-            created_at (int):
+            created_at (int): Epoch milliseconds (UTC).
             id (int):
             item (str):
             pose (Pose): A planar pose: position in metres and heading in radians, relative to a parent frame.

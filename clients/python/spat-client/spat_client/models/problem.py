@@ -29,8 +29,11 @@ class Problem:
             status (int):
             title (str): The HTTP reason phrase of the status.
             type_ (str): A URI naming the problem type. Example: https://spat.dev/problems/invalid-field.
-            field (None | str | Unset): The request field the problem is about, as a JSON pointer into the body or the name
-                of the parameter, when known. Example: /rooms/0/surfaces/1/name.
+            field (None | str | Unset): The request field the problem is about, when known: a JSON pointer (RFC 6901) into
+                the request's input. Body members and array elements as in the body (`/configurations/0/rooms/1/surface/2/name`,
+                `/items/2`), the lines of an NDJSON body counted from 0 like array elements (`/3/surface`), query parameters and
+                headers as one segment named as documented (`/limit`, `/at`, `/Idempotency-Key`); the empty string is the whole
+                body. Example: /configurations/0/rooms/0/surface/1/name.
             request_id (None | str | Unset): The request id (the `X-Request-Id` response header), when one was assigned.
      """
 

@@ -25,11 +25,11 @@ class SessionRecord:
     """ 
         Attributes:
             configuration_id (int):
-            created_at (int):
+            created_at (int): Epoch milliseconds (UTC).
             id (int):
             source (str): `crowd` or `import`.
             task_id (int):
-            completed_at (int | None | Unset):
+            completed_at (int | None | Unset): Epoch milliseconds (UTC).
             completion_code (None | str | Unset):
             external_id (None | str | Unset):
      """

@@ -26,13 +26,16 @@ class SnapshotInput:
     """ What a robot saw on one surface.
 
         Attributes:
-            items (list[str]): Items seen on the surface (may be empty).
+            items (list[str]): Items seen on the surface (may be empty; an item listed twice counts once).
             surface (str):
+            learn (bool | None | Unset): `false`: only track — update last-seen times and presence, not μ or the counts
+                (the thesis's test phase). Default `true`: learn (Alg. 5).
             observed_at (datetime.datetime | int | None | Unset):
      """
 
     items: list[str]
     surface: str
+    learn: bool | None | Unset = UNSET
     observed_at: datetime.datetime | int | None | Unset = UNSET
 
 
@@ -45,6 +48,12 @@ class SnapshotInput:
 
 
         surface = self.surface
+
+        learn: bool | None | Unset
+        if isinstance(self.learn, Unset):
+            learn = UNSET
+        else:
+            learn = self.learn
 
         observed_at: int | None | str | Unset
         if isinstance(self.observed_at, Unset):
@@ -61,6 +70,8 @@ class SnapshotInput:
             "items": items,
             "surface": surface,
         })
+        if learn is not UNSET:
+            field_dict["learn"] = learn
         if observed_at is not UNSET:
             field_dict["observed_at"] = observed_at
 
@@ -75,6 +86,16 @@ class SnapshotInput:
 
 
         surface = d.pop("surface")
+
+        def _parse_learn(data: object) -> bool | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(bool | None | Unset, data)
+
+        learn = _parse_learn(d.pop("learn", UNSET))
+
 
         def _parse_observed_at(data: object) -> datetime.datetime | int | None | Unset:
             if data is None:
@@ -99,6 +120,7 @@ class SnapshotInput:
         snapshot_input = cls(
             items=items,
             surface=surface,
+            learn=learn,
             observed_at=observed_at,
         )
 

@@ -24,7 +24,7 @@ class SnapshotRecord:
     """ A stored observation snapshot.
 
         Attributes:
-            created_at (int):
+            created_at (int): Epoch milliseconds (UTC).
             environment_id (int):
             id (int):
             items (list[str]):

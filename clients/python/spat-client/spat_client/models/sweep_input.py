@@ -29,10 +29,13 @@ class SweepInput:
 
         Attributes:
             surfaces (list[SweepSurface]): One entry per surface looked at (items may be empty: seen empty).
+            learn (bool | None | Unset): `false`: only track (update last-seen times and presence, not μ or the counts; the
+                thesis's test phase). Default `true`; a surface's own `learn` overrides it.
             observed_at (datetime.datetime | int | None | Unset):
      """
 
     surfaces: list[SweepSurface]
+    learn: bool | None | Unset = UNSET
     observed_at: datetime.datetime | int | None | Unset = UNSET
 
 
@@ -48,6 +51,12 @@ class SweepInput:
 
 
 
+        learn: bool | None | Unset
+        if isinstance(self.learn, Unset):
+            learn = UNSET
+        else:
+            learn = self.learn
+
         observed_at: int | None | str | Unset
         if isinstance(self.observed_at, Unset):
             observed_at = UNSET
@@ -62,6 +71,8 @@ class SweepInput:
         field_dict.update({
             "surfaces": surfaces,
         })
+        if learn is not UNSET:
+            field_dict["learn"] = learn
         if observed_at is not UNSET:
             field_dict["observed_at"] = observed_at
 
@@ -81,6 +92,16 @@ class SweepInput:
 
 
             surfaces.append(surfaces_item)
+
+
+        def _parse_learn(data: object) -> bool | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(bool | None | Unset, data)
+
+        learn = _parse_learn(d.pop("learn", UNSET))
 
 
         def _parse_observed_at(data: object) -> datetime.datetime | int | None | Unset:
@@ -105,6 +126,7 @@ class SweepInput:
 
         sweep_input = cls(
             surfaces=surfaces,
+            learn=learn,
             observed_at=observed_at,
         )
 

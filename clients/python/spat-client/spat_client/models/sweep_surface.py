@@ -8,6 +8,7 @@ from attrs import field as _attrs_field
 
 from ..types import UNSET, Unset
 
+from ..types import UNSET, Unset
 from typing import cast
 
 
@@ -25,10 +26,12 @@ class SweepSurface:
         Attributes:
             items (list[str]):
             surface (str):
+            learn (bool | None | Unset): `false`: only track this surface's observation (see [`SweepInput::learn`]).
      """
 
     items: list[str]
     surface: str
+    learn: bool | None | Unset = UNSET
 
 
 
@@ -41,6 +44,12 @@ class SweepSurface:
 
         surface = self.surface
 
+        learn: bool | None | Unset
+        if isinstance(self.learn, Unset):
+            learn = UNSET
+        else:
+            learn = self.learn
+
 
         field_dict: dict[str, Any] = {}
 
@@ -48,6 +57,8 @@ class SweepSurface:
             "items": items,
             "surface": surface,
         })
+        if learn is not UNSET:
+            field_dict["learn"] = learn
 
         return field_dict
 
@@ -61,9 +72,20 @@ class SweepSurface:
 
         surface = d.pop("surface")
 
+        def _parse_learn(data: object) -> bool | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(bool | None | Unset, data)
+
+        learn = _parse_learn(d.pop("learn", UNSET))
+
+
         sweep_surface = cls(
             items=items,
             surface=surface,
+            learn=learn,
         )
 
         return sweep_surface

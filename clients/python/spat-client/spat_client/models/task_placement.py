@@ -27,7 +27,7 @@ class TaskPlacement:
     offline analysis; the crowd page never reads it).
 
         Attributes:
-            created_at (int):
+            created_at (int): Epoch milliseconds (UTC).
             id (int):
             item (str):
             pose (Pose): A planar pose: position in metres and heading in radians, relative to a parent frame.

@@ -25,7 +25,7 @@ T = TypeVar("T", bound="TaskRecord")
 class TaskRecord:
     """ 
         Attributes:
-            created_at (int):
+            created_at (int): Epoch milliseconds (UTC).
             description (str):
             id (int):
             items (list[TaskItem]):

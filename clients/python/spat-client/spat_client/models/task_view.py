@@ -11,6 +11,7 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
+  from ..models.learn_params import LearnParams
   from ..models.task_item import TaskItem
 
 
@@ -26,14 +27,18 @@ class TaskView:
     """ A task with its demonstration counts.
 
         Attributes:
-            created_at (int):
+            created_at (int): Epoch milliseconds (UTC).
             description (str):
             id (int):
             items (list[TaskItem]):
             name (str):
             world_id (int):
             completed_sessions (int):
+            params (LearnParams): Parameters of dataset generation (Alg. 2), EM (§2.4), the choice of K (Alg. 1 or a
+                noise-aware method), ranking (Eq. 5.2, 6.1) and validity (π ≤ δ). Every field has a
+                default; JSON may give any subset.
             placements (int):
+            public (bool): Whether the template, plans and placement answers are public.
             sessions (int):
      """
 
@@ -44,7 +49,9 @@ class TaskView:
     name: str
     world_id: int
     completed_sessions: int
+    params: LearnParams
     placements: int
+    public: bool
     sessions: int
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -53,6 +60,7 @@ class TaskView:
 
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.learn_params import LearnParams # noqa: PLC0415
         from ..models.task_item import TaskItem # noqa: PLC0415
         created_at = self.created_at
 
@@ -73,7 +81,11 @@ class TaskView:
 
         completed_sessions = self.completed_sessions
 
+        params = self.params.to_dict()
+
         placements = self.placements
+
+        public = self.public
 
         sessions = self.sessions
 
@@ -88,7 +100,9 @@ class TaskView:
             "name": name,
             "world_id": world_id,
             "completed_sessions": completed_sessions,
+            "params": params,
             "placements": placements,
+            "public": public,
             "sessions": sessions,
         })
 
@@ -98,6 +112,7 @@ class TaskView:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.learn_params import LearnParams # noqa: PLC0415
         from ..models.task_item import TaskItem # noqa: PLC0415
         d = dict(src_dict)
         created_at = d.pop("created_at")
@@ -122,7 +137,14 @@ class TaskView:
 
         completed_sessions = d.pop("completed_sessions")
 
+        params = LearnParams.from_dict(d.pop("params"))
+
+
+
+
         placements = d.pop("placements")
+
+        public = d.pop("public")
 
         sessions = d.pop("sessions")
 
@@ -134,7 +156,9 @@ class TaskView:
             name=name,
             world_id=world_id,
             completed_sessions=completed_sessions,
+            params=params,
             placements=placements,
+            public=public,
             sessions=sessions,
         )
 

@@ -11,6 +11,7 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
+  from ..models.dataset_selection import DatasetSelection
   from ..models.failed_dataset import FailedDataset
   from ..models.learn_params import LearnParams
   from ..models.model import Model
@@ -31,10 +32,13 @@ class TemplateView:
     """ A template version: every model sorted by Φ then π, both plans, the pins.
 
         Attributes:
-            code_version (str):
+            code_version (str): The code that trained the version: `spat <crate version>`, with the git commit when
+                the build had one.
             duration_ms (int):
             failed (list[FailedDataset]):
             items (list[str]):
+            k_selection (list[DatasetSelection]): How K was chosen for every trained dataset: method, K and the score of
+                each K tried.
             models (list[Model]): With `valid=true`, only the valid hypotheses, best first.
             params (LearnParams): Parameters of dataset generation (Alg. 2), EM (§2.4), the choice of K (Alg. 1 or a
                 noise-aware method), ranking (Eq. 5.2, 6.1) and validity (π ≤ δ). Every field has a
@@ -44,7 +48,7 @@ class TemplateView:
             plans (Plans): Greedy and optimal plans of a template with default options.
             pruned (list[PrunedDataset]):
             task_id (int):
-            trained_at (int):
+            trained_at (int): Epoch milliseconds (UTC).
             version (int):
             watermark (int): Largest placement id the training saw.
      """
@@ -53,6 +57,7 @@ class TemplateView:
     duration_ms: int
     failed: list[FailedDataset]
     items: list[str]
+    k_selection: list[DatasetSelection]
     models: list[Model]
     params: LearnParams
     pins: list[Pin]
@@ -70,6 +75,7 @@ class TemplateView:
 
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.dataset_selection import DatasetSelection # noqa: PLC0415
         from ..models.failed_dataset import FailedDataset # noqa: PLC0415
         from ..models.learn_params import LearnParams # noqa: PLC0415
         from ..models.model import Model # noqa: PLC0415
@@ -88,6 +94,13 @@ class TemplateView:
 
 
         items = self.items
+
+
+
+        k_selection = []
+        for k_selection_item_data in self.k_selection:
+            k_selection_item = k_selection_item_data.to_dict()
+            k_selection.append(k_selection_item)
 
 
 
@@ -134,6 +147,7 @@ class TemplateView:
             "duration_ms": duration_ms,
             "failed": failed,
             "items": items,
+            "k_selection": k_selection,
             "models": models,
             "params": params,
             "pins": pins,
@@ -152,6 +166,7 @@ class TemplateView:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.dataset_selection import DatasetSelection # noqa: PLC0415
         from ..models.failed_dataset import FailedDataset # noqa: PLC0415
         from ..models.learn_params import LearnParams # noqa: PLC0415
         from ..models.model import Model # noqa: PLC0415
@@ -174,6 +189,16 @@ class TemplateView:
 
 
         items = cast(list[str], d.pop("items"))
+
+
+        k_selection = []
+        _k_selection = d.pop("k_selection")
+        for k_selection_item_data in (_k_selection):
+            k_selection_item = DatasetSelection.from_dict(k_selection_item_data)
+
+
+
+            k_selection.append(k_selection_item)
 
 
         models = []
@@ -231,6 +256,7 @@ class TemplateView:
             duration_ms=duration_ms,
             failed=failed,
             items=items,
+            k_selection=k_selection,
             models=models,
             params=params,
             pins=pins,

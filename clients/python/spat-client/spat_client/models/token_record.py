@@ -25,7 +25,7 @@ class TokenRecord:
     """ A stored scoped token (never the token itself, only its hash).
 
         Attributes:
-            created_at (int):
+            created_at (int): Epoch milliseconds (UTC).
             id (int):
             name (str): What the admin called it (who holds it, what for).
             scope (str): `read`, `robot` or `researcher`.

@@ -8,7 +8,10 @@ from attrs import field as _attrs_field
 
 from ..types import UNSET, Unset
 
+from typing import cast
 
+if TYPE_CHECKING:
+  from ..models.learn_params import LearnParams
 
 
 
@@ -23,14 +26,21 @@ class VersionSummary:
     """ One stored version.
 
         Attributes:
-            etag (str):
+            code_version (str): The code that trained it.
+            etag (str): The content hash of the stored template: equal data and parameters give an equal
+                tag.
+            params (LearnParams): Parameters of dataset generation (Alg. 2), EM (§2.4), the choice of K (Alg. 1 or a
+                noise-aware method), ranking (Eq. 5.2, 6.1) and validity (π ≤ δ). Every field has a
+                default; JSON may give any subset.
             placements (int):
-            trained_at (int):
+            trained_at (int): Epoch milliseconds (UTC).
             version (int):
             watermark (int):
      """
 
+    code_version: str
     etag: str
+    params: LearnParams
     placements: int
     trained_at: int
     version: int
@@ -42,7 +52,12 @@ class VersionSummary:
 
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.learn_params import LearnParams # noqa: PLC0415
+        code_version = self.code_version
+
         etag = self.etag
+
+        params = self.params.to_dict()
 
         placements = self.placements
 
@@ -56,7 +71,9 @@ class VersionSummary:
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update({
+            "code_version": code_version,
             "etag": etag,
+            "params": params,
             "placements": placements,
             "trained_at": trained_at,
             "version": version,
@@ -69,8 +86,16 @@ class VersionSummary:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.learn_params import LearnParams # noqa: PLC0415
         d = dict(src_dict)
+        code_version = d.pop("code_version")
+
         etag = d.pop("etag")
+
+        params = LearnParams.from_dict(d.pop("params"))
+
+
+
 
         placements = d.pop("placements")
 
@@ -81,7 +106,9 @@ class VersionSummary:
         watermark = d.pop("watermark")
 
         version_summary = cls(
+            code_version=code_version,
             etag=etag,
+            params=params,
             placements=placements,
             trained_at=trained_at,
             version=version,

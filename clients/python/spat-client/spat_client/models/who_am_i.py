@@ -28,7 +28,7 @@ class WhoAmI:
             grants (str): In words.
             kind (str): `admin`, `robot`, `session`, `read`, `researcher`, or `none`.
             environment_id (int | None | Unset):
-            expires_at (int | None | Unset):
+            expires_at (int | None | Unset): Epoch milliseconds (UTC).
             task_id (int | None | Unset):
      """
 

@@ -26,7 +26,7 @@ class WorldRecord:
     """ 
         Attributes:
             configurations (list[ConfigurationSummary]):
-            created_at (int):
+            created_at (int): Epoch milliseconds (UTC).
             description (str):
             id (int):
             name (str):

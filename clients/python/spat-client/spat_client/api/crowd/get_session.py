@@ -112,7 +112,7 @@ def sync_detailed(
     client: AuthenticatedClient,
 
 ) -> Response[Problem | SessionView]:
-    """ Read a crowd session (needs the session token).
+    """ Read a crowd session (needs the session token, or the admin's).
 
     Args:
         id (int):
@@ -143,7 +143,7 @@ def sync(
     client: AuthenticatedClient,
 
 ) -> Problem | SessionView | None:
-    """ Read a crowd session (needs the session token).
+    """ Read a crowd session (needs the session token, or the admin's).
 
     Args:
         id (int):
@@ -169,7 +169,7 @@ async def asyncio_detailed(
     client: AuthenticatedClient,
 
 ) -> Response[Problem | SessionView]:
-    """ Read a crowd session (needs the session token).
+    """ Read a crowd session (needs the session token, or the admin's).
 
     Args:
         id (int):
@@ -200,7 +200,7 @@ async def asyncio(
     client: AuthenticatedClient,
 
 ) -> Problem | SessionView | None:
-    """ Read a crowd session (needs the session token).
+    """ Read a crowd session (needs the session token, or the admin's).
 
     Args:
         id (int):

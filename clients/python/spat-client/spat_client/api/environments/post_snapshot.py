@@ -155,9 +155,13 @@ def sync_detailed(
     idempotency_key: None | str | Unset = UNSET,
 
 ) -> Response[Problem | SnapshotRecord]:
-    """ Post an observation snapshot (robot token). The persistence models update in the same
-    transaction. A snapshot older than the newest of its surface is stored and flagged
-    `out_of_order`.
+    """ Post an observation snapshot (the environment's robot token or a scoped `robot`
+    token). The persistence models update in the same transaction; `"learn": false` only
+    tracks (last-seen times and presence; μ and counts unchanged). A snapshot older than
+    the newest of its surface (late data) is applied by replaying the surface's history in
+    time order, so the models equal in-order ingestion; it is flagged `out_of_order`.
+    Items listed twice count once. The same `Idempotency-Key` (per caller, remembered
+    24 h) with the same snapshot replays it (200); with another snapshot it is a 422.
 
     Args:
         id (int):
@@ -194,9 +198,13 @@ def sync(
     idempotency_key: None | str | Unset = UNSET,
 
 ) -> Problem | SnapshotRecord | None:
-    """ Post an observation snapshot (robot token). The persistence models update in the same
-    transaction. A snapshot older than the newest of its surface is stored and flagged
-    `out_of_order`.
+    """ Post an observation snapshot (the environment's robot token or a scoped `robot`
+    token). The persistence models update in the same transaction; `"learn": false` only
+    tracks (last-seen times and presence; μ and counts unchanged). A snapshot older than
+    the newest of its surface (late data) is applied by replaying the surface's history in
+    time order, so the models equal in-order ingestion; it is flagged `out_of_order`.
+    Items listed twice count once. The same `Idempotency-Key` (per caller, remembered
+    24 h) with the same snapshot replays it (200); with another snapshot it is a 422.
 
     Args:
         id (int):
@@ -228,9 +236,13 @@ async def asyncio_detailed(
     idempotency_key: None | str | Unset = UNSET,
 
 ) -> Response[Problem | SnapshotRecord]:
-    """ Post an observation snapshot (robot token). The persistence models update in the same
-    transaction. A snapshot older than the newest of its surface is stored and flagged
-    `out_of_order`.
+    """ Post an observation snapshot (the environment's robot token or a scoped `robot`
+    token). The persistence models update in the same transaction; `"learn": false` only
+    tracks (last-seen times and presence; μ and counts unchanged). A snapshot older than
+    the newest of its surface (late data) is applied by replaying the surface's history in
+    time order, so the models equal in-order ingestion; it is flagged `out_of_order`.
+    Items listed twice count once. The same `Idempotency-Key` (per caller, remembered
+    24 h) with the same snapshot replays it (200); with another snapshot it is a 422.
 
     Args:
         id (int):
@@ -267,9 +279,13 @@ async def asyncio(
     idempotency_key: None | str | Unset = UNSET,
 
 ) -> Problem | SnapshotRecord | None:
-    """ Post an observation snapshot (robot token). The persistence models update in the same
-    transaction. A snapshot older than the newest of its surface is stored and flagged
-    `out_of_order`.
+    """ Post an observation snapshot (the environment's robot token or a scoped `robot`
+    token). The persistence models update in the same transaction; `"learn": false` only
+    tracks (last-seen times and presence; μ and counts unchanged). A snapshot older than
+    the newest of its surface (late data) is applied by replaying the surface's history in
+    time order, so the models equal in-order ingestion; it is flagged `out_of_order`.
+    Items listed twice count once. The same `Idempotency-Key` (per caller, remembered
+    24 h) with the same snapshot replays it (200); with another snapshot it is a 422.
 
     Args:
         id (int):

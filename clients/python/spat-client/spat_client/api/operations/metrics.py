@@ -55,7 +55,9 @@ def sync_detailed(
     client: AuthenticatedClient | Client,
 
 ) -> Response[str]:
-    """ Prometheus metrics: requests by route and status, latency histograms, rows stored.
+    """ Prometheus metrics (`crate::metrics`): requests and latency by route, job queue depth
+    by state, job durations and outcomes, training time per task, newest template version
+    per task, pool connections, snapshots ingested, rows stored, `spat_build_info`.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -81,7 +83,9 @@ def sync(
     client: AuthenticatedClient | Client,
 
 ) -> str | None:
-    """ Prometheus metrics: requests by route and status, latency histograms, rows stored.
+    """ Prometheus metrics (`crate::metrics`): requests and latency by route, job queue depth
+    by state, job durations and outcomes, training time per task, newest template version
+    per task, pool connections, snapshots ingested, rows stored, `spat_build_info`.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -102,7 +106,9 @@ async def asyncio_detailed(
     client: AuthenticatedClient | Client,
 
 ) -> Response[str]:
-    """ Prometheus metrics: requests by route and status, latency histograms, rows stored.
+    """ Prometheus metrics (`crate::metrics`): requests and latency by route, job queue depth
+    by state, job durations and outcomes, training time per task, newest template version
+    per task, pool connections, snapshots ingested, rows stored, `spat_build_info`.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -128,7 +134,9 @@ async def asyncio(
     client: AuthenticatedClient | Client,
 
 ) -> str | None:
-    """ Prometheus metrics: requests by route and status, latency histograms, rows stored.
+    """ Prometheus metrics (`crate::metrics`): requests and latency by route, job queue depth
+    by state, job durations and outcomes, training time per task, newest template version
+    per task, pool connections, snapshots ingested, rows stored, `spat_build_info`.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

@@ -23,7 +23,7 @@ def _get_kwargs(
     surface: str | Unset = UNSET,
     from_: datetime.datetime | int | Unset = UNSET,
     to: datetime.datetime | int | Unset = UNSET,
-    points: str | Unset = UNSET,
+    points: int | Unset = UNSET,
 
 ) -> dict[str, Any]:
     
@@ -151,7 +151,7 @@ def sync_detailed(
     surface: str | Unset = UNSET,
     from_: datetime.datetime | int | Unset = UNSET,
     to: datetime.datetime | int | Unset = UNSET,
-    points: str | Unset = UNSET,
+    points: int | Unset = UNSET,
 
 ) -> Response[Curve | Problem]:
     """ The persistence curve P(t) = exp(−(t − t_{i,s})/μ) of one pair over a window, as chart
@@ -165,7 +165,7 @@ def sync_detailed(
             RFC 3339 date-time string with at most millisecond precision. Example: 1797400000000.
         to (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
             3339 date-time string with at most millisecond precision. Example: 1797400000000.
-        points (str | Unset):
+        points (int | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -200,7 +200,7 @@ def sync(
     surface: str | Unset = UNSET,
     from_: datetime.datetime | int | Unset = UNSET,
     to: datetime.datetime | int | Unset = UNSET,
-    points: str | Unset = UNSET,
+    points: int | Unset = UNSET,
 
 ) -> Curve | Problem | None:
     """ The persistence curve P(t) = exp(−(t − t_{i,s})/μ) of one pair over a window, as chart
@@ -214,7 +214,7 @@ def sync(
             RFC 3339 date-time string with at most millisecond precision. Example: 1797400000000.
         to (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
             3339 date-time string with at most millisecond precision. Example: 1797400000000.
-        points (str | Unset):
+        points (int | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -244,7 +244,7 @@ async def asyncio_detailed(
     surface: str | Unset = UNSET,
     from_: datetime.datetime | int | Unset = UNSET,
     to: datetime.datetime | int | Unset = UNSET,
-    points: str | Unset = UNSET,
+    points: int | Unset = UNSET,
 
 ) -> Response[Curve | Problem]:
     """ The persistence curve P(t) = exp(−(t − t_{i,s})/μ) of one pair over a window, as chart
@@ -258,7 +258,7 @@ async def asyncio_detailed(
             RFC 3339 date-time string with at most millisecond precision. Example: 1797400000000.
         to (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
             3339 date-time string with at most millisecond precision. Example: 1797400000000.
-        points (str | Unset):
+        points (int | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -293,7 +293,7 @@ async def asyncio(
     surface: str | Unset = UNSET,
     from_: datetime.datetime | int | Unset = UNSET,
     to: datetime.datetime | int | Unset = UNSET,
-    points: str | Unset = UNSET,
+    points: int | Unset = UNSET,
 
 ) -> Curve | Problem | None:
     """ The persistence curve P(t) = exp(−(t − t_{i,s})/μ) of one pair over a window, as chart
@@ -307,7 +307,7 @@ async def asyncio(
             RFC 3339 date-time string with at most millisecond precision. Example: 1797400000000.
         to (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
             3339 date-time string with at most millisecond precision. Example: 1797400000000.
-        points (str | Unset):
+        points (int | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

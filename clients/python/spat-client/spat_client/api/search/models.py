@@ -8,6 +8,7 @@ from ...client import AuthenticatedClient, Client
 from ...types import Response, UNSET
 from ... import errors
 
+from ...models.models_detail import ModelsDetail
 from ...models.models_view import ModelsView
 from ...models.problem import Problem
 from ...types import UNSET, Unset
@@ -19,6 +20,10 @@ def _get_kwargs(
     id: int,
     *,
     item: str | Unset = UNSET,
+    surface: str | Unset = UNSET,
+    detail: ModelsDetail | Unset = UNSET,
+    offset: int | Unset = UNSET,
+    limit: int | Unset = UNSET,
 
 ) -> dict[str, Any]:
     
@@ -28,6 +33,18 @@ def _get_kwargs(
     params: dict[str, Any] = {}
 
     params["item"] = item
+
+    params["surface"] = surface
+
+    json_detail: str | Unset = UNSET
+    if not isinstance(detail, Unset):
+        json_detail = detail.value
+
+    params["detail"] = json_detail
+
+    params["offset"] = offset
+
+    params["limit"] = limit
 
 
     params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
@@ -121,6 +138,10 @@ def sync_detailed(
     *,
     client: AuthenticatedClient,
     item: str | Unset = UNSET,
+    surface: str | Unset = UNSET,
+    detail: ModelsDetail | Unset = UNSET,
+    offset: int | Unset = UNSET,
+    limit: int | Unset = UNSET,
 
 ) -> Response[ModelsView | Problem]:
     """ Pair models (first/last seen, presence, μ and its history) of an environment.
@@ -128,6 +149,10 @@ def sync_detailed(
     Args:
         id (int):
         item (str | Unset):
+        surface (str | Unset):
+        detail (ModelsDetail | Unset): Extra detail of `GET …/models`.
+        offset (int | Unset):
+        limit (int | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -141,6 +166,10 @@ def sync_detailed(
     kwargs = _get_kwargs(
         id=id,
 item=item,
+surface=surface,
+detail=detail,
+offset=offset,
+limit=limit,
 
     )
 
@@ -155,6 +184,10 @@ def sync(
     *,
     client: AuthenticatedClient,
     item: str | Unset = UNSET,
+    surface: str | Unset = UNSET,
+    detail: ModelsDetail | Unset = UNSET,
+    offset: int | Unset = UNSET,
+    limit: int | Unset = UNSET,
 
 ) -> ModelsView | Problem | None:
     """ Pair models (first/last seen, presence, μ and its history) of an environment.
@@ -162,6 +195,10 @@ def sync(
     Args:
         id (int):
         item (str | Unset):
+        surface (str | Unset):
+        detail (ModelsDetail | Unset): Extra detail of `GET …/models`.
+        offset (int | Unset):
+        limit (int | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -176,6 +213,10 @@ def sync(
         id=id,
 client=client,
 item=item,
+surface=surface,
+detail=detail,
+offset=offset,
+limit=limit,
 
     ).parsed
 
@@ -184,6 +225,10 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient,
     item: str | Unset = UNSET,
+    surface: str | Unset = UNSET,
+    detail: ModelsDetail | Unset = UNSET,
+    offset: int | Unset = UNSET,
+    limit: int | Unset = UNSET,
 
 ) -> Response[ModelsView | Problem]:
     """ Pair models (first/last seen, presence, μ and its history) of an environment.
@@ -191,6 +236,10 @@ async def asyncio_detailed(
     Args:
         id (int):
         item (str | Unset):
+        surface (str | Unset):
+        detail (ModelsDetail | Unset): Extra detail of `GET …/models`.
+        offset (int | Unset):
+        limit (int | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -204,6 +253,10 @@ async def asyncio_detailed(
     kwargs = _get_kwargs(
         id=id,
 item=item,
+surface=surface,
+detail=detail,
+offset=offset,
+limit=limit,
 
     )
 
@@ -218,6 +271,10 @@ async def asyncio(
     *,
     client: AuthenticatedClient,
     item: str | Unset = UNSET,
+    surface: str | Unset = UNSET,
+    detail: ModelsDetail | Unset = UNSET,
+    offset: int | Unset = UNSET,
+    limit: int | Unset = UNSET,
 
 ) -> ModelsView | Problem | None:
     """ Pair models (first/last seen, presence, μ and its history) of an environment.
@@ -225,6 +282,10 @@ async def asyncio(
     Args:
         id (int):
         item (str | Unset):
+        surface (str | Unset):
+        detail (ModelsDetail | Unset): Extra detail of `GET …/models`.
+        offset (int | Unset):
+        limit (int | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -239,5 +300,9 @@ async def asyncio(
         id=id,
 client=client,
 item=item,
+surface=surface,
+detail=detail,
+offset=offset,
+limit=limit,
 
     )).parsed

@@ -9,6 +9,7 @@ from ...types import Response, UNSET
 from ... import errors
 
 from ...models.problem import Problem
+from ...models.strategy import Strategy
 from ...models.suggestion import Suggestion
 from ...types import UNSET, Unset
 from typing import cast
@@ -21,8 +22,9 @@ def _get_kwargs(
     *,
     item: str | Unset = UNSET,
     at: datetime.datetime | int | Unset = UNSET,
-    strategy: str | Unset = UNSET,
-    seed: str | Unset = UNSET,
+    strategy: Strategy | Unset = UNSET,
+    seed: int | Unset = UNSET,
+    limit: int | Unset = UNSET,
 
 ) -> dict[str, Any]:
     
@@ -42,9 +44,15 @@ def _get_kwargs(
         json_at = at
     params["at"] = json_at
 
-    params["strategy"] = strategy
+    json_strategy: str | Unset = UNSET
+    if not isinstance(strategy, Unset):
+        json_strategy = strategy.value
+
+    params["strategy"] = json_strategy
 
     params["seed"] = seed
+
+    params["limit"] = limit
 
 
     params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
@@ -139,8 +147,9 @@ def sync_detailed(
     client: AuthenticatedClient,
     item: str | Unset = UNSET,
     at: datetime.datetime | int | Unset = UNSET,
-    strategy: str | Unset = UNSET,
-    seed: str | Unset = UNSET,
+    strategy: Strategy | Unset = UNSET,
+    seed: int | Unset = UNSET,
+    limit: int | Unset = UNSET,
 
 ) -> Response[Problem | Suggestion]:
     """ Where to look for an item: every surface ranked by the chosen strategy (thesis Eq. 7.3
@@ -152,8 +161,9 @@ def sync_detailed(
         item (str | Unset):
         at (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
             3339 date-time string with at most millisecond precision. Example: 1797400000000.
-        strategy (str | Unset):
-        seed (str | Unset):
+        strategy (Strategy | Unset): How to rank the surfaces for an item.
+        seed (int | Unset):
+        limit (int | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -170,6 +180,7 @@ item=item,
 at=at,
 strategy=strategy,
 seed=seed,
+limit=limit,
 
     )
 
@@ -185,8 +196,9 @@ def sync(
     client: AuthenticatedClient,
     item: str | Unset = UNSET,
     at: datetime.datetime | int | Unset = UNSET,
-    strategy: str | Unset = UNSET,
-    seed: str | Unset = UNSET,
+    strategy: Strategy | Unset = UNSET,
+    seed: int | Unset = UNSET,
+    limit: int | Unset = UNSET,
 
 ) -> Problem | Suggestion | None:
     """ Where to look for an item: every surface ranked by the chosen strategy (thesis Eq. 7.3
@@ -198,8 +210,9 @@ def sync(
         item (str | Unset):
         at (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
             3339 date-time string with at most millisecond precision. Example: 1797400000000.
-        strategy (str | Unset):
-        seed (str | Unset):
+        strategy (Strategy | Unset): How to rank the surfaces for an item.
+        seed (int | Unset):
+        limit (int | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -217,6 +230,7 @@ item=item,
 at=at,
 strategy=strategy,
 seed=seed,
+limit=limit,
 
     ).parsed
 
@@ -226,8 +240,9 @@ async def asyncio_detailed(
     client: AuthenticatedClient,
     item: str | Unset = UNSET,
     at: datetime.datetime | int | Unset = UNSET,
-    strategy: str | Unset = UNSET,
-    seed: str | Unset = UNSET,
+    strategy: Strategy | Unset = UNSET,
+    seed: int | Unset = UNSET,
+    limit: int | Unset = UNSET,
 
 ) -> Response[Problem | Suggestion]:
     """ Where to look for an item: every surface ranked by the chosen strategy (thesis Eq. 7.3
@@ -239,8 +254,9 @@ async def asyncio_detailed(
         item (str | Unset):
         at (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
             3339 date-time string with at most millisecond precision. Example: 1797400000000.
-        strategy (str | Unset):
-        seed (str | Unset):
+        strategy (Strategy | Unset): How to rank the surfaces for an item.
+        seed (int | Unset):
+        limit (int | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -257,6 +273,7 @@ item=item,
 at=at,
 strategy=strategy,
 seed=seed,
+limit=limit,
 
     )
 
@@ -272,8 +289,9 @@ async def asyncio(
     client: AuthenticatedClient,
     item: str | Unset = UNSET,
     at: datetime.datetime | int | Unset = UNSET,
-    strategy: str | Unset = UNSET,
-    seed: str | Unset = UNSET,
+    strategy: Strategy | Unset = UNSET,
+    seed: int | Unset = UNSET,
+    limit: int | Unset = UNSET,
 
 ) -> Problem | Suggestion | None:
     """ Where to look for an item: every surface ranked by the chosen strategy (thesis Eq. 7.3
@@ -285,8 +303,9 @@ async def asyncio(
         item (str | Unset):
         at (datetime.datetime | int | Unset): Epoch milliseconds (an integer, 1970–2500) or an RFC
             3339 date-time string with at most millisecond precision. Example: 1797400000000.
-        strategy (str | Unset):
-        seed (str | Unset):
+        strategy (Strategy | Unset): How to rank the surfaces for an item.
+        seed (int | Unset):
+        limit (int | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -304,5 +323,6 @@ item=item,
 at=at,
 strategy=strategy,
 seed=seed,
+limit=limit,
 
     )).parsed

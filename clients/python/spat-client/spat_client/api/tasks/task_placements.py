@@ -8,25 +8,40 @@ from ...client import AuthenticatedClient, Client
 from ...types import Response, UNSET
 from ... import errors
 
+from ...models.format_ import Format
 from ...models.problem import Problem
 from ...models.task_placement import TaskPlacement
+from ...types import UNSET, Unset
 from typing import cast
 
 
 
 def _get_kwargs(
     id: int,
+    *,
+    format_: Format | Unset = UNSET,
 
 ) -> dict[str, Any]:
     
 
     
 
-    
+    params: dict[str, Any] = {}
+
+    json_format_: str | Unset = UNSET
+    if not isinstance(format_, Unset):
+        json_format_ = format_.value
+
+    params["format"] = json_format_
+
+
+    params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
+
 
     _kwargs: dict[str, Any] = {
         "method": "get",
         "url": "/api/v1/tasks/{id}/placements".format(id=quote(str(id), safe=""),),
+        "params": params,
     }
 
 
@@ -115,11 +130,15 @@ def sync_detailed(
     id: int,
     *,
     client: AuthenticatedClient,
+    format_: Format | Unset = UNSET,
 
 ) -> Response[Problem | list[TaskPlacement]]:
-    """ 
+    """ Every placement of a task with its session's configuration. As CSV (`?format=csv` or
+    `Accept: text/csv`): one row per placement, pose in the surface frame.
+
     Args:
         id (int):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -132,6 +151,7 @@ def sync_detailed(
 
     kwargs = _get_kwargs(
         id=id,
+format_=format_,
 
     )
 
@@ -145,11 +165,15 @@ def sync(
     id: int,
     *,
     client: AuthenticatedClient,
+    format_: Format | Unset = UNSET,
 
 ) -> Problem | list[TaskPlacement] | None:
-    """ 
+    """ Every placement of a task with its session's configuration. As CSV (`?format=csv` or
+    `Accept: text/csv`): one row per placement, pose in the surface frame.
+
     Args:
         id (int):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -163,6 +187,7 @@ def sync(
     return sync_detailed(
         id=id,
 client=client,
+format_=format_,
 
     ).parsed
 
@@ -170,11 +195,15 @@ async def asyncio_detailed(
     id: int,
     *,
     client: AuthenticatedClient,
+    format_: Format | Unset = UNSET,
 
 ) -> Response[Problem | list[TaskPlacement]]:
-    """ 
+    """ Every placement of a task with its session's configuration. As CSV (`?format=csv` or
+    `Accept: text/csv`): one row per placement, pose in the surface frame.
+
     Args:
         id (int):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -187,6 +216,7 @@ async def asyncio_detailed(
 
     kwargs = _get_kwargs(
         id=id,
+format_=format_,
 
     )
 
@@ -200,11 +230,15 @@ async def asyncio(
     id: int,
     *,
     client: AuthenticatedClient,
+    format_: Format | Unset = UNSET,
 
 ) -> Problem | list[TaskPlacement] | None:
-    """ 
+    """ Every placement of a task with its session's configuration. As CSV (`?format=csv` or
+    `Accept: text/csv`): one row per placement, pose in the surface frame.
+
     Args:
         id (int):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -218,5 +252,6 @@ async def asyncio(
     return (await asyncio_detailed(
         id=id,
 client=client,
+format_=format_,
 
     )).parsed

@@ -8,6 +8,7 @@ from ...client import AuthenticatedClient, Client
 from ...types import Response, UNSET
 from ... import errors
 
+from ...models.format_ import Format
 from ...models.get_datasets_response_200 import GetDatasetsResponse200
 from ...models.problem import Problem
 from ...types import UNSET, Unset
@@ -19,6 +20,7 @@ def _get_kwargs(
     id: int,
     *,
     version: int | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> dict[str, Any]:
     
@@ -28,6 +30,12 @@ def _get_kwargs(
     params: dict[str, Any] = {}
 
     params["version"] = version
+
+    json_format_: str | Unset = UNSET
+    if not isinstance(format_, Unset):
+        json_format_ = format_.value
+
+    params["format"] = json_format_
 
 
     params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
@@ -121,15 +129,17 @@ def sync_detailed(
     *,
     client: AuthenticatedClient,
     version: int | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> Response[GetDatasetsResponse200 | Problem]:
     """ The datasets of Alg. 2 behind a version, for plotting: points (x, y, θ in the reference
     frame), before flags, hard cluster labels, the components of the fit, and the pruned
-    datasets.
+    datasets. As CSV: one row per point (dataset, pose, before flag, session, label, K).
 
     Args:
         id (int):
         version (int | Unset):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -143,6 +153,7 @@ def sync_detailed(
     kwargs = _get_kwargs(
         id=id,
 version=version,
+format_=format_,
 
     )
 
@@ -157,15 +168,17 @@ def sync(
     *,
     client: AuthenticatedClient,
     version: int | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> GetDatasetsResponse200 | Problem | None:
     """ The datasets of Alg. 2 behind a version, for plotting: points (x, y, θ in the reference
     frame), before flags, hard cluster labels, the components of the fit, and the pruned
-    datasets.
+    datasets. As CSV: one row per point (dataset, pose, before flag, session, label, K).
 
     Args:
         id (int):
         version (int | Unset):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -180,6 +193,7 @@ def sync(
         id=id,
 client=client,
 version=version,
+format_=format_,
 
     ).parsed
 
@@ -188,15 +202,17 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient,
     version: int | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> Response[GetDatasetsResponse200 | Problem]:
     """ The datasets of Alg. 2 behind a version, for plotting: points (x, y, θ in the reference
     frame), before flags, hard cluster labels, the components of the fit, and the pruned
-    datasets.
+    datasets. As CSV: one row per point (dataset, pose, before flag, session, label, K).
 
     Args:
         id (int):
         version (int | Unset):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -210,6 +226,7 @@ async def asyncio_detailed(
     kwargs = _get_kwargs(
         id=id,
 version=version,
+format_=format_,
 
     )
 
@@ -224,15 +241,17 @@ async def asyncio(
     *,
     client: AuthenticatedClient,
     version: int | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> GetDatasetsResponse200 | Problem | None:
     """ The datasets of Alg. 2 behind a version, for plotting: points (x, y, θ in the reference
     frame), before flags, hard cluster labels, the components of the fit, and the pruned
-    datasets.
+    datasets. As CSV: one row per point (dataset, pose, before flag, session, label, K).
 
     Args:
         id (int):
         version (int | Unset):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -247,5 +266,6 @@ async def asyncio(
         id=id,
 client=client,
 version=version,
+format_=format_,
 
     )).parsed

@@ -8,6 +8,7 @@ from ...client import AuthenticatedClient, Client
 from ...types import Response, UNSET
 from ... import errors
 
+from ...models.format_ import Format
 from ...models.plan_strategy import PlanStrategy
 from ...models.plan_view import PlanView
 from ...models.problem import Problem
@@ -24,6 +25,7 @@ def _get_kwargs(
     delta: float | Unset = UNSET,
     version: int | Unset = UNSET,
     configuration_id: int | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> dict[str, Any]:
     
@@ -45,6 +47,12 @@ def _get_kwargs(
     params["version"] = version
 
     params["configuration_id"] = configuration_id
+
+    json_format_: str | Unset = UNSET
+    if not isinstance(format_, Unset):
+        json_format_ = format_.value
+
+    params["format"] = json_format_
 
 
     params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
@@ -75,6 +83,20 @@ def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 
 
         return response_400
+
+    if response.status_code == 401:
+        response_401 = Problem.from_dict(response.json())
+
+
+
+        return response_401
+
+    if response.status_code == 403:
+        response_403 = Problem.from_dict(response.json())
+
+
+
+        return response_403
 
     if response.status_code == 404:
         response_404 = Problem.from_dict(response.json())
@@ -122,15 +144,17 @@ def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 def sync_detailed(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     strategy: PlanStrategy | Unset = UNSET,
     alpha: float | Unset = UNSET,
     delta: float | Unset = UNSET,
     version: int | Unset = UNSET,
     configuration_id: int | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> Response[PlanView | Problem]:
-    """ The execution order (Alg. 3 greedy or Alg. 4 optimal) with cost and fallback flag.
+    """ The execution order (Alg. 3 greedy or Alg. 4 optimal) with cost and fallback flag. As
+    CSV (`?format=csv` or `Accept: text/csv`): one row per step.
 
     Args:
         id (int):
@@ -139,6 +163,7 @@ def sync_detailed(
         delta (float | Unset):
         version (int | Unset):
         configuration_id (int | Unset):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -156,6 +181,7 @@ alpha=alpha,
 delta=delta,
 version=version,
 configuration_id=configuration_id,
+format_=format_,
 
     )
 
@@ -168,15 +194,17 @@ configuration_id=configuration_id,
 def sync(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     strategy: PlanStrategy | Unset = UNSET,
     alpha: float | Unset = UNSET,
     delta: float | Unset = UNSET,
     version: int | Unset = UNSET,
     configuration_id: int | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> PlanView | Problem | None:
-    """ The execution order (Alg. 3 greedy or Alg. 4 optimal) with cost and fallback flag.
+    """ The execution order (Alg. 3 greedy or Alg. 4 optimal) with cost and fallback flag. As
+    CSV (`?format=csv` or `Accept: text/csv`): one row per step.
 
     Args:
         id (int):
@@ -185,6 +213,7 @@ def sync(
         delta (float | Unset):
         version (int | Unset):
         configuration_id (int | Unset):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -203,21 +232,24 @@ alpha=alpha,
 delta=delta,
 version=version,
 configuration_id=configuration_id,
+format_=format_,
 
     ).parsed
 
 async def asyncio_detailed(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     strategy: PlanStrategy | Unset = UNSET,
     alpha: float | Unset = UNSET,
     delta: float | Unset = UNSET,
     version: int | Unset = UNSET,
     configuration_id: int | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> Response[PlanView | Problem]:
-    """ The execution order (Alg. 3 greedy or Alg. 4 optimal) with cost and fallback flag.
+    """ The execution order (Alg. 3 greedy or Alg. 4 optimal) with cost and fallback flag. As
+    CSV (`?format=csv` or `Accept: text/csv`): one row per step.
 
     Args:
         id (int):
@@ -226,6 +258,7 @@ async def asyncio_detailed(
         delta (float | Unset):
         version (int | Unset):
         configuration_id (int | Unset):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -243,6 +276,7 @@ alpha=alpha,
 delta=delta,
 version=version,
 configuration_id=configuration_id,
+format_=format_,
 
     )
 
@@ -255,15 +289,17 @@ configuration_id=configuration_id,
 async def asyncio(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     strategy: PlanStrategy | Unset = UNSET,
     alpha: float | Unset = UNSET,
     delta: float | Unset = UNSET,
     version: int | Unset = UNSET,
     configuration_id: int | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> PlanView | Problem | None:
-    """ The execution order (Alg. 3 greedy or Alg. 4 optimal) with cost and fallback flag.
+    """ The execution order (Alg. 3 greedy or Alg. 4 optimal) with cost and fallback flag. As
+    CSV (`?format=csv` or `Accept: text/csv`): one row per step.
 
     Args:
         id (int):
@@ -272,6 +308,7 @@ async def asyncio(
         delta (float | Unset):
         version (int | Unset):
         configuration_id (int | Unset):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -290,5 +327,6 @@ alpha=alpha,
 delta=delta,
 version=version,
 configuration_id=configuration_id,
+format_=format_,
 
     )).parsed

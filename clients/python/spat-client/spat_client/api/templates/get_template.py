@@ -8,6 +8,7 @@ from ...client import AuthenticatedClient, Client
 from ...types import Response, UNSET
 from ... import errors
 
+from ...models.format_ import Format
 from ...models.problem import Problem
 from ...models.template_view import TemplateView
 from ...types import UNSET, Unset
@@ -22,6 +23,7 @@ def _get_kwargs(
     valid: bool | Unset = UNSET,
     alpha: float | Unset = UNSET,
     delta: float | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> dict[str, Any]:
     
@@ -37,6 +39,12 @@ def _get_kwargs(
     params["alpha"] = alpha
 
     params["delta"] = delta
+
+    json_format_: str | Unset = UNSET
+    if not isinstance(format_, Unset):
+        json_format_ = format_.value
+
+    params["format"] = json_format_
 
 
     params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
@@ -71,6 +79,20 @@ def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 
 
         return response_400
+
+    if response.status_code == 401:
+        response_401 = Problem.from_dict(response.json())
+
+
+
+        return response_401
+
+    if response.status_code == 403:
+        response_403 = Problem.from_dict(response.json())
+
+
+
+        return response_403
 
     if response.status_code == 404:
         response_404 = Problem.from_dict(response.json())
@@ -118,14 +140,17 @@ def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 def sync_detailed(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     version: int | Unset = UNSET,
     valid: bool | Unset = UNSET,
     alpha: float | Unset = UNSET,
     delta: float | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> Response[Any | Problem | TemplateView]:
     """ The newest template of a task (or `?version=N`), with `ETag`; honours `If-None-Match`.
+    As CSV (`?format=csv` or `Accept: text/csv`): one row per model with π, ψ, Φ,
+    validity, K, the cluster's mean and covariance.
 
     Args:
         id (int):
@@ -133,6 +158,7 @@ def sync_detailed(
         valid (bool | Unset):
         alpha (float | Unset):
         delta (float | Unset):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -149,6 +175,7 @@ version=version,
 valid=valid,
 alpha=alpha,
 delta=delta,
+format_=format_,
 
     )
 
@@ -161,14 +188,17 @@ delta=delta,
 def sync(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     version: int | Unset = UNSET,
     valid: bool | Unset = UNSET,
     alpha: float | Unset = UNSET,
     delta: float | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> Any | Problem | TemplateView | None:
     """ The newest template of a task (or `?version=N`), with `ETag`; honours `If-None-Match`.
+    As CSV (`?format=csv` or `Accept: text/csv`): one row per model with π, ψ, Φ,
+    validity, K, the cluster's mean and covariance.
 
     Args:
         id (int):
@@ -176,6 +206,7 @@ def sync(
         valid (bool | Unset):
         alpha (float | Unset):
         delta (float | Unset):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -193,20 +224,24 @@ version=version,
 valid=valid,
 alpha=alpha,
 delta=delta,
+format_=format_,
 
     ).parsed
 
 async def asyncio_detailed(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     version: int | Unset = UNSET,
     valid: bool | Unset = UNSET,
     alpha: float | Unset = UNSET,
     delta: float | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> Response[Any | Problem | TemplateView]:
     """ The newest template of a task (or `?version=N`), with `ETag`; honours `If-None-Match`.
+    As CSV (`?format=csv` or `Accept: text/csv`): one row per model with π, ψ, Φ,
+    validity, K, the cluster's mean and covariance.
 
     Args:
         id (int):
@@ -214,6 +249,7 @@ async def asyncio_detailed(
         valid (bool | Unset):
         alpha (float | Unset):
         delta (float | Unset):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -230,6 +266,7 @@ version=version,
 valid=valid,
 alpha=alpha,
 delta=delta,
+format_=format_,
 
     )
 
@@ -242,14 +279,17 @@ delta=delta,
 async def asyncio(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     version: int | Unset = UNSET,
     valid: bool | Unset = UNSET,
     alpha: float | Unset = UNSET,
     delta: float | Unset = UNSET,
+    format_: Format | Unset = UNSET,
 
 ) -> Any | Problem | TemplateView | None:
     """ The newest template of a task (or `?version=N`), with `ETag`; honours `If-None-Match`.
+    As CSV (`?format=csv` or `Accept: text/csv`): one row per model with π, ψ, Φ,
+    validity, K, the cluster's mean and covariance.
 
     Args:
         id (int):
@@ -257,6 +297,7 @@ async def asyncio(
         valid (bool | Unset):
         alpha (float | Unset):
         delta (float | Unset):
+        format_ (Format | Unset): The format of an export.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -274,5 +315,6 @@ version=version,
 valid=valid,
 alpha=alpha,
 delta=delta,
+format_=format_,
 
     )).parsed

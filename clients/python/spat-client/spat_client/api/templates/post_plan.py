@@ -8,9 +8,11 @@ from ...client import AuthenticatedClient, Client
 from ...types import Response, UNSET
 from ... import errors
 
+from ...models.format_ import Format
 from ...models.plan_request import PlanRequest
 from ...models.plan_view import PlanView
 from ...models.problem import Problem
+from ...types import UNSET, Unset
 from typing import cast
 
 
@@ -19,6 +21,7 @@ def _get_kwargs(
     id: int,
     *,
     body: PlanRequest,
+    format_: Format | Unset = UNSET,
 
 ) -> dict[str, Any]:
     headers: dict[str, Any] = {}
@@ -26,11 +29,22 @@ def _get_kwargs(
 
     
 
-    
+    params: dict[str, Any] = {}
+
+    json_format_: str | Unset = UNSET
+    if not isinstance(format_, Unset):
+        json_format_ = format_.value
+
+    params["format"] = json_format_
+
+
+    params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
+
 
     _kwargs: dict[str, Any] = {
         "method": "post",
         "url": "/api/v1/tasks/{id}/plan".format(id=quote(str(id), safe=""),),
+        "params": params,
     }
 
     _kwargs["json"] = body.to_dict()
@@ -56,6 +70,20 @@ def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 
 
         return response_400
+
+    if response.status_code == 401:
+        response_401 = Problem.from_dict(response.json())
+
+
+
+        return response_401
+
+    if response.status_code == 403:
+        response_403 = Problem.from_dict(response.json())
+
+
+
+        return response_403
 
     if response.status_code == 404:
         response_404 = Problem.from_dict(response.json())
@@ -124,14 +152,16 @@ def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 def sync_detailed(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     body: PlanRequest,
+    format_: Format | Unset = UNSET,
 
 ) -> Response[PlanView | Problem]:
     """ The execution order grounded in a configuration or the robot's own layout.
 
     Args:
         id (int):
+        format_ (Format | Unset): The format of an export.
         body (PlanRequest): A plan grounded in the robot's own world.
 
     Raises:
@@ -146,6 +176,7 @@ def sync_detailed(
     kwargs = _get_kwargs(
         id=id,
 body=body,
+format_=format_,
 
     )
 
@@ -158,14 +189,16 @@ body=body,
 def sync(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     body: PlanRequest,
+    format_: Format | Unset = UNSET,
 
 ) -> PlanView | Problem | None:
     """ The execution order grounded in a configuration or the robot's own layout.
 
     Args:
         id (int):
+        format_ (Format | Unset): The format of an export.
         body (PlanRequest): A plan grounded in the robot's own world.
 
     Raises:
@@ -181,20 +214,23 @@ def sync(
         id=id,
 client=client,
 body=body,
+format_=format_,
 
     ).parsed
 
 async def asyncio_detailed(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     body: PlanRequest,
+    format_: Format | Unset = UNSET,
 
 ) -> Response[PlanView | Problem]:
     """ The execution order grounded in a configuration or the robot's own layout.
 
     Args:
         id (int):
+        format_ (Format | Unset): The format of an export.
         body (PlanRequest): A plan grounded in the robot's own world.
 
     Raises:
@@ -209,6 +245,7 @@ async def asyncio_detailed(
     kwargs = _get_kwargs(
         id=id,
 body=body,
+format_=format_,
 
     )
 
@@ -221,14 +258,16 @@ body=body,
 async def asyncio(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     body: PlanRequest,
+    format_: Format | Unset = UNSET,
 
 ) -> PlanView | Problem | None:
     """ The execution order grounded in a configuration or the robot's own layout.
 
     Args:
         id (int):
+        format_ (Format | Unset): The format of an export.
         body (PlanRequest): A plan grounded in the robot's own world.
 
     Raises:
@@ -244,5 +283,6 @@ async def asyncio(
         id=id,
 client=client,
 body=body,
+format_=format_,
 
     )).parsed

@@ -53,6 +53,20 @@ def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 
         return response_400
 
+    if response.status_code == 401:
+        response_401 = Problem.from_dict(response.json())
+
+
+
+        return response_401
+
+    if response.status_code == 403:
+        response_403 = Problem.from_dict(response.json())
+
+
+
+        return response_403
+
     if response.status_code == 404:
         response_404 = Problem.from_dict(response.json())
 
@@ -99,7 +113,7 @@ def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 def sync_detailed(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     last_event_id: None | str | Unset = UNSET,
 
 ) -> Response[Problem | str]:
@@ -134,7 +148,7 @@ last_event_id=last_event_id,
 def sync(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     last_event_id: None | str | Unset = UNSET,
 
 ) -> Problem | str | None:
@@ -164,7 +178,7 @@ last_event_id=last_event_id,
 async def asyncio_detailed(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     last_event_id: None | str | Unset = UNSET,
 
 ) -> Response[Problem | str]:
@@ -199,7 +213,7 @@ last_event_id=last_event_id,
 async def asyncio(
     id: int,
     *,
-    client: AuthenticatedClient | Client,
+    client: AuthenticatedClient,
     last_event_id: None | str | Unset = UNSET,
 
 ) -> Problem | str | None:

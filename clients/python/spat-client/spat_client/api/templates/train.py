@@ -10,15 +10,20 @@ from ... import errors
 
 from ...models.job_record import JobRecord
 from ...models.problem import Problem
+from ...models.train_request import TrainRequest
+from ...types import UNSET, Unset
 from typing import cast
 
 
 
 def _get_kwargs(
     id: int,
+    *,
+    body: None | TrainRequest | Unset = UNSET,
 
 ) -> dict[str, Any]:
-    
+    headers: dict[str, Any] = {}
+
 
     
 
@@ -29,7 +34,15 @@ def _get_kwargs(
         "url": "/api/v1/tasks/{id}/train".format(id=quote(str(id), safe=""),),
     }
 
+    
+    if isinstance(body, TrainRequest):
+        _kwargs["json"] = body.to_dict()
+    else:
+        _kwargs["json"] = body
 
+    headers["Content-Type"] = "application/json"
+
+    _kwargs["headers"] = headers
     return _kwargs
 
 
@@ -77,6 +90,20 @@ def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 
         return response_409
 
+    if response.status_code == 413:
+        response_413 = Problem.from_dict(response.json())
+
+
+
+        return response_413
+
+    if response.status_code == 415:
+        response_415 = Problem.from_dict(response.json())
+
+
+
+        return response_415
+
     if response.status_code == 422:
         response_422 = Problem.from_dict(response.json())
 
@@ -117,12 +144,17 @@ def sync_detailed(
     id: int,
     *,
     client: AuthenticatedClient,
+    body: None | TrainRequest | Unset = UNSET,
 
 ) -> Response[JobRecord | Problem]:
-    """ Force a retrain now (admin). A pending retrain of the task is brought forward.
+    """ Force a retrain now (admin or researcher). A pending retrain of the task is brought
+    forward. An optional body sets parameters for this one version; a new version is
+    trained whenever the parameters differ from the newest version's, even without new
+    placements (otherwise the job reports `up_to_date`).
 
     Args:
         id (int):
+        body (None | TrainRequest | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -135,6 +167,7 @@ def sync_detailed(
 
     kwargs = _get_kwargs(
         id=id,
+body=body,
 
     )
 
@@ -148,12 +181,17 @@ def sync(
     id: int,
     *,
     client: AuthenticatedClient,
+    body: None | TrainRequest | Unset = UNSET,
 
 ) -> JobRecord | Problem | None:
-    """ Force a retrain now (admin). A pending retrain of the task is brought forward.
+    """ Force a retrain now (admin or researcher). A pending retrain of the task is brought
+    forward. An optional body sets parameters for this one version; a new version is
+    trained whenever the parameters differ from the newest version's, even without new
+    placements (otherwise the job reports `up_to_date`).
 
     Args:
         id (int):
+        body (None | TrainRequest | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -167,6 +205,7 @@ def sync(
     return sync_detailed(
         id=id,
 client=client,
+body=body,
 
     ).parsed
 
@@ -174,12 +213,17 @@ async def asyncio_detailed(
     id: int,
     *,
     client: AuthenticatedClient,
+    body: None | TrainRequest | Unset = UNSET,
 
 ) -> Response[JobRecord | Problem]:
-    """ Force a retrain now (admin). A pending retrain of the task is brought forward.
+    """ Force a retrain now (admin or researcher). A pending retrain of the task is brought
+    forward. An optional body sets parameters for this one version; a new version is
+    trained whenever the parameters differ from the newest version's, even without new
+    placements (otherwise the job reports `up_to_date`).
 
     Args:
         id (int):
+        body (None | TrainRequest | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -192,6 +236,7 @@ async def asyncio_detailed(
 
     kwargs = _get_kwargs(
         id=id,
+body=body,
 
     )
 
@@ -205,12 +250,17 @@ async def asyncio(
     id: int,
     *,
     client: AuthenticatedClient,
+    body: None | TrainRequest | Unset = UNSET,
 
 ) -> JobRecord | Problem | None:
-    """ Force a retrain now (admin). A pending retrain of the task is brought forward.
+    """ Force a retrain now (admin or researcher). A pending retrain of the task is brought
+    forward. An optional body sets parameters for this one version; a new version is
+    trained whenever the parameters differ from the newest version's, even without new
+    placements (otherwise the job reports `up_to_date`).
 
     Args:
         id (int):
+        body (None | TrainRequest | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -224,5 +274,6 @@ async def asyncio(
     return (await asyncio_detailed(
         id=id,
 client=client,
+body=body,
 
     )).parsed

@@ -147,7 +147,8 @@ def sync_detailed(
     Args:
         id (int):
         body (NewConfiguration): A world configuration to create: a name and the thesis's layout
-            JSON.
+            JSON (`rooms` →
+            `surface` → `poi`). An `id` (as `GET` returns it) is ignored.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -182,7 +183,8 @@ def sync(
     Args:
         id (int):
         body (NewConfiguration): A world configuration to create: a name and the thesis's layout
-            JSON.
+            JSON (`rooms` →
+            `surface` → `poi`). An `id` (as `GET` returns it) is ignored.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -212,7 +214,8 @@ async def asyncio_detailed(
     Args:
         id (int):
         body (NewConfiguration): A world configuration to create: a name and the thesis's layout
-            JSON.
+            JSON (`rooms` →
+            `surface` → `poi`). An `id` (as `GET` returns it) is ignored.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -247,7 +250,8 @@ async def asyncio(
     Args:
         id (int):
         body (NewConfiguration): A world configuration to create: a name and the thesis's layout
-            JSON.
+            JSON (`rooms` →
+            `surface` → `poi`). An `id` (as `GET` returns it) is ignored.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

@@ -136,7 +136,11 @@ def sync_detailed(
     """ Create a world with its configurations.
 
     Args:
-        body (NewWorld): A world to create, with at least one configuration.
+        body (NewWorld): A world to create: a name and its configurations, or the thesis's world
+            JSON (one
+            configuration's `rooms`, optionally with a `name`). What `GET /api/v1/worlds/{id}`
+            returns can be posted back as is (`id`, `created_at` and the configurations' ids are
+            ignored).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -167,7 +171,11 @@ def sync(
     """ Create a world with its configurations.
 
     Args:
-        body (NewWorld): A world to create, with at least one configuration.
+        body (NewWorld): A world to create: a name and its configurations, or the thesis's world
+            JSON (one
+            configuration's `rooms`, optionally with a `name`). What `GET /api/v1/worlds/{id}`
+            returns can be posted back as is (`id`, `created_at` and the configurations' ids are
+            ignored).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -193,7 +201,11 @@ async def asyncio_detailed(
     """ Create a world with its configurations.
 
     Args:
-        body (NewWorld): A world to create, with at least one configuration.
+        body (NewWorld): A world to create: a name and its configurations, or the thesis's world
+            JSON (one
+            configuration's `rooms`, optionally with a `name`). What `GET /api/v1/worlds/{id}`
+            returns can be posted back as is (`id`, `created_at` and the configurations' ids are
+            ignored).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -224,7 +236,11 @@ async def asyncio(
     """ Create a world with its configurations.
 
     Args:
-        body (NewWorld): A world to create, with at least one configuration.
+        body (NewWorld): A world to create: a name and its configurations, or the thesis's world
+            JSON (one
+            configuration's `rooms`, optionally with a `name`). What `GET /api/v1/worlds/{id}`
+            returns can be posted back as is (`id`, `created_at` and the configurations' ids are
+            ignored).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

@@ -9,7 +9,7 @@ from ...types import Response, UNSET
 from ... import errors
 
 from ...models.problem import Problem
-from ...models.world_record import WorldRecord
+from ...models.world_view import WorldView
 from typing import cast
 
 
@@ -34,9 +34,9 @@ def _get_kwargs(
 
 
 
-def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Problem | WorldRecord | None:
+def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Problem | WorldView | None:
     if response.status_code == 200:
-        response_200 = WorldRecord.from_dict(response.json())
+        response_200 = WorldView.from_dict(response.json())
 
 
 
@@ -83,7 +83,7 @@ def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Res
         return None
 
 
-def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[Problem | WorldRecord]:
+def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[Problem | WorldView]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -97,8 +97,9 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
 
-) -> Response[Problem | WorldRecord]:
-    """ Read a world.
+) -> Response[Problem | WorldView]:
+    """ Read a world with every configuration's layout, in the shape `POST /api/v1/worlds`
+    takes back.
 
     Args:
         id (int):
@@ -108,7 +109,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | WorldRecord]
+        Response[Problem | WorldView]
      """
 
 
@@ -128,8 +129,9 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
 
-) -> Problem | WorldRecord | None:
-    """ Read a world.
+) -> Problem | WorldView | None:
+    """ Read a world with every configuration's layout, in the shape `POST /api/v1/worlds`
+    takes back.
 
     Args:
         id (int):
@@ -139,7 +141,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | WorldRecord
+        Problem | WorldView
      """
 
 
@@ -154,8 +156,9 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
 
-) -> Response[Problem | WorldRecord]:
-    """ Read a world.
+) -> Response[Problem | WorldView]:
+    """ Read a world with every configuration's layout, in the shape `POST /api/v1/worlds`
+    takes back.
 
     Args:
         id (int):
@@ -165,7 +168,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | WorldRecord]
+        Response[Problem | WorldView]
      """
 
 
@@ -185,8 +188,9 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
 
-) -> Problem | WorldRecord | None:
-    """ Read a world.
+) -> Problem | WorldView | None:
+    """ Read a world with every configuration's layout, in the shape `POST /api/v1/worlds`
+    takes back.
 
     Args:
         id (int):
@@ -196,7 +200,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | WorldRecord
+        Problem | WorldView
      """
 
 

@@ -1,0 +1,159 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar, BinaryIO, TextIO, TYPE_CHECKING, Generator
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+from ..types import UNSET, Unset
+
+from ..types import UNSET, Unset
+from typing import cast
+
+if TYPE_CHECKING:
+  from ..models.footprint import Footprint
+  from ..models.poi_input import PoiInput
+  from ..models.pose import Pose
+
+
+
+
+
+T = TypeVar("T", bound="SurfaceInput")
+
+
+
+@_attrs_define
+class SurfaceInput:
+    """ A surface as the thesis writes it; `footprint` optional.
+
+        Attributes:
+            name (str):
+            position (Pose): A planar pose: position in metres and heading in radians, relative to a parent frame.
+            footprint (Footprint | None | Unset):
+            poi (list[PoiInput] | Unset):
+     """
+
+    name: str
+    position: Pose
+    footprint: Footprint | None | Unset = UNSET
+    poi: list[PoiInput] | Unset = UNSET
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+
+
+
+
+    def to_dict(self) -> dict[str, Any]:
+        from ..models.footprint import Footprint # noqa: PLC0415
+        from ..models.poi_input import PoiInput # noqa: PLC0415
+        from ..models.pose import Pose # noqa: PLC0415
+        name = self.name
+
+        position = self.position.to_dict()
+
+        footprint: dict[str, Any] | None | Unset
+        if isinstance(self.footprint, Unset):
+            footprint = UNSET
+        elif isinstance(self.footprint, Footprint):
+            footprint = self.footprint.to_dict()
+        else:
+            footprint = self.footprint
+
+        poi: list[dict[str, Any]] | Unset = UNSET
+        if not isinstance(self.poi, Unset):
+            poi = []
+            for poi_item_data in self.poi:
+                poi_item = poi_item_data.to_dict()
+                poi.append(poi_item)
+
+
+
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update({
+            "name": name,
+            "position": position,
+        })
+        if footprint is not UNSET:
+            field_dict["footprint"] = footprint
+        if poi is not UNSET:
+            field_dict["poi"] = poi
+
+        return field_dict
+
+
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.footprint import Footprint # noqa: PLC0415
+        from ..models.poi_input import PoiInput # noqa: PLC0415
+        from ..models.pose import Pose # noqa: PLC0415
+        d = dict(src_dict)
+        name = d.pop("name")
+
+        position = Pose.from_dict(d.pop("position"))
+
+
+
+
+        def _parse_footprint(data: object) -> Footprint | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                footprint_type_0 = Footprint.from_dict(data)
+
+
+
+                return footprint_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(Footprint | None | Unset, data)
+
+        footprint = _parse_footprint(d.pop("footprint", UNSET))
+
+
+        _poi = d.pop("poi", UNSET)
+        poi: list[PoiInput] | Unset = UNSET
+        if _poi is not UNSET:
+            poi = []
+            for poi_item_data in _poi:
+                poi_item = PoiInput.from_dict(poi_item_data)
+
+
+
+                poi.append(poi_item)
+
+
+        surface_input = cls(
+            name=name,
+            position=position,
+            footprint=footprint,
+            poi=poi,
+        )
+
+
+        surface_input.additional_properties = d
+        return surface_input
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties
