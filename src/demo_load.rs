@@ -186,7 +186,14 @@ pub async fn load_environment(store: &Store, seed: u64) -> anyhow::Result<DemoEn
         };
         let update = crate::app::persistence::snapshot_update(&env, &snap);
         store
-            .ingest_snapshot(env.id, &snap, std::slice::from_ref(&snap.surface), update)
+            .ingest_snapshot(
+                env.id,
+                &snap,
+                None,
+                0,
+                std::slice::from_ref(&snap.surface),
+                update,
+            )
             .await?;
     }
     Ok(DemoEnvironment {

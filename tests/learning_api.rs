@@ -335,7 +335,7 @@ async fn versions_are_reproducible(t: &TestApp) {
         .get(&format!("/api/v1/tasks/{task}/template/diff?from=0"))
         .await;
     assert_problem(&d, 422);
-    assert_eq!(field(&d), "from");
+    assert_eq!(field(&d), "/from");
     let d = t
         .get(&format!("/api/v1/tasks/{task}/template/diff?from=1&to=99"))
         .await;

@@ -489,13 +489,13 @@ async fn models_paged_and_search_limited(t: &TestApp) {
     assert_eq!(r.body["total"], 1, "{}", r.text);
     assert_eq!(r.body["pairs"][0]["tod"].as_array().unwrap().len(), 96);
     for (q, field) in [
-        ("models?detail=all", "detail"),
-        ("models?surface=Roof", "surface"),
-        ("models?limit=0", "limit"),
-        ("search?item=x&limit=0", "limit"),
-        ("search?item=x&limit=two", "limit"),
-        ("search?item=x&strategy=guess", "strategy"),
-        ("search?item=x&seed=-1", "seed"),
+        ("models?detail=all", "/detail"),
+        ("models?surface=Roof", "/surface"),
+        ("models?limit=0", "/limit"),
+        ("search?item=x&limit=0", "/limit"),
+        ("search?item=x&limit=two", "/limit"),
+        ("search?item=x&strategy=guess", "/strategy"),
+        ("search?item=x&seed=-1", "/seed"),
     ] {
         let r = get(q.into()).await;
         assert_problem(&r, 422);
@@ -649,6 +649,25 @@ async fn idempotent_writes(t: &TestApp) {
         "forgotten after the TTL"
     );
     assert_ne!(r.records[0].id, a.body["id"].as_i64().unwrap());
+    // A robot move: replayed with the same body, refused with another, per caller.
+    let mv = json!({"item": "Cup", "from": "Shelf", "to": "Table", "at": T0 + 30 * M});
+    let m1 = keyed(t, &e.token, &uri("moves"), "move-1", mv.clone()).await;
+    assert_eq!(m1.status, 201, "{}", m1.text);
+    let m2 = keyed(t, &e.token, &uri("moves"), "move-1", mv.clone()).await;
+    assert_eq!(m2.status, 200, "{}", m2.text);
+    assert_eq!(m1.body["snapshot"]["id"], m2.body["snapshot"]["id"]);
+    let snapshots = t.counts().await.snapshots;
+    let back = json!({"item": "Cup", "from": "Table", "to": "Shelf", "at": T0 + 31 * M});
+    let m3 = keyed(t, &e.token, &uri("moves"), "move-1", back).await;
+    assert_problem(&m3, 422);
+    assert!(m3.text.contains("idempotency-key-reused"), "{}", m3.text);
+    assert_eq!(
+        t.counts().await.snapshots,
+        snapshots,
+        "a refused move stores nothing"
+    );
+    let m4 = keyed(t, &second, &uri("moves"), "move-1", mv).await;
+    assert_eq!(m4.status, 201, "another caller's key: {}", m4.text);
 }
 
 /// A scoped `robot` token posts snapshots, sweeps, bulk lines and moves; a `read` token

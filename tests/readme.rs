@@ -159,8 +159,8 @@ async fn readme_curl_examples_do_what_they_say() {
     let blocks = curl_blocks(&readme);
     assert_eq!(
         blocks.len(),
-        3,
-        "crowd, templates and robot blocks: {blocks:#?}"
+        5,
+        "crowd, templates, learning-parameter, CSV and robot blocks: {blocks:#?}"
     );
     let dir = tempfile::tempdir().unwrap();
     let url = format!("sqlite://{}", dir.path().join("spat.db").display());
@@ -195,6 +195,11 @@ async fn readme_curl_examples_do_what_they_say() {
         ("POST", "/place", 200),
         ("POST", "/train", 202),
         ("GET", "/api/v1/jobs/", 200),
+        // Learning parameters: one version with another seed and K method.
+        ("POST", "/train", 202),
+        ("GET", "/template/versions", 200),
+        // A template as CSV.
+        ("GET", "/template?format=csv", 200),
         // Robot flow.
         ("POST", "/api/v1/environments", 201),
         ("POST", "/snapshots", 201),
@@ -205,6 +210,11 @@ async fn readme_curl_examples_do_what_they_say() {
         ("GET", "/search?item=Cup&at=", 200),
         ("GET", "/search?item=Cup&strategy=routine", 200),
         ("POST", "/sweeps", 201),
+        ("POST", "/snapshots", 201),
+        ("POST", "/snapshots", 201),
+        ("GET", "/search?item=Cup&limit=2", 200),
+        ("GET", "/models?item=Cup&limit=2", 200),
+        ("PATCH", "/api/v1/environments/", 200),
         ("GET", "/events", 200),
     ];
     let got: Vec<_> = calls
@@ -295,16 +305,30 @@ async fn readme_curl_examples_do_what_they_say() {
         "{job}"
     );
 
+    // Learning parameters: the job is queued; every version lists its parameters.
+    let versions = calls[16].json();
+    assert!(
+        versions
+            .as_array()
+            .is_some_and(|v| !v.is_empty() && v.iter().all(|x| x["params"]["k_method"].is_string())),
+        "{versions}"
+    );
+    // The CSV export: a header row naming the model columns.
+    assert!(
+        calls[17].body.starts_with("key,item,reference_kind,"),
+        "{}",
+        calls[17].body
+    );
     // Robot flow: the environment and its token, then the snapshots in order.
-    let env = calls[15].json();
+    let env = calls[18].json();
     assert!(env["robot_token"].is_string(), "{env}");
-    for c in &calls[16..21] {
+    for c in &calls[19..24] {
         let s = c.json();
         assert_eq!(s["out_of_order"], false, "{s}");
     }
     // Where is the cup: surfaces ranked by P, best first; the cup was last seen on the
     // counter, so it leads.
-    let search = calls[21].json();
+    let search = calls[24].json();
     let ranked = search["surfaces"].as_array().unwrap();
     assert_eq!(ranked[0]["surface"], "Counter", "{search}");
     let ps: Vec<f64> = ranked
@@ -312,8 +336,8 @@ async fn readme_curl_examples_do_what_they_say() {
         .map(|s| s["probability"].as_f64().unwrap())
         .collect();
     assert!(ps.windows(2).all(|w| w[0] >= w[1]), "{search}");
-    assert!(calls[22].json()["surfaces"][0]["surface"].is_string());
-    let sweep = calls[23].json();
+    assert!(calls[25].json()["surfaces"][0]["surface"].is_string());
+    let sweep = calls[26].json();
     assert_eq!(
         sweep["snapshots"].as_array().map(Vec::len),
         Some(2),
@@ -321,10 +345,32 @@ async fn readme_curl_examples_do_what_they_say() {
     );
     // The event stream answers with events (at least the current state) until curl's
     // --max-time ends it.
-    assert!(
-        calls[24].body.contains("event:") || calls[24].body.contains("data:"),
+    // Track-only and late snapshots are stored and applied; the search keeps the best two;
+    // the models come one page at a time; the PATCH retires the shelf.
+    assert!(calls[27].json()["id"].is_i64(), "{}", calls[27].body);
+    assert_eq!(calls[28].json()["out_of_order"], true, "{}", calls[28].body);
+    assert_eq!(
+        calls[29].json()["surfaces"].as_array().map(Vec::len),
+        Some(2),
         "{}",
-        calls[24].body
+        calls[29].body
+    );
+    assert!(
+        calls[30].json()["total"].as_i64().is_some_and(|n| n >= 2),
+        "{}",
+        calls[30].body
+    );
+    assert!(
+        calls[31].json()["retired_surfaces"]
+            .as_array()
+            .is_some_and(|r| r.iter().any(|s| s == "Shelf")),
+        "{}",
+        calls[31].body
+    );
+    assert!(
+        calls[32].body.contains("event:") || calls[32].body.contains("data:"),
+        "{}",
+        calls[32].body
     );
 }
 

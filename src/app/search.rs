@@ -373,7 +373,7 @@ impl App {
         m: MoveInput,
     ) -> AppResult<(MoveResult, bool)> {
         let env = self.writable_environment(token, id).await?;
-        let key = validate::idempotency_key(idempotency_key)?;
+        validate::idempotency_key(idempotency_key)?;
         let item = known_item(&env, "item", Some(&m.item))?;
         let from = known_surface(&env, "from", Some(&m.from))?;
         let to = known_surface(&env, "to", Some(&m.to))?;
@@ -384,13 +384,26 @@ impl App {
             Some(t) => validate::time("at", t)?,
             None => check_time("at", now_ms())?,
         };
-        let snap = persistence::move_snapshot(&item, &from, &to, at, key);
+        // The key names this move of this caller: the validated move with its time (a
+        // move without a time is "now" at its first arrival, so compare without it).
+        let named = (&item, &from, &to, m.at.as_ref().map(|_| at));
+        let key = super::idempotency::IdempotencyKey::of(idempotency_key, token, &named)?;
+        let snap =
+            persistence::move_snapshot(&item, &from, &to, at, key.as_ref().map(|k| k.stored()));
         let slot = MoveSlot::default();
         let update = persistence::move_update(&item, &from, &to, at, slot.clone());
         let (rec, created) = self
             .store
-            .ingest_snapshot(id, &snap, &[from.clone(), to.clone()], update)
-            .await?;
+            .ingest_snapshot(
+                id,
+                &snap,
+                key.as_ref().map(|k| k.fingerprint.as_str()),
+                super::idempotency::KEY_TTL_MS,
+                &[from.clone(), to.clone()],
+                update,
+            )
+            .await?
+            .ok_or_else(super::idempotency::reused)?;
         let outcome = slot.lock().unwrap_or_else(|p| p.into_inner()).take();
         let (_, pairs) = self.load_models(id, Some(&item)).await?;
         let pairs = pairs

@@ -166,28 +166,99 @@ pub struct ThesisItem {
     pub position: Pose,
 }
 
+/// An import placement in either shape, read by serde's derive all the way down so a
+/// decode error names its exact member (`/0/placements/3/pose/theta`).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AnyPlacement {
+    item: AnyItem,
+    surface: AnySurface,
+    #[serde(default)]
+    pose: Option<Pose>,
+    #[serde(default)]
+    seq: Option<i64>,
+}
+
+/// Today's `"item": "Cup"` or the thesis's `"item": {"name", "position"}`.
+enum AnyItem {
+    Name(String),
+    Thesis(ThesisItem),
+}
+
+/// Today's `"surface": "Table"` or the thesis's `"surface": {"name"}`.
+enum AnySurface {
+    Name(String),
+    Thesis(Named),
+}
+
+/// Decodes a string as `name`, an object as `T` (through the same deserializer, so an
+/// error inside the object keeps its path).
+fn name_or<'de, D, T, R>(d: D, name: fn(String) -> R, object: fn(T) -> R) -> Result<R, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    struct V<T, R>(fn(String) -> R, fn(T) -> R);
+    impl<'de, T: Deserialize<'de>, R> serde::de::Visitor<'de> for V<T, R> {
+        type Value = R;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a name, or an object with a name")
+        }
+        fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<R, E> {
+            Ok((self.0)(s.to_owned()))
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, m: A) -> Result<R, A::Error> {
+            T::deserialize(serde::de::value::MapAccessDeserializer::new(m)).map(self.1)
+        }
+    }
+    d.deserialize_any(V(name, object))
+}
+
+impl<'de> Deserialize<'de> for AnyItem {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        name_or(d, AnyItem::Name, AnyItem::Thesis)
+    }
+}
+
+impl<'de> Deserialize<'de> for AnySurface {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        name_or(d, AnySurface::Name, AnySurface::Thesis)
+    }
+}
+
 /// Reads an import's placements in either shape (the thesis's has an object `item`) into
-/// one: what is stored and fingerprinted is the same for both.
+/// one: what is stored and fingerprinted is the same for both. Today's shape needs `pose`
+/// and `seq`; the thesis's carries the pose as `item.position` and `seq` defaults to the
+/// place in the list.
 fn import_placements<'de, D: serde::Deserializer<'de>>(
     d: D,
 ) -> Result<Vec<PlacementInput>, D::Error> {
     use serde::de::Error;
-    let raw: Vec<serde_json::Value> = Deserialize::deserialize(d)?;
+    let raw: Vec<AnyPlacement> = Deserialize::deserialize(d)?;
     raw.into_iter()
         .enumerate()
-        .map(|(i, v)| {
-            let at = |e: serde_json::Error| D::Error::custom(format!("placements[{i}]: {e}"));
-            if v.get("item").is_some_and(serde_json::Value::is_object) {
-                let t: ThesisPlacement = serde_json::from_value(v).map_err(at)?;
-                Ok(PlacementInput {
-                    item: t.item.name,
-                    surface: t.surface.name,
-                    pose: t.item.position,
-                    seq: t.seq.unwrap_or(i as i64),
-                })
-            } else {
-                serde_json::from_value(v).map_err(at)
-            }
+        .map(|(i, p)| match (p.item, p.surface, p.pose) {
+            (AnyItem::Thesis(t), AnySurface::Thesis(surface), None) => Ok(PlacementInput {
+                item: t.name,
+                surface: surface.name,
+                pose: t.position,
+                seq: p.seq.unwrap_or(i as i64),
+            }),
+            (AnyItem::Name(item), AnySurface::Name(surface), Some(pose)) => match p.seq {
+                Some(seq) => Ok(PlacementInput {
+                    item,
+                    surface,
+                    pose,
+                    seq,
+                }),
+                None => Err(D::Error::missing_field("seq")),
+            },
+            (AnyItem::Name(_), AnySurface::Name(_), None) => Err(D::Error::missing_field("pose")),
+            _ => Err(D::Error::custom(format!(
+                "placements[{i}]: either today's shape (item, surface, pose, seq as \
+                     strings and a pose) or the thesis's (surface {{name}}, item {{name, \
+                     position}}), not a mix"
+            ))),
         })
         .collect()
 }

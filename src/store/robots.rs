@@ -202,22 +202,29 @@ impl Store {
     /// Stores a snapshot and, in the same transaction, the persistence-model update that
     /// `update` computes from the state of the pairs on `touched_surfaces` (thesis §7.3).
     /// The environment row is locked first, so snapshots of one environment apply one at
-    /// a time. A repeated idempotency key returns the stored snapshot and `false`,
-    /// without running `update`.
+    /// a time. A repeated idempotency key stored within `key_ttl_ms` with the same
+    /// `fingerprint` returns the stored snapshot and `false`, without running `update`;
+    /// with another fingerprint nothing is written and the answer is `None` (the key was
+    /// used for another request). A key older than the TTL is cleared on its old row and
+    /// the snapshot stored as new.
     #[tracing::instrument(skip_all)]
     pub async fn ingest_snapshot(
         &self,
         environment_id: i64,
         snapshot: &NewSnapshot,
+        fingerprint: Option<&str>,
+        key_ttl_ms: i64,
         touched_surfaces: &[String],
         update: PersistenceUpdate,
-    ) -> Result<(SnapshotRecord, bool), StoreError> {
+    ) -> Result<Option<(SnapshotRecord, bool)>, StoreError> {
         let s = snapshot;
         let now = now_ms();
         let by_key = format!(
             "SELECT {SNAPSHOT_COLUMNS} FROM snapshots \
              WHERE environment_id = $1 AND idempotency_key = $2"
         );
+        let fingerprint_of = "SELECT fingerprint FROM snapshots \
+             WHERE environment_id = $1 AND idempotency_key = $2";
         let pairs_of_surface = format!(
             "SELECT {PAIR_COLUMNS} FROM persistence_pairs \
              WHERE environment_id = $1 AND surface = $2 ORDER BY item"
@@ -236,8 +243,26 @@ impl Store {
                     .fetch_optional(&mut *tx)
                     .await?;
                 if let Some(row) = prior {
-                    tx.commit().await?;
-                    return Ok((row.try_into()?, false));
+                    let stored: Option<String> = sqlx::query_scalar(fingerprint_of)
+                        .bind(environment_id)
+                        .bind(key)
+                        .fetch_one(&mut *tx)
+                        .await?;
+                    if now.saturating_sub(row.created_at) >= key_ttl_ms {
+                        sqlx::query(
+                            "UPDATE snapshots SET idempotency_key = NULL, fingerprint = NULL \
+                             WHERE id = $1",
+                        )
+                        .bind(row.id)
+                        .execute(&mut *tx)
+                        .await?;
+                    } else if stored.as_deref() != fingerprint {
+                        tx.rollback().await?;
+                        return Ok(None);
+                    } else {
+                        tx.commit().await?;
+                        return Ok(Some((row.try_into()?, false)));
+                    }
                 }
             }
             let newest: Option<i64> = sqlx::query_scalar(
@@ -282,8 +307,8 @@ impl Store {
                 .await?;
             let id: i64 = sqlx::query_scalar(
                 "INSERT INTO snapshots (environment_id, surface, observed_at, items, kind, \
-                 out_of_order, idempotency_key, created_at) \
-                 VALUES ($1, $2, $3, $4, $5, $6, $7, $8) RETURNING id",
+                 out_of_order, idempotency_key, created_at, fingerprint) \
+                 VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9) RETURNING id",
             )
             .bind(environment_id)
             .bind(&s.surface)
@@ -293,6 +318,7 @@ impl Store {
             .bind(out.out_of_order as i64)
             .bind(&s.idempotency_key)
             .bind(now)
+            .bind(fingerprint)
             .fetch_one(&mut *tx)
             .await
             .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
@@ -307,7 +333,7 @@ impl Store {
                 out_of_order: out.out_of_order,
                 created_at: now,
             };
-            Ok((record, true))
+            Ok(Some((record, true)))
         })
     }
 

@@ -41,7 +41,9 @@ pub struct LearnParams {
     /// Weight α of π/δ against ψ in Φ (Eq. 6.1), in [0, 1].
     pub alpha: f64,
     /// Task seed; each dataset's seed derives from it and the dataset's size (not its
-    /// name, so equivalent datasets get equal fits).
+    /// name, so equivalent datasets get equal fits). At most 2^63 − 1, so every client's
+    /// signed 64-bit integers hold it.
+    #[schema(maximum = 9223372036854775807_u64)]
     pub seed: u64,
 }
 
@@ -112,6 +114,9 @@ impl LearnParams {
             if !v.is_finite() {
                 return bad(field, "must be finite");
             }
+        }
+        if self.seed > i64::MAX as u64 {
+            return bad("seed", "must be in 0..=9223372036854775807");
         }
         if !(0.0..=1.0).contains(&self.delta_prune) {
             return bad("delta_prune", "must be in [0, 1]");
