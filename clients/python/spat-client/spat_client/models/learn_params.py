@@ -40,7 +40,8 @@ class LearnParams:
             max_iter (int | Unset): EM iteration limit, 1 ..= 10 000. Default: 100.
             reg_covar (float | Unset): Ridge added to every covariance diagonal, ≥ 0. Default: 1e-06.
             seed (int | Unset): Task seed; each dataset's seed derives from it and the dataset's size (not its
-                name, so equivalent datasets get equal fits). Default: 0.
+                name, so equivalent datasets get equal fits). At most 2^63 − 1, so every client's
+                signed 64-bit integers hold it. Default: 0.
             tol (float | Unset): EM stops when the mean per-point log-likelihood changes by less than this, ≥ 0. Default:
                 0.001.
      """
