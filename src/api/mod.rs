@@ -33,7 +33,7 @@ use error::{ApiError, Problem, problem_response};
 use std::net::SocketAddr;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-use support::{Metrics, RateLimiter, bearer};
+use support::{RateLimiter, bearer};
 
 /// Limits and knobs of the HTTP layer.
 #[derive(Debug, Clone)]
@@ -74,7 +74,6 @@ impl Default for ApiConfig {
 #[derive(Clone)]
 pub struct AppState {
     pub app: App,
-    pub metrics: Arc<Metrics>,
     /// Request families of `/metrics` (`crate::metrics`).
     pub http_metrics: Arc<crate::metrics::HttpMetrics>,
     pub placement_limiter: Arc<RateLimiter>,
@@ -92,7 +91,6 @@ impl AppState {
     pub fn for_app(app: App, config: ApiConfig) -> AppState {
         AppState {
             app,
-            metrics: Arc::new(Metrics::default()),
             http_metrics: Arc::default(),
             placement_limiter: Arc::new(RateLimiter::new(
                 config.placement_rate,

@@ -274,6 +274,14 @@ fn constrain_parameters(op: &mut Value) {
                 schema["minLength"] = json!(1);
                 schema["maxLength"] = json!(200);
                 schema["pattern"] = json!("^[\\t -~]+$");
+                p["description"] = json!(
+                    "Names this request of this caller (the IETF Idempotency-Key draft). The \
+                     same key with the same request replays the first outcome (200) and \
+                     stores nothing new; the same key with a different request is a 422 \
+                     `idempotency-key-reused`. Keys belong to the caller's token (another \
+                     token's equal key is another key) and are forgotten 24 hours after \
+                     first use."
+                );
             }
             _ => {}
         }
