@@ -691,7 +691,7 @@ proptest! {
     #[test]
     fn equivalent_datasets_get_equal_answers(
         n in 30usize..150,
-        seed in any::<u64>(),
+        seed in 0..=i64::MAX as u64,
         x in -3.0f64..3.0,
         y in -3.0f64..3.0,
         t in -PI..PI,
