@@ -29,7 +29,7 @@
 use std::collections::HashMap;
 
 use super::model::{Millis, PairState, TOD_BIN_MS, TOD_BINS, tod_bin};
-use super::query::{effective_mu, item_mean_mu};
+use super::query::item_mean_mu;
 use super::update::SurfaceClock;
 
 /// Weight (in pseudo-sightings) of the all-day distribution in Q.
@@ -78,7 +78,7 @@ fn smoothed(hist: &[u32], b: usize) -> f64 {
 }
 
 /// The hazard multiplier m(b) per bin of one pair (all 1 without learned removals).
-fn hazard_profile(p: &PairState) -> [f64; TOD_BINS] {
+fn hazard_profile(p: &PairState, prior: f64) -> [f64; TOD_BINS] {
     let mut m = [1.0; TOD_BINS];
     let seen: u64 = p.tod.iter().map(|&x| u64::from(x)).sum();
     let left: u64 = p.left_tod.iter().map(|&x| u64::from(x)).sum();
@@ -90,7 +90,7 @@ fn hazard_profile(p: &PairState) -> [f64; TOD_BINS] {
     for (b, mb) in m.iter_mut().enumerate() {
         let l = smoothed(&p.left_tod, b) / w;
         let o = smoothed(&p.tod, b) / w;
-        *mb = (l + HAZARD_PRIOR * r) / (o + HAZARD_PRIOR) / r;
+        *mb = (l + prior * r) / (o + prior) / r;
     }
     m
 }
@@ -111,10 +111,95 @@ fn integrate(m: &[f64; TOD_BINS], from: Millis, to: Millis) -> f64 {
     total
 }
 
+/// Tunable constants of [`scores_with`]; [`RoutineParams::DEFAULT`] is what the
+/// `routine` strategy serves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoutineParams {
+    /// Weight (pseudo-sightings) of the all-day distribution in Q.
+    pub prior_weight: f64,
+    /// Pseudo-bins of the average removal rate in the time-of-day hazard.
+    pub hazard_prior: f64,
+    /// Learned dwell-time survival (semi-Markov "still there"): pseudo-runs of the
+    /// exponential Eq. 7.2 prior mixed into the empirical survival of the pair's learned
+    /// run durations; `None` = the exponential of Eq. 7.3 alone.
+    pub dwell_prior: Option<f64>,
+    /// Scale the dwell hazard by the time-of-day profile m.
+    pub tod_hazard: bool,
+    /// Prior μ of a pair without a learned removal: the item's longest (true) or mean
+    /// (false) finite μ.
+    pub prior_longest: bool,
+    /// Add the current run's age t_l − t_s (time already seen staying) to that prior.
+    pub exposure: bool,
+    /// Lomax (gamma-mixed exponential) survival instead of the exponential for such pairs.
+    pub lomax: bool,
+    /// Factor on the prior μ for a pair seen only in track-only mode (no learned sighting).
+    pub untrained_scale: f64,
+}
+
+impl RoutineParams {
+    pub const DEFAULT: RoutineParams = RoutineParams {
+        prior_weight: PRIOR_WEIGHT,
+        hazard_prior: HAZARD_PRIOR,
+        dwell_prior: None,
+        tod_hazard: true,
+        prior_longest: false,
+        exposure: true,
+        lomax: true,
+        untrained_scale: 0.0,
+    };
+}
+
+/// The run durations t_f (ms) folded into a pair's μ, oldest first, recovered exactly
+/// (to the μ quantisation) from its μ history by inverting Alg. 5's weighted update:
+/// with m earlier estimates μ̄_1..μ̄_m, μ_{m+1} = (Σ_j (j/m) μ̄_j + t_f) / ((m+1)/2 + 1).
+pub fn run_durations(mu_history: &[f64]) -> impl Iterator<Item = f64> + '_ {
+    let mut weighted = 0.0; // Σ_j j·μ̄_j over the earlier estimates
+    mu_history.iter().enumerate().map(move |(m, &mu)| {
+        let t_f = if m == 0 {
+            mu
+        } else {
+            let m = m as f64;
+            mu * ((m + 1.0) / 2.0 + 1.0) - weighted / m
+        };
+        weighted += (m + 1) as f64 * mu;
+        t_f.max(0.0)
+    })
+}
+
+/// Semi-Markov "still there": P(run lasts beyond `a1` | it lasted `a0`) with the
+/// survival S(x) = (#{t_f > x} + w·exp(−x/μ)) / (n + w) of the pair's learned run
+/// durations t_f ([`run_durations`]) shrunk towards Eq. 7.2's exponential with w
+/// pseudo-runs. Ages are measured from the start of the presence run (Alg. 5's t_s).
+fn dwell_survival(p: &PairState, mu: f64, w: f64, a0: f64, a1: f64) -> f64 {
+    let (mut n0, mut n1) = (0.0, 0.0);
+    for t_f in run_durations(&p.mu_history) {
+        if t_f > a0 {
+            n0 += 1.0;
+        }
+        if t_f > a1 {
+            n1 += 1.0;
+        }
+    }
+    let s0 = n0 + w * (-a0 / mu).exp();
+    let s1 = n1 + w * (-a1 / mu).exp();
+    if s0 <= 0.0 { 0.0 } else { (s1 / s0).clamp(0.0, 1.0) }
+}
+
 /// Probability per surface (same order as `surfaces`, summing to 1; all 0 if the item was
 /// never seen). `slots[k]` is the item's state on `surfaces[k]`; `clocks` may be in any
 /// order or empty (no negative evidence).
 pub fn scores(
+    at: Millis,
+    surfaces: &[String],
+    slots: &[Option<&PairState>],
+    clocks: &[SurfaceClock],
+) -> Vec<f64> {
+    scores_with(&RoutineParams::DEFAULT, at, surfaces, slots, clocks)
+}
+
+/// [`scores`] with explicit constants.
+pub fn scores_with(
+    prm: &RoutineParams,
     at: Millis,
     surfaces: &[String],
     slots: &[Option<&PairState>],
@@ -148,16 +233,59 @@ pub fn scores(
             .map(|p| p.mu)
             .filter(|m| m.is_finite())
             .fold(None, |a: Option<f64>, m| Some(a.map_or(m, |a| a.max(m))));
-        let mu = effective_mu(pl, item_mu)
-            .filter(|m| m.is_finite())
-            .or(longest)
-            .unwrap_or(f64::INFINITY);
-        if mu == f64::INFINITY {
-            1.0
-        } else if mu <= 0.0 {
-            0.0
+        let span = (at - t_l) as f64;
+        let m_int = |p: &PairState| {
+            if prm.tod_hazard {
+                integrate(&hazard_profile(p, prm.hazard_prior), t_l, at)
+            } else {
+                span
+            }
+        };
+        if pl.observations > 0 && pl.mu.is_finite() {
+            let mu = pl.mu;
+            if mu <= 0.0 {
+                0.0
+            } else {
+                let g = m_int(pl);
+                match prm.dwell_prior {
+                    Some(w) if !pl.mu_history.is_empty() => {
+                        let a0 = (t_l - pl.first_seen).max(0) as f64;
+                        let s = dwell_survival(pl, mu, w, a0, a0 + span);
+                        if s <= 0.0 {
+                            0.0
+                        } else {
+                            (s.ln() * (g / span)).exp()
+                        }
+                    }
+                    _ => (-g / mu).exp(),
+                }
+            }
         } else {
-            (-integrate(&hazard_profile(pl), t_l, at) / mu).exp()
+            let prior = if prm.prior_longest { longest } else { item_mu };
+            match prior {
+                None => 1.0,
+                Some(mu0) => {
+                    let scale = if pl.observations == 0 {
+                        prm.untrained_scale
+                    } else {
+                        1.0
+                    };
+                    let e = if prm.exposure {
+                        (t_l - pl.first_seen).max(0) as f64
+                    } else {
+                        0.0
+                    };
+                    let mu = mu0 * scale + e;
+                    let g = m_int(pl);
+                    if mu <= 0.0 {
+                        0.0
+                    } else if prm.lomax {
+                        mu / (mu + g)
+                    } else {
+                        (-g / mu).exp()
+                    }
+                }
+            }
         }
     } else {
         0.0
@@ -195,8 +323,9 @@ pub fn scores(
         }
     }
     let h_total: f64 = h.iter().sum();
+    let pw = prm.prior_weight;
     let q: Vec<f64> = (0..n)
-        .map(|k| (h[k] + PRIOR_WEIGHT * all[k] / all_total) / (h_total + PRIOR_WEIGHT))
+        .map(|k| (h[k] + pw * all[k] / all_total) / (h_total + pw))
         .collect();
 
     // 3. Negative evidence.

@@ -487,3 +487,105 @@ mod tests {
         let _ = MINUTE;
     }
 }
+
+/// Model exploration: apartment accuracy of `routine` variants (protocols A and C) beside
+/// TPM. Not part of the report.
+#[cfg(test)]
+mod explore {
+    use super::*;
+    use crate::eval::search_eval::mobility::explore::{argmax, variants};
+
+    fn score_v(
+        env: &Environment,
+        apt: &Apartment,
+        queries: &[(Millis, usize)],
+        test: &[Snapshot],
+        prms: &[spat_core::search::routine::RoutineParams],
+    ) -> Vec<[f64; 6]> {
+        let mut env = env.clone();
+        let mut hits = vec![[0u64; 6]; prms.len() + 1];
+        let mut asked = [0u64; 6];
+        let sampler = spat_core::search::FixedSampler(0.0);
+        let mut next = 0;
+        for &(t, ci) in queries {
+            while next < test.len() && test[next].time < t {
+                env.ingest_with(&test[next], &sampler, UpdateMode::TrackOnly)
+                    .expect("valid snapshot");
+                next += 1;
+            }
+            let c = Condition::ALL[ci];
+            let truth = SURFACES[apt.location(c, t)];
+            asked[ci] += 1;
+            if env.best(c.item(), t, Strategy::Tpm, 0).as_deref() == Some(truth) {
+                hits[0][ci] += 1;
+            }
+            for (vi, v) in prms.iter().enumerate() {
+                if argmax(&env, c.item(), t, v).as_deref() == Some(truth) {
+                    hits[vi + 1][ci] += 1;
+                }
+            }
+        }
+        hits.iter()
+            .map(|h| {
+                let mut o = [0.0; 6];
+                for ci in 0..6 {
+                    o[ci] = 100.0 * h[ci] as f64 / asked[ci].max(1) as f64;
+                }
+                o
+            })
+            .collect()
+    }
+
+    #[test]
+    #[ignore]
+    fn explore_routine_apartment() {
+        let n: u64 = std::env::var("SPAT_SEEDS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(5);
+        let first: u64 = std::env::var("SPAT_SEED")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(1);
+        let vs = variants();
+        let prms: Vec<_> = vs.iter().map(|v| v.1).collect();
+        let mut sum_a = vec![[0.0; 6]; prms.len() + 1];
+        let mut sum_c = vec![[0.0; 6]; prms.len() + 1];
+        for seed in first..first + n {
+            let su = setup(seed);
+            let mut env = apartment_env(seed);
+            for s in &su.train {
+                env.ingest(s).expect("valid snapshot");
+            }
+            let nobs = observations(&env);
+            let qa = query_times(seed, Protocol::A, &nobs, &su.windows);
+            let qc = query_times(seed, Protocol::C, &nobs, &su.windows);
+            let a = score_v(&env, &su.apt, &qa, &[], &prms);
+            let c = score_v(&env, &su.apt, &qc, &su.test, &prms);
+            for k in 0..a.len() {
+                for ci in 0..6 {
+                    sum_a[k][ci] += a[k][ci] / n as f64;
+                    sum_c[k][ci] += c[k][ci] / n as f64;
+                }
+            }
+        }
+        let mut labels = vec!["TPM".to_string()];
+        labels.extend(vs.iter().map(|v| v.0.clone()));
+        for (k, l) in labels.iter().enumerate() {
+            let worst = |s: &Vec<[f64; 6]>| {
+                (0..6)
+                    .map(|ci| s[k][ci] - s[0][ci])
+                    .fold(f64::INFINITY, f64::min)
+            };
+            println!(
+                "{l:<28} A {:?} | C {:?}  RA3 A{:+.1} C{:+.1} worst A{:+.1} C{:+.1}",
+                sum_a[k].map(|x| (x * 10.0).round() / 10.0),
+                sum_c[k].map(|x| (x * 10.0).round() / 10.0),
+                sum_a[k][2] - sum_a[0][2],
+                sum_c[k][2] - sum_c[0][2],
+                worst(&sum_a),
+                worst(&sum_c)
+            );
+        }
+    }
+}
