@@ -4,15 +4,19 @@
 //! where an item went (§8.3). The routine model keeps TPM's μ and adds what the stored
 //! pair states already hold about the item's daily routine:
 //!
-//! 1. **Still there.** Let s_l be the surface of the item's most recent sighting (t_l).
-//!    If s_l has been observed since without the item, P_stay = 0. Otherwise (μ = ∞ on
-//!    s_l falls back to the item's longest finite μ, if it has one)
-//!    P_stay = exp(−∫_{t_l}^{t} h(τ) dτ) with a time-of-day hazard
-//!    h(τ) = m(bin(τ)) / μ_{i,s_l}: μ is TPM's (Alg. 5), and m is how much more (or less)
-//!    often the item left s_l in that 15-minute bin than on average — learned removals
-//!    per sighting in the bin ([`PairState::left_tod`] / [`PairState::tod`], smoothed over
-//!    ±15 min and shrunk towards 1 with [`HAZARD_PRIOR`] pseudo-bins). With a flat profile
-//!    this is exactly Eq. 7.3.
+//! 1. **Still there.** Let s_l be the surface of the item's most recent sighting (t_l),
+//!    t_s the start of that presence run. If s_l has been observed since without the
+//!    item, P_stay = 0. Otherwise the time since the sighting is hazard-weighted,
+//!    g = ∫_{t_l}^{t} m(bin(τ)) dτ, where m is how much more (or less) often the item
+//!    left s_l in that 15-minute bin than on average — learned removals per sighting in
+//!    the bin ([`PairState::left_tod`] / [`PairState::tod`], smoothed over ±15 min and
+//!    shrunk towards 1 with [`HAZARD_PRIOR`] pseudo-bins; m = 1 without learned
+//!    removals). With a learned μ (Alg. 5), P_stay = exp(−g / μ): with a flat profile
+//!    exactly Eq. 7.3. Without one (μ = ∞: never seen to leave while learning, or seen
+//!    only in track-only mode) P_stay is the Bayesian predictive of [`stay_probability`]:
+//!    the exponential dwell of Eq. 7.2 with an unknown rate, a gamma prior at the item's
+//!    mean μ, updated by the current run's censored exposure t_l − t_s — an item seen
+//!    staying for hours stays, a single track-only sighting carries no dwell at all.
 //! 2. **Where it is otherwise.** Q(s) = where the item is seen at this time of day: the
 //!    smoothed sighting histogram of each surface at the query's bin, plus [`PRIOR_WEIGHT`]
 //!    pseudo-sightings spread like the item's all-day sightings. A time of day without any
@@ -25,6 +29,9 @@
 //! P(s) ∝ P_stay·[s = s_l] + (1 − P_stay)·Q(s)·d(s), normalised to sum to 1. Unlike the
 //! `context` model, Q includes s_l itself, so an old sighting on the item's usual place
 //! is not ranked last. Cost per query: O(surfaces + 96).
+//!
+//! The constants were chosen by measurement (ablation in `bench/RESULTS-search.md`,
+//! [`RoutineParams`]).
 
 use std::collections::HashMap;
 
@@ -112,77 +119,55 @@ fn integrate(m: &[f64; TOD_BINS], from: Millis, to: Millis) -> f64 {
 }
 
 /// Tunable constants of [`scores_with`]; [`RoutineParams::DEFAULT`] is what the
-/// `routine` strategy serves.
+/// `routine` strategy serves (the other values are kept for the measured ablation in
+/// `bench/RESULTS-search.md`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RoutineParams {
     /// Weight (pseudo-sightings) of the all-day distribution in Q.
     pub prior_weight: f64,
     /// Pseudo-bins of the average removal rate in the time-of-day hazard.
     pub hazard_prior: f64,
-    /// Learned dwell-time survival (semi-Markov "still there"): pseudo-runs of the
-    /// exponential Eq. 7.2 prior mixed into the empirical survival of the pair's learned
-    /// run durations; `None` = the exponential of Eq. 7.3 alone.
-    pub dwell_prior: Option<f64>,
-    /// Scale the dwell hazard by the time-of-day profile m.
-    pub tod_hazard: bool,
-    /// Prior μ of a pair without a learned removal: the item's longest (true) or mean
-    /// (false) finite μ.
-    pub prior_longest: bool,
-    /// Add the current run's age t_l − t_s (time already seen staying) to that prior.
-    pub exposure: bool,
-    /// Lomax (gamma-mixed exponential) survival instead of the exponential for such pairs.
-    pub lomax: bool,
-    /// Factor on the prior μ for a pair seen only in track-only mode (no learned sighting).
-    pub untrained_scale: f64,
+    /// "Still there" of a pair with learned removals: the gamma–exponential posterior
+    /// with the current run's censored exposure ([`stay_probability`]) if true, Eq. 7.3's
+    /// exponential with μ if false.
+    pub posterior_learned: bool,
+    /// "Still there" of a pair without a learned removal (μ = ∞, or seen only in
+    /// track-only mode): the posterior if true; if false the exponential with the item's
+    /// longest finite μ (the earlier reading).
+    pub posterior_unlearned: bool,
 }
 
 impl RoutineParams {
     pub const DEFAULT: RoutineParams = RoutineParams {
         prior_weight: PRIOR_WEIGHT,
         hazard_prior: HAZARD_PRIOR,
-        dwell_prior: None,
-        tod_hazard: true,
-        prior_longest: false,
-        exposure: true,
-        lomax: true,
-        untrained_scale: 0.0,
+        posterior_learned: false,
+        posterior_unlearned: true,
     };
 }
 
-/// The run durations t_f (ms) folded into a pair's μ, oldest first, recovered exactly
-/// (to the μ quantisation) from its μ history by inverting Alg. 5's weighted update:
-/// with m earlier estimates μ̄_1..μ̄_m, μ_{m+1} = (Σ_j (j/m) μ̄_j + t_f) / ((m+1)/2 + 1).
-pub fn run_durations(mu_history: &[f64]) -> impl Iterator<Item = f64> + '_ {
-    let mut weighted = 0.0; // Σ_j j·μ̄_j over the earlier estimates
-    mu_history.iter().enumerate().map(move |(m, &mu)| {
-        let t_f = if m == 0 {
-            mu
-        } else {
-            let m = m as f64;
-            mu * ((m + 1.0) / 2.0 + 1.0) - weighted / m
-        };
-        weighted += (m + 1) as f64 * mu;
-        t_f.max(0.0)
-    })
-}
-
-/// Semi-Markov "still there": P(run lasts beyond `a1` | it lasted `a0`) with the
-/// survival S(x) = (#{t_f > x} + w·exp(−x/μ)) / (n + w) of the pair's learned run
-/// durations t_f ([`run_durations`]) shrunk towards Eq. 7.2's exponential with w
-/// pseudo-runs. Ages are measured from the start of the presence run (Alg. 5's t_s).
-fn dwell_survival(p: &PairState, mu: f64, w: f64, a0: f64, a1: f64) -> f64 {
-    let (mut n0, mut n1) = (0.0, 0.0);
-    for t_f in run_durations(&p.mu_history) {
-        if t_f > a0 {
-            n0 += 1.0;
-        }
-        if t_f > a1 {
-            n1 += 1.0;
-        }
+/// Bayesian "still there" for an exponential dwell time with unknown rate λ (Eq. 7.2's
+/// model with λ = 1/μ) under a Gamma(1, β) prior, β = the item's mean finite μ
+/// (`prior_mu`, 0 if it has none): after k learned runs of total length k·μ (Alg. 5's
+/// μ is their weighted mean) and the current run's censored exposure E = t_l − t_s, the
+/// posterior is Gamma(1 + k, β + k·μ + E), and the predictive probability of staying a
+/// further `g` (the hazard-weighted time since t_l) is the Lomax survival
+/// ((β + k·μ + E) / (β + k·μ + E + g))^(1 + k).
+///
+/// It keeps an item that has been seen staying for hours where it is, even on a surface
+/// it was never seen to leave (where Eq. 7.3 gives no decay at all and the earlier
+/// reading borrowed the item's longest μ), and gives a sighting without any learned
+/// dwell (k = 0, E = 0, no prior) no weight. A pair seen only in track-only mode has
+/// k = 0 and no prior of its own (β = 0): only its exposure counts.
+pub fn stay_probability(k: u64, mu: f64, prior_mu: f64, exposure: f64, g: f64) -> f64 {
+    let scale = prior_mu + if k > 0 { k as f64 * mu } else { 0.0 } + exposure;
+    if g <= 0.0 {
+        1.0
+    } else if scale <= 0.0 || !scale.is_finite() {
+        if scale.is_finite() { 0.0 } else { 1.0 }
+    } else {
+        (scale / (scale + g)).powf(1.0 + k as f64)
     }
-    let s0 = n0 + w * (-a0 / mu).exp();
-    let s1 = n1 + w * (-a1 / mu).exp();
-    if s0 <= 0.0 { 0.0 } else { (s1 / s0).clamp(0.0, 1.0) }
 }
 
 /// Probability per surface (same order as `surfaces`, summing to 1; all 0 if the item was
@@ -225,66 +210,39 @@ pub fn scores_with(
     // 1. Still there.
     let p_stay = if pl.present {
         let item_mu = item_mean_mu(slots.iter().flatten().copied());
-        // A pair never seen to leave (μ = ∞) uses the item's longest finite μ when the
-        // item is known to move elsewhere; only an item never seen to move stays for sure.
-        let longest = slots
-            .iter()
-            .flatten()
-            .map(|p| p.mu)
-            .filter(|m| m.is_finite())
-            .fold(None, |a: Option<f64>, m| Some(a.map_or(m, |a| a.max(m))));
-        let span = (at - t_l) as f64;
-        let m_int = |p: &PairState| {
-            if prm.tod_hazard {
-                integrate(&hazard_profile(p, prm.hazard_prior), t_l, at)
-            } else {
-                span
-            }
-        };
-        if pl.observations > 0 && pl.mu.is_finite() {
-            let mu = pl.mu;
-            if mu <= 0.0 {
-                0.0
-            } else {
-                let g = m_int(pl);
-                match prm.dwell_prior {
-                    Some(w) if !pl.mu_history.is_empty() => {
-                        let a0 = (t_l - pl.first_seen).max(0) as f64;
-                        let s = dwell_survival(pl, mu, w, a0, a0 + span);
-                        if s <= 0.0 {
-                            0.0
-                        } else {
-                            (s.ln() * (g / span)).exp()
-                        }
-                    }
-                    _ => (-g / mu).exp(),
+        // Hazard-weighted time since the sighting (= span with a flat profile).
+        let g = integrate(&hazard_profile(pl, prm.hazard_prior), t_l, at);
+        let exposure = (t_l - pl.first_seen).max(0) as f64;
+        let learned = pl.observations > 0 && pl.mu.is_finite();
+        if learned && pl.mu <= 0.0 {
+            0.0
+        } else if learned && !prm.posterior_learned {
+            (-g / pl.mu).exp()
+        } else if learned {
+            stay_probability(pl.removals, pl.mu, item_mu.unwrap_or(0.0), exposure, g)
+        } else if prm.posterior_unlearned {
+            // No learned removal here: an item never seen to move anywhere stays for
+            // sure; a pair seen only in track-only mode has no prior of its own.
+            match item_mu {
+                None if pl.observations > 0 => 1.0,
+                None => stay_probability(0, 0.0, 0.0, exposure, g),
+                Some(m) => {
+                    let prior = if pl.observations > 0 { m } else { 0.0 };
+                    stay_probability(0, 0.0, prior, exposure, g)
                 }
             }
         } else {
-            let prior = if prm.prior_longest { longest } else { item_mu };
-            match prior {
+            // The earlier reading: the item's longest finite μ, if any.
+            let longest = slots
+                .iter()
+                .flatten()
+                .map(|p| p.mu)
+                .filter(|m| m.is_finite())
+                .fold(None, |a: Option<f64>, m| Some(a.map_or(m, |a| a.max(m))));
+            match longest {
                 None => 1.0,
-                Some(mu0) => {
-                    let scale = if pl.observations == 0 {
-                        prm.untrained_scale
-                    } else {
-                        1.0
-                    };
-                    let e = if prm.exposure {
-                        (t_l - pl.first_seen).max(0) as f64
-                    } else {
-                        0.0
-                    };
-                    let mu = mu0 * scale + e;
-                    let g = m_int(pl);
-                    if mu <= 0.0 {
-                        0.0
-                    } else if prm.lomax {
-                        mu / (mu + g)
-                    } else {
-                        (-g / mu).exp()
-                    }
-                }
+                Some(mu) if mu <= 0.0 => 0.0,
+                Some(mu) => (-g / mu).exp(),
             }
         }
     } else {
@@ -354,6 +312,88 @@ pub fn scores_with(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn stay_probability_is_the_lomax_predictive() {
+        let h = 3_600_000.0;
+        // No learned dwell, no prior, no exposure: no reason to stay.
+        assert_eq!(stay_probability(0, 0.0, 0.0, 0.0, h), 0.0);
+        // Seen staying 8 h (no removal learned): staying 20 min more is likely.
+        let p = stay_probability(0, 0.0, 0.0, 8.0 * h, h / 3.0);
+        assert!((p - 24.0 / 25.0).abs() < 1e-12, "{p}");
+        // More exposure, more staying; longer gaps, less.
+        assert!(stay_probability(0, 0.0, h, 2.0 * h, h) > stay_probability(0, 0.0, h, 0.0, h));
+        assert!(stay_probability(3, h, h, 0.0, 2.0 * h) < stay_probability(3, h, h, 0.0, h));
+        // Many learned runs: the posterior concentrates at rate 1/μ (Eq. 7.3).
+        let p = stay_probability(100_000, h, 0.0, 0.0, h);
+        assert!((p - (-1.0f64).exp()).abs() < 1e-4, "{p}");
+        // No time since the sighting: certainly still there.
+        assert_eq!(stay_probability(0, 0.0, 0.0, 0.0, 0.0), 1.0);
+    }
+
+    /// A person at work for 5 h, never seen to leave work while learning, is not sent home
+    /// by the time-of-day distribution (the earlier reading borrowed the item's longest μ).
+    #[test]
+    fn a_long_stay_on_a_never_left_surface_stays() {
+        use super::super::model::FixedSampler;
+        use super::super::update::{GapStats, Snapshot, UpdateMode, apply_snapshot};
+        let h: Millis = 3_600_000;
+        let day0: Millis = 1_704_067_200_000; // midnight UTC
+        let surfaces = vec!["home".to_string(), "work".to_string()];
+        let mut clocks = vec![SurfaceClock::new("home"), SurfaceClock::new("work")];
+        let mut pairs: Vec<Vec<PairState>> = vec![vec![], vec![]];
+        let mut gaps = GapStats::default();
+        let mut snap = |s: usize, t: Millis, seen: bool, mode: UpdateMode| {
+            let items = if seen { vec!["p".to_string()] } else { vec![] };
+            let sn = Snapshot {
+                surface: surfaces[s].clone(),
+                time: t,
+                items,
+            };
+            apply_snapshot(
+                &mut clocks[s],
+                &mut gaps,
+                &mut pairs[s],
+                &sn,
+                &FixedSampler(0.0),
+                mode,
+            )
+            .unwrap();
+        };
+        // Ten days at home around the clock, with short learned trips out at 08:00.
+        for d in 0..10 {
+            for hh in 0..24 {
+                let t = day0 + d * 24 * h + hh * h;
+                if hh == 8 {
+                    snap(0, t, false, UpdateMode::Learn);
+                } else {
+                    snap(0, t, true, UpdateMode::Learn);
+                }
+            }
+        }
+        // Day 11: at work from 09:00 to 14:00 (sightings learned), gone from home.
+        let d11 = day0 + 10 * 24 * h;
+        snap(0, d11 + 9 * h, false, UpdateMode::Learn);
+        for hh in 9..=14 {
+            snap(1, d11 + hh * h, true, UpdateMode::Learn);
+        }
+        assert!(pairs[1][0].mu.is_infinite() && pairs[0][0].mu.is_finite());
+        let slots: Vec<Option<&PairState>> = pairs.iter().map(|p| p.first()).collect();
+        let at = d11 + 14 * h + 20 * 60_000;
+        let p = scores(at, &surfaces, &slots, &clocks);
+        assert!(p[1] > p[0], "work {} vs home {}", p[1], p[0]);
+        let old = RoutineParams {
+            posterior_unlearned: false,
+            ..RoutineParams::DEFAULT
+        };
+        let q = scores_with(&old, at, &surfaces, &slots, &clocks);
+        assert!(
+            q[1] < p[1],
+            "the earlier reading decays faster: {} vs {}",
+            q[1],
+            p[1]
+        );
+    }
 
     #[test]
     fn flat_profile_integrates_to_the_span() {

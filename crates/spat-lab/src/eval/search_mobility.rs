@@ -297,26 +297,48 @@ pub(crate) mod explore {
             .collect()
     }
 
+    /// The served constants, then one change at a time (the ablation of
+    /// `bench/RESULTS-search.md`).
     pub(crate) fn variants() -> Vec<(String, RoutineParams)> {
         let d = RoutineParams::DEFAULT;
-        let mut v = vec![("default".to_string(), d)];
-        for longest in [true, false] {
-            for (exposure, lomax) in [(false, false), (true, false), (true, true), (false, true)] {
-                for us in [1.0, 0.25, 0.0] {
-                    v.push((
-                        format!("L{} E{} X{} u{us}", longest as u8, exposure as u8, lomax as u8),
-                        RoutineParams {
-                            prior_longest: longest,
-                            exposure,
-                            lomax,
-                            untrained_scale: us,
-                            ..d
-                        },
-                    ));
-                }
-            }
-        }
-        v
+        vec![
+            ("routine (served)".into(), d),
+            (
+                "earlier reading (no posterior)".into(),
+                RoutineParams {
+                    posterior_unlearned: false,
+                    ..d
+                },
+            ),
+            (
+                "posterior also for learned pairs".into(),
+                RoutineParams {
+                    posterior_learned: true,
+                    ..d
+                },
+            ),
+            (
+                "flat hazard (hazard prior 1e9)".into(),
+                RoutineParams {
+                    hazard_prior: 1e9,
+                    ..d
+                },
+            ),
+            (
+                "Q prior weight 0.5".into(),
+                RoutineParams {
+                    prior_weight: 0.5,
+                    ..d
+                },
+            ),
+            (
+                "Q prior weight 8".into(),
+                RoutineParams {
+                    prior_weight: 8.0,
+                    ..d
+                },
+            ),
+        ]
     }
 
     #[test]
@@ -348,88 +370,6 @@ pub(crate) mod explore {
                 .map(|u| means[li][u] - means[0][u].max(means[1][u]))
                 .fold(f64::INFINITY, f64::min);
             println!("{l:<28} mean {m:6.2}  worst user vs max(LS,TPM) {worst:+.2}");
-        }
-    }
-}
-
-#[cfg(test)]
-mod diagnose {
-    use super::explore::argmax;
-    use super::*;
-    use spat_core::search::Strategy;
-    use spat_core::search::routine::RoutineParams;
-
-    /// Prints the test fixes where Last Seen (or TPM) is right and `routine` is wrong.
-    #[test]
-    #[ignore]
-    fn diagnose_routine_mobility() {
-        let user: usize = std::env::var("SPAT_USER").ok().and_then(|s| s.parse().ok()).unwrap_or(5);
-        let users = mobility_users();
-        let cells = discretise(&trajectory(&users[user - 1], 1), 10);
-        for trial_seed in 1..=5u64 {
-            let mut rng = spat_core::rng::SplitMix64::derive(trial_seed, b"mobility-sample");
-            let mut idx: Vec<usize> = (0..cells.len()).collect();
-            rng.shuffle(&mut idx);
-            let n_train = cells.len() / 10;
-            let n_test = (cells.len() - n_train) / 10;
-            let mut events: Vec<(usize, bool)> = idx[..n_train]
-                .iter()
-                .map(|&i| (i, true))
-                .chain(idx[n_train..n_train + n_test].iter().map(|&i| (i, false)))
-                .collect();
-            events.sort_unstable();
-            let names: Vec<String> = (0..100).map(|c| format!("cell {c:02}")).collect();
-            let mut visited: Vec<usize> = cells.iter().map(|c| c.1).collect();
-            visited.sort_unstable();
-            visited.dedup();
-            let refs: Vec<&str> = visited.iter().map(|&c| names[c].as_str()).collect();
-            let mut env = Environment::new(trial_seed, &refs, Some(&["person"])).expect("grid");
-            let sampler = spat_core::search::SeededSampler { seed: trial_seed };
-            let (mut lose, mut win) = (0, 0);
-            for (i, is_train) in events {
-                let (t, cell) = cells[i];
-                let mode = if is_train {
-                    UpdateMode::Learn
-                } else {
-                    let ls = env.best("person", t, Strategy::LastSeen, 0);
-                    let tpm = env.best("person", t, Strategy::Tpm, 0);
-                    let r = argmax(&env, "person", t, &RoutineParams::DEFAULT);
-                    let truth = Some(names[cell].clone());
-                    let r_ok = r == truth;
-                    if r_ok && ls != truth {
-                        win += 1;
-                    }
-                    if !r_ok && (ls == truth || tpm == truth) {
-                        lose += 1;
-                        let last = env
-                            .item_pairs("person")
-                            .max_by_key(|p| p.last_seen)
-                            .unwrap()
-                            .clone();
-                        let pr = r.as_ref().and_then(|s| env.pair("person", s)).unwrap();
-                        let h = |m: Millis| (m - crate::sim::APARTMENT_START + 9 * crate::sim::HOUR) as f64 / 3.6e6;
-                        println!(
-                            "trial {trial_seed} t={:.2}h (tod {:.2}) gap {:.0}min truth {} ls {:?} tpm {:?} routine {:?} | last: mu {:.1}h obs {} run age {:.1}h rem {} | pred: mu {:.1}h obs {} last {:.2}h",
-                            h(t), h(t) % 24.0, (t - last.last_seen) as f64 / 6e4, names[cell], ls, tpm, r,
-                            last.mu / 3.6e6, last.observations, (last.last_seen - last.first_seen) as f64 / 3.6e6, last.removals,
-                            pr.mu / 3.6e6, pr.observations, h(pr.last_seen)
-                        );
-                    }
-                    UpdateMode::TrackOnly
-                };
-                let gone: Vec<String> = env
-                    .item_pairs("person")
-                    .filter(|p| p.present && p.surface != names[cell])
-                    .map(|p| p.surface.clone())
-                    .collect();
-                let seen = Snapshot { surface: names[cell].clone(), time: t, items: vec!["person".into()] };
-                env.ingest_with(&seen, &sampler, mode).expect("valid");
-                for g in gone {
-                    let empty = Snapshot { surface: g, time: t, items: vec![] };
-                    env.ingest_with(&empty, &sampler, mode).expect("valid");
-                }
-            }
-            println!("trial {trial_seed}: routine right & LS wrong {win}, routine wrong & (LS or TPM) right {lose}");
         }
     }
 }
