@@ -136,6 +136,7 @@ pub fn run(quick: bool) -> anyhow::Result<String> {
     };
     let at = env.gaps.last_time.unwrap_or(0) + 60_000;
     let reps = if quick { 2_000 } else { 20_000 };
+    let mut medians = Vec::new();
     for strategy in Strategy::ALL {
         let mut lat = Vec::with_capacity(reps);
         for k in 0..reps {
@@ -144,10 +145,12 @@ pub fn run(quick: bool) -> anyhow::Result<String> {
             black_box(env.suggest(item, at + k as i64, strategy, k as u64)?);
             lat.push(t0.elapsed());
         }
+        let med = median(&mut lat);
+        medians.push((strategy, med));
         o += &format!(
             "suggest {:<13} over {SURFACES} surfaces: median {}, p99 {}  ({} calls, {} items with all {SURFACES} pairs){}\n",
             strategy.as_str(),
-            fmt(median(&mut lat)),
+            fmt(med),
             fmt(percentile(&mut lat, 0.99)),
             reps,
             full.len(),
@@ -156,6 +159,17 @@ pub fn run(quick: bool) -> anyhow::Result<String> {
             } else {
                 ""
             }
+        );
+    }
+
+    // The model beyond the thesis against its anchor, TPM (same run, same items).
+    let of = |s: Strategy| medians.iter().find(|m| m.0 == s).map(|m| m.1);
+    if let (Some(r), Some(t)) = (of(Strategy::Routine), of(Strategy::Tpm)) {
+        o += &format!(
+            "suggest routine / tpm: {} / {} = {:.2}  [target ≤ 2]; ingestion is one code path for every strategy\n",
+            fmt(r),
+            fmt(t),
+            r.as_secs_f64() / t.as_secs_f64().max(1e-12)
         );
     }
 
