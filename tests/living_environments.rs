@@ -634,13 +634,13 @@ async fn idempotent_writes(t: &TestApp) {
     };
     let r = t
         .store
-        .ingest_observations(e.id, std::slice::from_ref(&o), &model, 24 * 3600 * 1000)
+        .ingest_observations(&env, std::slice::from_ref(&o), &model, 24 * 3600 * 1000)
         .await
         .unwrap();
     assert_eq!(r.reused, Some(0), "remembered within the TTL");
     let r = t
         .store
-        .ingest_observations(e.id, std::slice::from_ref(&o), &model, 0)
+        .ingest_observations(&env, std::slice::from_ref(&o), &model, 0)
         .await
         .unwrap();
     assert_eq!(
@@ -792,6 +792,143 @@ async fn tp_random_per_environment(t: &TestApp) {
     };
     assert_eq!(mus(&a), mus(&again), "deterministic per environment");
     assert_ne!(mus(&a), mus(&b), "two environments must not share draws");
+}
+
+/// A change of the environment (PATCH) racing snapshot ingest: a snapshot is applied
+/// against the lists as they are when it commits. Checked against a record read before a
+/// committed PATCH, the store refuses it (nothing written) and the service checks it
+/// again (422 for a retired item); under real concurrency every answer is 201 or 422,
+/// and the models count exactly the accepted snapshots.
+async fn patch_races_ingest(t: &TestApp) {
+    let e = created(t, "race", &["Table", "Shelf"], &["Cup", "Plate"]).await;
+    let stale = t.store.get_environment(e.id).await.unwrap();
+    let r = patch(t, &e, Some(ADMIN), json!({"retire_items": ["Plate"]})).await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    let o = NewObservation {
+        snapshot: NewSnapshot {
+            surface: "Table".into(),
+            observed_at: T0,
+            items: vec!["Plate".into()],
+            kind: OBSERVATION.into(),
+            idempotency_key: None,
+        },
+        learn: true,
+        fingerprint: None,
+    };
+    let model = BatchModel {
+        seed: stale.seed as u64,
+    };
+    let before = t.counts().await.snapshots;
+    let r = t
+        .store
+        .ingest_observations(&stale, std::slice::from_ref(&o), &model, 24 * 3600 * 1000)
+        .await
+        .unwrap();
+    assert!(r.lists_changed, "checked against lists a committed PATCH changed");
+    assert!(r.records.is_empty());
+    assert_eq!(t.counts().await.snapshots, before, "nothing written");
+    let r = post(
+        t,
+        &e,
+        "snapshots",
+        json!({"surface": "Table", "observed_at": T0, "items": ["Plate"]}),
+    )
+    .await;
+    assert_problem(&r, 422);
+    assert!(r.text.contains("retired"), "{}", r.text);
+
+    // Real concurrency: robots post snapshots naming the Bowl while the admin adds and
+    // retires it.
+    let r = patch(t, &e, Some(ADMIN), json!({"add_items": ["Bowl"]})).await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    let app = std::sync::Arc::new(t.app.clone());
+    let mut robots = Vec::new();
+    for w in 0..3i64 {
+        let (app, token, id) = (app.clone(), e.token.clone(), e.id);
+        robots.push(tokio::spawn(async move {
+            let mut answers = Vec::new();
+            for k in 0..40i64 {
+                let surface = if w % 2 == 0 { "Table" } else { "Shelf" };
+                let body = json!({"surface": surface, "observed_at": T0 + M + (k * 3 + w) * 1000,
+                    "items": ["Bowl", "Cup"]});
+                let req = axum::http::Request::post(format!("/api/v1/environments/{id}/snapshots"))
+                    .header("authorization", format!("Bearer {token}"))
+                    .header("content-type", "application/json")
+                    .body(axum::body::Body::from(body.to_string()))
+                    .unwrap();
+                let res = tower::ServiceExt::oneshot((*app).clone(), req).await.unwrap();
+                let status = res.status().as_u16();
+                let bytes = axum::body::to_bytes(res.into_body(), usize::MAX).await.unwrap();
+                answers.push((status, String::from_utf8_lossy(&bytes).to_string()));
+            }
+            answers
+        }));
+    }
+    let admin = {
+        let (app, id) = (app.clone(), e.id);
+        tokio::spawn(async move {
+            let mut n = 0;
+            for k in 0..10 {
+                let body = if k % 2 == 0 {
+                    json!({"retire_items": ["Bowl"]})
+                } else {
+                    json!({"add_items": ["Bowl"]})
+                };
+                let req = axum::http::Request::patch(format!("/api/v1/environments/{id}"))
+                    .header("authorization", format!("Bearer {ADMIN}"))
+                    .header("content-type", "application/json")
+                    .body(axum::body::Body::from(body.to_string()))
+                    .unwrap();
+                let res = tower::ServiceExt::oneshot((*app).clone(), req).await.unwrap();
+                assert_eq!(res.status().as_u16(), 200);
+                n += 1;
+                tokio::time::sleep(std::time::Duration::from_millis(3)).await;
+            }
+            n
+        })
+    };
+    let mut accepted = 0u64;
+    let mut refused = 0u64;
+    for r in robots {
+        for (status, text) in r.await.unwrap() {
+            match status {
+                201 => accepted += 1,
+                422 => {
+                    assert!(text.contains("retired"), "{text}");
+                    refused += 1;
+                }
+                _ => panic!("{status}: {text}"),
+            }
+        }
+    }
+    assert_eq!(admin.await.unwrap(), 10);
+    assert_eq!(accepted + refused, 120);
+    // Every accepted snapshot saw the Bowl and the Cup once, and nothing else counted.
+    let ps = pairs(&state(t, &e).await);
+    let seen = |item: &str| {
+        ps.iter()
+            .filter(|p| p.item == item)
+            .map(|p| p.observations)
+            .sum::<u64>()
+    };
+    assert_eq!(seen("Bowl"), accepted);
+    assert_eq!(seen("Cup"), accepted);
+    assert_eq!(seen("Plate"), 0);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn patch_races_ingest_sqlite() {
+    let t = common::sqlite().await;
+    patch_races_ingest(&t).await;
+    t.finish().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn patch_races_ingest_postgres() {
+    if let Some(t) = common::postgres().await {
+        patch_races_ingest(&t).await;
+        t.finish().await;
+    }
 }
 
 both_backends!(

@@ -271,9 +271,19 @@ impl App {
         validate::idempotency_key(idempotency_key)?;
         let time = observed_at("observed_at", s.observed_at.as_ref())?;
         let key = idempotency_key.map(|k| (k, token));
-        let o = check(&env, "", s.surface, time, s.items, s.learn, key)?;
         let r = self
-            .store_observations(&env, std::slice::from_ref(&o))
+            .ingest_checked(token, id, env, |env| {
+                let o = check(
+                    env,
+                    "",
+                    s.surface.clone(),
+                    time,
+                    s.items.clone(),
+                    s.learn,
+                    key,
+                )?;
+                Ok(vec![o])
+            })
             .await?;
         let snapshot = r
             .records

@@ -28,7 +28,7 @@
 //! `surface = from` and `items = [item, to]` ([`decode_move`]).
 
 use crate::store::{
-    EnvironmentRecord, HistoryEvent, NewObservation, NewSnapshot, ObservationInput,
+    EnvironmentRecord, HistoryEvent, HistoryNeed, NewObservation, NewSnapshot, ObservationInput,
     ObservationModel, ObservationOutput, PersistenceInput, PersistenceOutput, PersistenceUpdate,
     SnapshotRecord, StoredPair,
 };
@@ -302,11 +302,12 @@ pub fn move_update(
 /// In order: an observation not older than the newest applied record (observation or
 /// robot move) of its surface is folded in by Alg. 5 ([`apply_snapshot`], learned or only
 /// tracked). A surface with a late observation in the batch is instead rebuilt from its
-/// whole history plus the batch's observations of it, in time order
+/// own stored events (its observations and the robot moves from or to it; the store
+/// loads nothing of the other surfaces) plus the batch's observations of it, in time order
 /// ([`spat_core::search::rebuild_surface`]; every draw is seeded by (environment seed,
 /// item, surface, t_c), so the replay is exact), and the TP Random range is recomputed
-/// from every observation time ([`GapStats::from_times`]). Either way the stored state is
-/// what in-order ingestion would have given. The stored `out_of_order` flag of an
+/// from every observation time ([`GapStats::from_times`]; the store loads only the
+/// times). Either way the stored state is what in-order ingestion would have given. The stored `out_of_order` flag of an
 /// observation then only says that it arrived late.
 pub struct BatchModel {
     pub seed: u64,
@@ -389,10 +390,23 @@ fn surface_events(surface: &str, history: &[HistoryEvent]) -> Vec<SurfaceEvent> 
 }
 
 impl ObservationModel for BatchModel {
-    fn needs_history(&self, stats: &str, fresh: &[&NewObservation]) -> Result<bool, String> {
+    fn needs_history(
+        &self,
+        stats: &str,
+        fresh: &[&NewObservation],
+    ) -> Result<HistoryNeed, String> {
         let stats = EnvStats::parse(stats)?;
         let (late, gaps_late) = lateness(&stats, fresh);
-        Ok(gaps_late || late.into_iter().any(|l| l))
+        let surfaces: BTreeSet<&str> = fresh
+            .iter()
+            .zip(&late)
+            .filter(|(_, l)| **l)
+            .map(|(o, _)| o.snapshot.surface.as_str())
+            .collect();
+        Ok(HistoryNeed {
+            surfaces: surfaces.into_iter().map(str::to_string).collect(),
+            times: gaps_late,
+        })
     }
 
     fn apply(&self, input: ObservationInput<'_>) -> Result<ObservationOutput, String> {
@@ -432,7 +446,7 @@ impl ObservationModel for BatchModel {
                 dirty.insert((surface.to_string(), k));
             }
         }
-        if !late_surfaces.is_empty() || gaps_late {
+        if !late_surfaces.is_empty() {
             let history = input
                 .history
                 .as_deref()
@@ -457,10 +471,15 @@ impl ObservationModel for BatchModel {
                 stats.clocks.insert(surface.to_string(), clock);
                 by_surface.insert(surface.to_string(), pairs);
             }
-            let times: Vec<Millis> = history
+        }
+        if gaps_late {
+            let stored = input
+                .times
+                .as_deref()
+                .ok_or("late observations need the stored observation times")?;
+            let times: Vec<Millis> = stored
                 .iter()
-                .filter(|h| h.kind == OBSERVATION)
-                .map(|h| h.observed_at)
+                .copied()
                 .chain(input.fresh.iter().map(|o| o.snapshot.observed_at))
                 .collect();
             stats.gaps = GapStats::from_times(&times);

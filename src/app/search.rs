@@ -372,38 +372,59 @@ impl App {
         idempotency_key: Option<&[u8]>,
         m: MoveInput,
     ) -> AppResult<(MoveResult, bool)> {
-        let env = self.writable_environment(token, id).await?;
+        let mut env = self.writable_environment(token, id).await?;
         validate::idempotency_key(idempotency_key)?;
-        let item = known_item(&env, "item", Some(&m.item))?;
-        let from = known_surface(&env, "from", Some(&m.from))?;
-        let to = known_surface(&env, "to", Some(&m.to))?;
-        if from == to {
-            return Err(AppError::invalid("to", "must differ from `from`"));
-        }
-        let at = match &m.at {
-            Some(t) => validate::time("at", t)?,
-            None => check_time("at", now_ms())?,
+        // Checked against the lists as read, and stored only if they are still the lists
+        // under the environment's lock; otherwise read again and check again (a move
+        // naming an item a committed change just retired is refused).
+        let mut attempts = 0;
+        let (rec, created, item, from, to, slot) = loop {
+            let item = known_item(&env, "item", Some(&m.item))?;
+            let from = known_surface(&env, "from", Some(&m.from))?;
+            let to = known_surface(&env, "to", Some(&m.to))?;
+            if from == to {
+                return Err(AppError::invalid("to", "must differ from `from`"));
+            }
+            let at = match &m.at {
+                Some(t) => validate::time("at", t)?,
+                None => check_time("at", now_ms())?,
+            };
+            // The key names this move of this caller: the validated move with its time (a
+            // move without a time is "now" at its first arrival, so compare without it).
+            let named = (&item, &from, &to, m.at.as_ref().map(|_| at));
+            let key = super::idempotency::IdempotencyKey::of(idempotency_key, token, &named)?;
+            let snap = persistence::move_snapshot(
+                &item,
+                &from,
+                &to,
+                at,
+                key.as_ref().map(|k| k.stored()),
+            );
+            let slot = MoveSlot::default();
+            let update = persistence::move_update(&item, &from, &to, at, slot.clone());
+            let r = self
+                .store
+                .ingest_checked_snapshot(
+                    &env,
+                    &snap,
+                    key.as_ref().map(|k| k.fingerprint.as_str()),
+                    super::idempotency::KEY_TTL_MS,
+                    &[from.clone(), to.clone()],
+                    update,
+                )
+                .await?;
+            match r {
+                crate::store::RecordIngest::Stored(rec, created) => break (rec, created, item, from, to, slot),
+                crate::store::RecordIngest::KeyReused => return Err(super::idempotency::reused()),
+                crate::store::RecordIngest::ListsChanged => {
+                    attempts += 1;
+                    if attempts >= super::sweeps::LIST_ATTEMPTS {
+                        return Err(super::sweeps::lists_kept_changing());
+                    }
+                    env = self.writable_environment(token, id).await?;
+                }
+            }
         };
-        // The key names this move of this caller: the validated move with its time (a
-        // move without a time is "now" at its first arrival, so compare without it).
-        let named = (&item, &from, &to, m.at.as_ref().map(|_| at));
-        let key = super::idempotency::IdempotencyKey::of(idempotency_key, token, &named)?;
-        let snap =
-            persistence::move_snapshot(&item, &from, &to, at, key.as_ref().map(|k| k.stored()));
-        let slot = MoveSlot::default();
-        let update = persistence::move_update(&item, &from, &to, at, slot.clone());
-        let (rec, created) = self
-            .store
-            .ingest_snapshot(
-                id,
-                &snap,
-                key.as_ref().map(|k| k.fingerprint.as_str()),
-                super::idempotency::KEY_TTL_MS,
-                &[from.clone(), to.clone()],
-                update,
-            )
-            .await?
-            .ok_or_else(super::idempotency::reused)?;
         let outcome = slot.lock().unwrap_or_else(|p| p.into_inner()).take();
         let (_, pairs) = self.load_models(id, Some(&item)).await?;
         let pairs = pairs

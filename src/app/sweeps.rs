@@ -48,6 +48,18 @@ pub struct SweepResult {
     pub created: bool,
 }
 
+/// Attempts at storing observations while changes of their environment's lists commit
+/// between the check and the store (each attempt reads the environment again).
+pub(super) const LIST_ATTEMPTS: usize = 3;
+
+/// The error when the environment's lists changed under every attempt.
+pub(super) fn lists_kept_changing() -> AppError {
+    AppError::conflict(
+        "the environment's items or surfaces kept changing while this request was stored; \
+         send it again",
+    )
+}
+
 /// Largest number of snapshots in one bulk batch transaction.
 pub const BULK_BATCH: usize = 5000;
 
@@ -186,12 +198,41 @@ impl App {
         };
         let r = self
             .store
-            .ingest_observations(env.id, batch, &model, KEY_TTL_MS)
+            .ingest_observations(env, batch, &model, KEY_TTL_MS)
             .await?;
         if r.reused.is_some() {
             return Err(idempotency::reused());
         }
         Ok(r)
+    }
+
+    /// Checks observations against the environment with `check_all` and stores them in
+    /// one transaction. The rule for a concurrent change of the environment (PATCH): the
+    /// observations are stored only if the active item and surface lists under the
+    /// environment's lock are still the ones they were checked against; otherwise the
+    /// environment is read again and they are checked again, so a snapshot naming an
+    /// item or surface that a committed change retired is refused (422), and one naming
+    /// a name it added is stored. Either way a snapshot is applied against the lists as
+    /// they are when it commits.
+    pub(super) async fn ingest_checked<F>(
+        &self,
+        token: Option<&str>,
+        id: i64,
+        mut env: EnvironmentRecord,
+        mut check_all: F,
+    ) -> AppResult<ObservationsIngested>
+    where
+        F: FnMut(&EnvironmentRecord) -> AppResult<Vec<NewObservation>>,
+    {
+        for _ in 0..LIST_ATTEMPTS {
+            let batch = check_all(&env)?;
+            let r = self.store_observations(&env, &batch).await?;
+            if !r.lists_changed {
+                return Ok(r);
+            }
+            env = self.writable_environment(token, id).await?;
+        }
+        Err(lists_kept_changing())
     }
 
     /// Ingests a sweep (robot token) in one transaction. With an idempotency key `k`, the
@@ -214,36 +255,39 @@ impl App {
         }
         // One time for the whole sweep (validated once, then shared by every surface).
         let time = observed_at("observed_at", s.observed_at.as_ref())?;
-        let mut seen = HashSet::new();
-        let mut batch = Vec::with_capacity(s.surfaces.len());
-        for (i, part) in s.surfaces.into_iter().enumerate() {
-            if !seen.insert(part.surface.clone()) {
-                return Err(AppError::invalid(
-                    format!("surfaces[{i}].surface"),
-                    format!("{:?} is listed twice", part.surface),
-                ));
+        let build = |env: &EnvironmentRecord| -> AppResult<Vec<NewObservation>> {
+            let mut seen = HashSet::new();
+            let mut batch = Vec::with_capacity(s.surfaces.len());
+            for (i, part) in s.surfaces.iter().enumerate() {
+                if !seen.insert(part.surface.as_str()) {
+                    return Err(AppError::invalid(
+                        format!("surfaces[{i}].surface"),
+                        format!("{:?} is listed twice", part.surface),
+                    ));
+                }
+                let learn = part.learn.or(s.learn);
+                let field = format!("surfaces[{i}].");
+                batch.push(check(
+                    env,
+                    &field,
+                    part.surface.clone(),
+                    time,
+                    part.items.clone(),
+                    learn,
+                    None,
+                )?);
             }
-            let learn = part.learn.or(s.learn);
-            let field = format!("surfaces[{i}].");
-            batch.push(check(
-                &env,
-                &field,
-                part.surface,
-                time,
-                part.items,
-                learn,
-                None,
-            )?);
-        }
-        let whole: Vec<Validated<'_>> = batch.iter().map(|o| validated(o, time.1)).collect();
-        if let Some(k) = IdempotencyKey::of(idempotency_key, token, &whole)? {
-            let stored = k.stored();
-            for (i, o) in batch.iter_mut().enumerate() {
-                o.snapshot.idempotency_key = Some(format!("{stored}#{i}"));
-                o.fingerprint = Some(k.fingerprint.clone());
+            let whole: Vec<Validated<'_>> = batch.iter().map(|o| validated(o, time.1)).collect();
+            if let Some(k) = IdempotencyKey::of(idempotency_key, token, &whole)? {
+                let stored = k.stored();
+                for (i, o) in batch.iter_mut().enumerate() {
+                    o.snapshot.idempotency_key = Some(format!("{stored}#{i}"));
+                    o.fingerprint = Some(k.fingerprint.clone());
+                }
             }
-        }
-        let r = self.store_observations(&env, &batch).await?;
+            Ok(batch)
+        };
+        let r = self.ingest_checked(token, id, env, build).await?;
         let stored = r.created.iter().filter(|&&c| c).count();
         crate::metrics::snapshots_ingested("sweep", stored as u64);
         Ok(SweepResult {
@@ -262,29 +306,55 @@ impl App {
         id: i64,
         lines: Vec<BulkLine>,
     ) -> AppResult<BulkResult> {
-        let env = self.writable_environment(token, id).await?;
-        let mut all = Vec::with_capacity(lines.len());
-        for (n, line) in lines.into_iter().enumerate() {
-            let raw = line.idempotency_key.as_deref().map(str::as_bytes);
-            validate::idempotency_key(raw).map_err(|e| prefix(e, n))?;
-            let field = format!("line {}: ", n + 1);
-            let time = observed_at(&format!("{field}observed_at"), line.observed_at.as_ref())?;
-            let key = raw.map(|r| (r, token));
-            let o = check(
-                &env,
-                &field,
-                line.surface,
-                time,
-                line.items,
-                line.learn,
-                key,
-            )
-            .map_err(|e| prefix_other(e, n))?;
-            all.push(o);
-        }
+        let mut env = self.writable_environment(token, id).await?;
+        // Every line is checked before anything is stored; a chunk whose environment's
+        // lists changed before it committed is checked again (see `ingest_checked`).
+        let check_lines = |env: &EnvironmentRecord,
+                           from: usize,
+                           lines: &[BulkLine]|
+         -> AppResult<Vec<NewObservation>> {
+            let mut all = Vec::with_capacity(lines.len());
+            for (k, line) in lines.iter().enumerate() {
+                let n = from + k;
+                let raw = line.idempotency_key.as_deref().map(str::as_bytes);
+                validate::idempotency_key(raw).map_err(|e| prefix(e, n))?;
+                let field = format!("line {}: ", n + 1);
+                let time =
+                    observed_at(&format!("{field}observed_at"), line.observed_at.as_ref())?;
+                let key = raw.map(|r| (r, token));
+                let o = check(
+                    env,
+                    &field,
+                    line.surface.clone(),
+                    time,
+                    line.items.clone(),
+                    line.learn,
+                    key,
+                )
+                .map_err(|e| prefix_other(e, n))?;
+                all.push(o);
+            }
+            Ok(all)
+        };
+        let mut all = check_lines(&env, 0, &lines)?;
         let mut result = BulkResult::default();
-        for batch in all.chunks(BULK_BATCH) {
-            let r = self.store_observations(&env, batch).await?;
+        let mut start = 0;
+        let mut attempts = 0;
+        while start < all.len() {
+            let end = (start + BULK_BATCH).min(all.len());
+            let r = self.store_observations(&env, &all[start..end]).await?;
+            if r.lists_changed {
+                attempts += 1;
+                if attempts >= LIST_ATTEMPTS {
+                    return Err(lists_kept_changing());
+                }
+                env = self.writable_environment(token, id).await?;
+                let again = check_lines(&env, start, &lines[start..])?;
+                all.truncate(start);
+                all.extend(again);
+                continue;
+            }
+            attempts = 0;
             for c in r.created {
                 if c {
                     result.stored += 1;
@@ -292,6 +362,7 @@ impl App {
                     result.replayed += 1;
                 }
             }
+            start = end;
         }
         crate::metrics::snapshots_ingested("bulk", result.stored as u64);
         Ok(result)

@@ -126,8 +126,10 @@ macro_rules! claim_candidate_sql {
 pub(crate) trait Backend {
     type Db: sqlx::Database;
 
-    /// Reads an environment's stats, locking its row where the backend has row locks:
-    /// snapshots of one environment apply one at a time, across nodes.
+    /// Reads an environment's stats and its active surface and item lists (JSON), locking
+    /// its row where the backend has row locks: snapshots of one environment apply one at
+    /// a time, across nodes, and each sees the lists as the last committed change of the
+    /// environment left them.
     const LOCK_ENVIRONMENT: &'static str;
     /// Serialises claimers of one task.
     const LOCK_TASK: &'static str;
@@ -160,7 +162,8 @@ impl Backend for SqlitePool {
     type Db = Sqlite;
 
     // `BEGIN IMMEDIATE` already serialises writers; these only read.
-    const LOCK_ENVIRONMENT: &'static str = "SELECT stats FROM environments WHERE id = $1";
+    const LOCK_ENVIRONMENT: &'static str =
+        "SELECT stats, surfaces, items FROM environments WHERE id = $1";
     const LOCK_TASK: &'static str = "SELECT id FROM tasks WHERE id = $1";
     const CLAIM_CANDIDATE: &'static str = claim_candidate_sql!("");
 
@@ -173,7 +176,7 @@ impl Backend for PgPool {
     type Db = Postgres;
 
     const LOCK_ENVIRONMENT: &'static str =
-        "SELECT stats FROM environments WHERE id = $1 FOR UPDATE";
+        "SELECT stats, surfaces, items FROM environments WHERE id = $1 FOR UPDATE";
     const LOCK_TASK: &'static str = "SELECT id FROM tasks WHERE id = $1 FOR UPDATE";
     const CLAIM_CANDIDATE: &'static str = claim_candidate_sql!(" FOR UPDATE OF j SKIP LOCKED");
 

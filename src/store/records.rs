@@ -146,6 +146,17 @@ pub struct SnapshotRecord {
     pub created_at: i64,
 }
 
+/// What storing one record did.
+#[derive(Debug, Clone)]
+pub enum RecordIngest {
+    /// The record, and whether this call stored it (false: an idempotent replay).
+    Stored(SnapshotRecord, bool),
+    /// The idempotency key was used for another request; nothing written.
+    KeyReused,
+    /// The environment's active lists changed since the check; nothing written.
+    ListsChanged,
+}
+
 /// A snapshot to store.
 #[derive(Debug, Clone)]
 pub struct NewSnapshot {
@@ -377,9 +388,22 @@ pub struct ObservationInput<'a> {
     pub pairs: Vec<StoredPair>,
     /// The observations to apply (idempotent replays left out), in the order given.
     pub fresh: Vec<&'a NewObservation>,
-    /// Every stored record of the environment in arrival (id) order, when the model asked
-    /// for it ([`ObservationModel::needs_history`]).
+    /// When the model named late surfaces ([`ObservationModel::needs_history`]): every
+    /// stored observation of those surfaces and every stored robot move, in arrival (id)
+    /// order. Nothing of the other surfaces.
     pub history: Option<Vec<HistoryEvent>>,
+    /// When the model asked for them: the times of every stored observation of the
+    /// environment (any order), for the TP Random range.
+    pub times: Option<Vec<i64>>,
+}
+
+/// What of the stored history the model of a batch needs (late data).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct HistoryNeed {
+    /// Surfaces with a late observation in the batch: their events are replayed.
+    pub surfaces: Vec<String>,
+    /// The environment's observation times (an observation older than its newest).
+    pub times: bool,
 }
 
 /// What the model of a batch wants written back.
@@ -394,8 +418,9 @@ pub struct ObservationOutput {
 
 /// The persistence-model update of a batch of observations, run inside its transaction.
 pub trait ObservationModel: Send + Sync {
-    /// Whether [`ObservationModel::apply`] needs the stored history (late data).
-    fn needs_history(&self, stats: &str, fresh: &[&NewObservation]) -> Result<bool, String>;
+    /// What of the stored history [`ObservationModel::apply`] needs (late data).
+    fn needs_history(&self, stats: &str, fresh: &[&NewObservation])
+    -> Result<HistoryNeed, String>;
     fn apply(&self, input: ObservationInput<'_>) -> Result<ObservationOutput, String>;
 }
 
@@ -409,4 +434,7 @@ pub struct ObservationsIngested {
     /// The index of an observation whose key was used for another request; when set,
     /// nothing was written and `records` is empty.
     pub reused: Option<usize>,
+    /// The environment's active lists were changed since the batch was checked against
+    /// them (a committed change of the environment): nothing was written; check again.
+    pub lists_changed: bool,
 }

@@ -4,8 +4,9 @@
 use super::backend::Backend;
 use super::error::{conflict_on_unique, not_found};
 use super::query::decode_all;
+use super::sweeps::{KEYED_COLUMNS, KeyedSnapshot, LockedEnvironment, forget_keys};
 use super::{
-    EnvironmentRecord, NewSnapshot, Page, PersistenceInput, PersistenceState, PersistenceUpdate,
+    EnvironmentRecord, NewSnapshot, RecordIngest, Page, PersistenceInput, PersistenceState, PersistenceUpdate,
     SnapshotRecord, Store, StoreError, StoredPair, now_ms, with_pool,
 };
 
@@ -217,51 +218,99 @@ impl Store {
         touched_surfaces: &[String],
         update: PersistenceUpdate,
     ) -> Result<Option<(SnapshotRecord, bool)>, StoreError> {
+        let r = self
+            .ingest_record(
+                environment_id,
+                None,
+                snapshot,
+                fingerprint,
+                key_ttl_ms,
+                touched_surfaces,
+                update,
+            )
+            .await?;
+        Ok(match r {
+            RecordIngest::Stored(rec, created) => Some((rec, created)),
+            RecordIngest::KeyReused | RecordIngest::ListsChanged => None,
+        })
+    }
+
+    /// [`Store::ingest_snapshot`] for a record checked against `env`: if the active item
+    /// or surface lists of the locked environment row are no longer `env`'s (a change of
+    /// the environment committed after the check), nothing is written and the answer is
+    /// [`RecordIngest::ListsChanged`].
+    #[tracing::instrument(skip_all)]
+    pub async fn ingest_checked_snapshot(
+        &self,
+        env: &EnvironmentRecord,
+        snapshot: &NewSnapshot,
+        fingerprint: Option<&str>,
+        key_ttl_ms: i64,
+        touched_surfaces: &[String],
+        update: PersistenceUpdate,
+    ) -> Result<RecordIngest, StoreError> {
+        self.ingest_record(
+            env.id,
+            Some(env),
+            snapshot,
+            fingerprint,
+            key_ttl_ms,
+            touched_surfaces,
+            update,
+        )
+        .await
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    async fn ingest_record(
+        &self,
+        environment_id: i64,
+        expected: Option<&EnvironmentRecord>,
+        snapshot: &NewSnapshot,
+        fingerprint: Option<&str>,
+        key_ttl_ms: i64,
+        touched_surfaces: &[String],
+        update: PersistenceUpdate,
+    ) -> Result<RecordIngest, StoreError> {
         let s = snapshot;
         let now = now_ms();
         let by_key = format!(
-            "SELECT {SNAPSHOT_COLUMNS} FROM snapshots \
+            "SELECT {KEYED_COLUMNS} FROM snapshots \
              WHERE environment_id = $1 AND idempotency_key = $2"
         );
-        let fingerprint_of = "SELECT fingerprint FROM snapshots \
-             WHERE environment_id = $1 AND idempotency_key = $2";
         let pairs_of_surface = format!(
             "SELECT {PAIR_COLUMNS} FROM persistence_pairs \
              WHERE environment_id = $1 AND surface = $2 ORDER BY item"
         );
         with_pool!(&self.pool, |p| {
             let mut tx = p.begin_write().await?;
-            let stats: Option<String> = sqlx::query_scalar(p.lock_environment_sql())
+            let locked: Option<LockedEnvironment> = sqlx::query_as(p.lock_environment_sql())
                 .bind(environment_id)
                 .fetch_optional(&mut *tx)
                 .await?;
-            let stats = stats.ok_or_else(|| not_found("environment", environment_id))?;
+            let locked = locked.ok_or_else(|| not_found("environment", environment_id))?;
+            if let Some(env) = expected
+                && !locked.lists_are(env)?
+            {
+                tx.rollback().await?;
+                return Ok(RecordIngest::ListsChanged);
+            }
+            let stats = locked.stats;
             if let Some(key) = &s.idempotency_key {
-                let prior: Option<SnapshotRow> = sqlx::query_as(sqlx::AssertSqlSafe(by_key))
+                let prior: Option<KeyedSnapshot> = sqlx::query_as(sqlx::AssertSqlSafe(by_key))
                     .bind(environment_id)
                     .bind(key)
                     .fetch_optional(&mut *tx)
                     .await?;
                 if let Some(row) = prior {
-                    let stored: Option<String> = sqlx::query_scalar(fingerprint_of)
-                        .bind(environment_id)
-                        .bind(key)
-                        .fetch_one(&mut *tx)
-                        .await?;
                     if now.saturating_sub(row.created_at) >= key_ttl_ms {
-                        sqlx::query(
-                            "UPDATE snapshots SET idempotency_key = NULL, fingerprint = NULL \
-                             WHERE id = $1",
-                        )
-                        .bind(row.id)
-                        .execute(&mut *tx)
-                        .await?;
-                    } else if stored.as_deref() != fingerprint {
+                        forget_keys(&mut tx, &[row.id]).await?;
+                    } else if row.fingerprint.as_deref() != fingerprint {
                         tx.rollback().await?;
-                        return Ok(None);
+                        return Ok(RecordIngest::KeyReused);
                     } else {
                         tx.commit().await?;
-                        return Ok(Some((row.try_into()?, false)));
+                        return Ok(RecordIngest::Stored(row.record(environment_id)?, false));
                     }
                 }
             }
@@ -333,7 +382,7 @@ impl Store {
                 out_of_order: out.out_of_order,
                 created_at: now,
             };
-            Ok(Some((record, true)))
+            Ok(RecordIngest::Stored(record, true))
         })
     }
 

@@ -11,35 +11,149 @@
 use super::backend::Backend;
 use super::error::{conflict_on_unique, not_found};
 use super::{
-    HistoryEvent, NewObservation, ObservationInput, ObservationModel, ObservationsIngested,
+    EnvironmentRecord, HistoryEvent, NewObservation, ObservationInput, ObservationModel, ObservationsIngested,
     SnapshotRecord, Store, StoreError, StoredPair, now_ms, with_pool,
 };
 use std::collections::{BTreeSet, HashMap};
 
+/// The `kind` of an observation record and of a robot move record.
+const OBSERVATION_KIND: &str = "observation";
+const ROBOT_MOVE_KIND: &str = "robot_move";
+
+/// An environment's row as the write transaction locks it: its model statistics and its
+/// active lists (JSON).
+#[derive(sqlx::FromRow)]
+pub(super) struct LockedEnvironment {
+    pub stats: String,
+    pub surfaces: String,
+    pub items: String,
+}
+
+impl LockedEnvironment {
+    /// Whether the active surfaces and items are still those of `env` (the record a
+    /// request was checked against): no change of the environment committed since.
+    pub fn lists_are(&self, env: &EnvironmentRecord) -> Result<bool, StoreError> {
+        let surfaces: Vec<String> = serde_json::from_str(&self.surfaces)?;
+        let items: Vec<String> = serde_json::from_str(&self.items)?;
+        Ok(surfaces == env.surfaces && items == env.items)
+    }
+}
+
 /// Rows per multi-row statement (well under both backends' bind-parameter limits).
 const CHUNK: usize = 400;
 
+/// The columns of [`KeyedSnapshot`].
+pub(super) const KEYED_COLUMNS: &str = "id, surface, observed_at, items, kind, out_of_order, \
+     created_at, idempotency_key, fingerprint";
+
+/// A stored snapshot found by its idempotency key, with the fingerprint of the request
+/// that stored it.
 #[derive(sqlx::FromRow)]
-struct KeyedSnapshot {
-    id: i64,
-    surface: String,
-    observed_at: i64,
-    items: String,
-    kind: String,
-    out_of_order: i64,
-    created_at: i64,
-    idempotency_key: Option<String>,
-    fingerprint: Option<String>,
+pub(super) struct KeyedSnapshot {
+    pub id: i64,
+    pub surface: String,
+    pub observed_at: i64,
+    pub items: String,
+    pub kind: String,
+    pub out_of_order: i64,
+    pub created_at: i64,
+    pub idempotency_key: Option<String>,
+    pub fingerprint: Option<String>,
+}
+
+impl KeyedSnapshot {
+    /// The stored record (a replay's answer).
+    pub fn record(&self, environment_id: i64) -> Result<SnapshotRecord, StoreError> {
+        Ok(SnapshotRecord {
+            id: self.id,
+            environment_id,
+            surface: self.surface.clone(),
+            observed_at: self.observed_at,
+            items: serde_json::from_str(&self.items)?,
+            kind: self.kind.clone(),
+            out_of_order: self.out_of_order != 0,
+            created_at: self.created_at,
+        })
+    }
+}
+
+/// Forgets the idempotency keys (and fingerprints) of the records `ids`, whose keys are
+/// older than the key memory: the next request with such a key is a new request.
+pub(super) async fn forget_keys<DB>(
+    tx: &mut sqlx::Transaction<'_, DB>,
+    ids: &[i64],
+) -> Result<(), sqlx::Error>
+where
+    DB: sqlx::Database,
+    for<'c> &'c mut DB::Connection: sqlx::Executor<'c, Database = DB>,
+    i64: for<'q> sqlx::Encode<'q, DB> + sqlx::Type<DB>,
+    <DB as sqlx::Database>::Arguments: sqlx::IntoArguments<DB>,
+{
+    for &id in ids {
+        sqlx::query::<DB>(
+            "UPDATE snapshots SET idempotency_key = NULL, fingerprint = NULL WHERE id = $1",
+        )
+        .bind(id)
+        .execute(&mut **tx)
+        .await?;
+    }
+    Ok(())
 }
 
 #[derive(sqlx::FromRow)]
 struct HistoryRow {
+    #[allow(dead_code)] // ordering only
+    id: i64,
     surface: String,
     observed_at: i64,
     items: String,
     kind: String,
     learn: i64,
     out_of_order: i64,
+}
+
+/// Largest batch (records, changed pairs) written by one statement ([`small_write_sql`]).
+const SMALL_ROWS: usize = 64;
+const SMALL_PAIRS: usize = 256;
+
+/// The writes of a small batch as one statement: `rows` snapshot records (10 values each,
+/// ids returned), `pairs` pair upserts (5 values each), then the environment's stats and
+/// id. SQLite: three statements with anonymous parameters in one call; PostgreSQL: one
+/// statement whose data-modifying CTEs all run.
+fn small_write_sql(rows: usize, pairs: usize, anonymous: bool) -> String {
+    let insert = format!(
+        "INSERT INTO snapshots (environment_id, surface, observed_at, items, kind, \
+         out_of_order, idempotency_key, created_at, learn, fingerprint) VALUES {} RETURNING id",
+        placeholders(rows, 10, 1, anonymous)
+    );
+    let upsert = (pairs > 0).then(|| {
+        format!(
+            "INSERT INTO persistence_pairs (environment_id, item, surface, state, updated_at) \
+             VALUES {} ON CONFLICT (environment_id, item, surface) \
+             DO UPDATE SET state = excluded.state, updated_at = excluded.updated_at",
+            placeholders(pairs, 5, 1 + rows * 10, anonymous)
+        )
+    });
+    let n = 1 + rows * 10 + pairs * 5;
+    if anonymous {
+        let mut sql = insert;
+        if let Some(u) = upsert {
+            sql.push_str("; ");
+            sql.push_str(&u);
+        }
+        sql.push_str("; UPDATE environments SET stats = ? WHERE id = ?");
+        sql
+    } else {
+        let mut sql = format!("WITH s AS ({insert})");
+        if let Some(u) = upsert {
+            sql.push_str(&format!(", p AS ({u})"));
+        }
+        sql.push_str(&format!(
+            ", e AS (UPDATE environments SET stats = ${n} WHERE id = ${}) SELECT id FROM s",
+            n + 1
+        ));
+        sql
+    }
 }
 
 /// Bind placeholders for `rows` rows of `width` values, numbered from `from`
@@ -86,20 +200,75 @@ impl Store {
     #[tracing::instrument(skip_all)]
     pub async fn ingest_observations(
         &self,
-        environment_id: i64,
+        env: &EnvironmentRecord,
         batch: &[NewObservation],
         model: &dyn ObservationModel,
         key_ttl_ms: i64,
     ) -> Result<ObservationsIngested, StoreError> {
         let now = now_ms();
+        let environment_id = env.id;
         let anon = self.backend() == "sqlite";
         with_pool!(&self.pool, |p| {
             let mut tx = p.begin_write().await?;
-            let stats: Option<String> = sqlx::query_scalar(p.lock_environment_sql())
-                .bind(environment_id)
-                .fetch_optional(&mut *tx)
-                .await?;
-            let stats = stats.ok_or_else(|| not_found("environment", environment_id))?;
+            // The environment row (locked), and on SQLite, whose `BEGIN IMMEDIATE` already
+            // holds the database's write lock, the pairs of every surface of the batch in
+            // the same statement (one trip to the connection's thread instead of two).
+            let batch_surfaces: BTreeSet<&str> =
+                batch.iter().map(|o| o.snapshot.surface.as_str()).collect();
+            let preload = anon && batch_surfaces.len() <= CHUNK;
+            let (locked, mut preloaded) = if preload {
+                let sql = format!(
+                    "SELECT stats, surfaces, items, (SELECT json_group_array(\
+                     json_array(item, surface, state)) FROM persistence_pairs WHERE {}) \
+                     AS pairs FROM environments WHERE id = ?",
+                    env_and_in("surface", batch_surfaces.len(), true)
+                );
+                let mut q = sqlx::query_as::<_, (String, String, String, Option<String>)>(
+                    sqlx::AssertSqlSafe(sql),
+                )
+                .bind(environment_id);
+                for s in &batch_surfaces {
+                    q = q.bind(*s);
+                }
+                match q.bind(environment_id).fetch_optional(&mut *tx).await? {
+                    Some((stats, surfaces, items, pairs)) => {
+                        let rows: Vec<(String, String, String)> =
+                            serde_json::from_str(pairs.as_deref().unwrap_or("[]"))?;
+                        let mut pairs: Vec<StoredPair> = rows
+                            .into_iter()
+                            .map(|(item, surface, state)| StoredPair {
+                                item,
+                                surface,
+                                state,
+                            })
+                            .collect();
+                        pairs.sort_by(|a, b| (&a.surface, &a.item).cmp(&(&b.surface, &b.item)));
+                        let locked = LockedEnvironment {
+                            stats,
+                            surfaces,
+                            items,
+                        };
+                        (Some(locked), Some(pairs))
+                    }
+                    None => (None, None),
+                }
+            } else {
+                let locked: Option<LockedEnvironment> = sqlx::query_as(p.lock_environment_sql())
+                    .bind(environment_id)
+                    .fetch_optional(&mut *tx)
+                    .await?;
+                (locked, None)
+            };
+            let locked = locked.ok_or_else(|| not_found("environment", environment_id))?;
+            if !locked.lists_are(env)? {
+                // A change of the environment committed after the batch was checked.
+                tx.rollback().await?;
+                return Ok(ObservationsIngested {
+                    lists_changed: true,
+                    ..Default::default()
+                });
+            }
+            let stats = locked.stats;
 
             // Idempotency keys, in chunks.
             let keyed: Vec<&str> = batch
@@ -109,8 +278,7 @@ impl Store {
             let mut prior: HashMap<String, KeyedSnapshot> = HashMap::new();
             for chunk in keyed.chunks(CHUNK) {
                 let sql = format!(
-                    "SELECT id, surface, observed_at, items, kind, out_of_order, created_at, \
-                     idempotency_key, fingerprint FROM snapshots WHERE {}",
+                    "SELECT {KEYED_COLUMNS} FROM snapshots WHERE {}",
                     env_and_in("idempotency_key", chunk.len(), anon)
                 );
                 let mut q = sqlx::query_as::<_, KeyedSnapshot>(sqlx::AssertSqlSafe(sql))
@@ -151,26 +319,9 @@ impl Store {
                         ..Default::default()
                     });
                 }
-                replays[i] = Some(SnapshotRecord {
-                    id: row.id,
-                    environment_id,
-                    surface: row.surface.clone(),
-                    observed_at: row.observed_at,
-                    items: serde_json::from_str(&row.items)?,
-                    kind: row.kind.clone(),
-                    out_of_order: row.out_of_order != 0,
-                    created_at: row.created_at,
-                });
+                replays[i] = Some(row.record(environment_id)?);
             }
-            for id in forgotten {
-                sqlx::query(
-                    "UPDATE snapshots SET idempotency_key = NULL, fingerprint = NULL \
-                     WHERE id = $1",
-                )
-                .bind(id)
-                .execute(&mut *tx)
-                .await?;
-            }
+            forget_keys(&mut tx, &forgotten).await?;
             let fresh: Vec<&NewObservation> = batch
                 .iter()
                 .zip(&replays)
@@ -183,7 +334,7 @@ impl Store {
                 return Ok(ObservationsIngested {
                     records: replays.into_iter().flatten().collect(),
                     created: vec![false; n],
-                    reused: None,
+                    ..Default::default()
                 });
             }
 
@@ -191,7 +342,18 @@ impl Store {
             let surfaces: BTreeSet<&str> =
                 fresh.iter().map(|o| o.snapshot.surface.as_str()).collect();
             let mut pairs: Vec<StoredPair> = Vec::new();
-            for chunk in surfaces.iter().collect::<Vec<_>>().chunks(CHUNK) {
+            if let Some(all) = preloaded.take() {
+                pairs = all
+                    .into_iter()
+                    .filter(|p| surfaces.contains(p.surface.as_str()))
+                    .collect();
+            }
+            let to_read: Vec<&&str> = if preload {
+                Vec::new()
+            } else {
+                surfaces.iter().collect()
+            };
+            for chunk in to_read.chunks(CHUNK) {
                 let sql = format!(
                     "SELECT item, surface, state FROM persistence_pairs WHERE {} \
                      ORDER BY surface, item",
@@ -204,17 +366,32 @@ impl Store {
                 }
                 pairs.extend(q.fetch_all(&mut *tx).await?);
             }
-            let history = if model
+            let need = model
                 .needs_history(&stats, &fresh)
-                .map_err(StoreError::Invalid)?
-            {
-                let rows: Vec<HistoryRow> = sqlx::query_as(
-                    "SELECT surface, observed_at, items, kind, learn, out_of_order \
-                     FROM snapshots WHERE environment_id = $1 ORDER BY id",
-                )
-                .bind(environment_id)
-                .fetch_all(&mut *tx)
-                .await?;
+                .map_err(StoreError::Invalid)?;
+            let history = if need.surfaces.is_empty() {
+                None
+            } else {
+                // The late surfaces' observations, and every robot move (few; the model
+                // keeps those from or to a late surface), merged in arrival order.
+                let sql = format!(
+                    "SELECT id, surface, observed_at, items, kind, learn, out_of_order \
+                     FROM snapshots WHERE {} AND kind = '{OBSERVATION_KIND}' \
+                     UNION ALL SELECT id, surface, observed_at, items, kind, learn, \
+                     out_of_order FROM snapshots WHERE environment_id = {} \
+                     AND kind = '{ROBOT_MOVE_KIND}' ORDER BY id",
+                    env_and_in("surface", need.surfaces.len(), anon),
+                    if anon { "?" } else { "$1" },
+                );
+                let mut q =
+                    sqlx::query_as::<_, HistoryRow>(sqlx::AssertSqlSafe(sql)).bind(environment_id);
+                for s in &need.surfaces {
+                    q = q.bind(s.as_str());
+                }
+                if anon {
+                    q = q.bind(environment_id);
+                }
+                let rows = q.fetch_all(&mut *tx).await?;
                 let mut events = Vec::with_capacity(rows.len());
                 for r in rows {
                     events.push(HistoryEvent {
@@ -227,6 +404,16 @@ impl Store {
                     });
                 }
                 Some(events)
+            };
+            let times = if need.times {
+                let t: Vec<i64> = sqlx::query_scalar(
+                    "SELECT observed_at FROM snapshots \
+                     WHERE environment_id = $1 AND kind = 'observation'",
+                )
+                .bind(environment_id)
+                .fetch_all(&mut *tx)
+                .await?;
+                Some(t)
             } else {
                 None
             };
@@ -237,6 +424,7 @@ impl Store {
                     pairs,
                     fresh,
                     history,
+                    times,
                 })
                 .map_err(StoreError::Invalid)?;
             if out.out_of_order.len() != n_fresh {
@@ -254,44 +442,27 @@ impl Store {
             for &i in &fresh_idx {
                 encoded_items.push(serde_json::to_string(&batch[i].snapshot.items)?);
             }
-            for (c, chunk) in fresh_idx.chunks(CHUNK).enumerate() {
-                let sql = format!(
-                    "INSERT INTO snapshots (environment_id, surface, observed_at, items, kind, \
-                     out_of_order, idempotency_key, created_at, learn, fingerprint) \
-                     VALUES {} RETURNING id",
-                    placeholders(chunk.len(), 10, 1, anon)
-                );
+            if n_fresh <= SMALL_ROWS && out.pairs.len() <= SMALL_PAIRS {
+                // A single snapshot or a sweep: records, pairs and statistics in one
+                // statement (SQLite: three statements in one call; PostgreSQL: one
+                // statement with data-modifying CTEs), one trip instead of three.
+                let sql = small_write_sql(n_fresh, out.pairs.len(), anon);
                 let mut q = sqlx::query_scalar::<_, i64>(sqlx::AssertSqlSafe(sql));
-                for (k, &i) in chunk.iter().enumerate() {
+                for (k, &i) in fresh_idx.iter().enumerate() {
                     let o = &batch[i];
                     q = q
                         .bind(environment_id)
                         .bind(&o.snapshot.surface)
                         .bind(o.snapshot.observed_at)
-                        .bind(&encoded_items[c * CHUNK + k])
+                        .bind(&encoded_items[k])
                         .bind(&o.snapshot.kind)
-                        .bind(out.out_of_order[c * CHUNK + k] as i64)
+                        .bind(out.out_of_order[k] as i64)
                         .bind(&o.snapshot.idempotency_key)
                         .bind(now)
                         .bind(o.learn as i64)
                         .bind(&o.fingerprint);
                 }
-                let mut got = q
-                    .fetch_all(&mut *tx)
-                    .await
-                    .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
-                got.sort_unstable();
-                ids.extend(got);
-            }
-            for chunk in out.pairs.chunks(CHUNK) {
-                let sql = format!(
-                    "INSERT INTO persistence_pairs (environment_id, item, surface, state, \
-                     updated_at) VALUES {} ON CONFLICT (environment_id, item, surface) \
-                     DO UPDATE SET state = excluded.state, updated_at = excluded.updated_at",
-                    placeholders(chunk.len(), 5, 1, anon)
-                );
-                let mut q = sqlx::query(sqlx::AssertSqlSafe(sql));
-                for pair in chunk {
+                for pair in &out.pairs {
                     q = q
                         .bind(environment_id)
                         .bind(&pair.item)
@@ -299,13 +470,68 @@ impl Store {
                         .bind(&pair.state)
                         .bind(now);
                 }
-                q.execute(&mut *tx).await?;
+                let mut got = q
+                    .bind(&out.stats)
+                    .bind(environment_id)
+                    .fetch_all(&mut *tx)
+                    .await
+                    .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
+                got.sort_unstable();
+                ids.extend(got);
+            } else {
+                for (c, chunk) in fresh_idx.chunks(CHUNK).enumerate() {
+                    let sql = format!(
+                        "INSERT INTO snapshots (environment_id, surface, observed_at, items, kind, \
+                         out_of_order, idempotency_key, created_at, learn, fingerprint) \
+                         VALUES {} RETURNING id",
+                        placeholders(chunk.len(), 10, 1, anon)
+                    );
+                    let mut q = sqlx::query_scalar::<_, i64>(sqlx::AssertSqlSafe(sql));
+                    for (k, &i) in chunk.iter().enumerate() {
+                        let o = &batch[i];
+                        q = q
+                            .bind(environment_id)
+                            .bind(&o.snapshot.surface)
+                            .bind(o.snapshot.observed_at)
+                            .bind(&encoded_items[c * CHUNK + k])
+                            .bind(&o.snapshot.kind)
+                            .bind(out.out_of_order[c * CHUNK + k] as i64)
+                            .bind(&o.snapshot.idempotency_key)
+                            .bind(now)
+                            .bind(o.learn as i64)
+                            .bind(&o.fingerprint);
+                    }
+                    let mut got = q
+                        .fetch_all(&mut *tx)
+                        .await
+                        .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
+                    got.sort_unstable();
+                    ids.extend(got);
+                }
+                for chunk in out.pairs.chunks(CHUNK) {
+                    let sql = format!(
+                        "INSERT INTO persistence_pairs (environment_id, item, surface, state, \
+                         updated_at) VALUES {} ON CONFLICT (environment_id, item, surface) \
+                         DO UPDATE SET state = excluded.state, updated_at = excluded.updated_at",
+                        placeholders(chunk.len(), 5, 1, anon)
+                    );
+                    let mut q = sqlx::query(sqlx::AssertSqlSafe(sql));
+                    for pair in chunk {
+                        q = q
+                            .bind(environment_id)
+                            .bind(&pair.item)
+                            .bind(&pair.surface)
+                            .bind(&pair.state)
+                            .bind(now);
+                    }
+                    q.execute(&mut *tx).await?;
+                }
+                sqlx::query("UPDATE environments SET stats = $2 WHERE id = $1")
+                    .bind(environment_id)
+                    .bind(&out.stats)
+                    .execute(&mut *tx)
+                    .await?;
             }
-            sqlx::query("UPDATE environments SET stats = $2 WHERE id = $1")
-                .bind(environment_id)
-                .bind(&out.stats)
-                .execute(&mut *tx)
-                .await?;
             tx.commit().await?;
 
             let mut records = Vec::with_capacity(batch.len());
@@ -337,7 +563,7 @@ impl Store {
             Ok(ObservationsIngested {
                 records,
                 created,
-                reused: None,
+                ..Default::default()
             })
         })
     }
