@@ -112,7 +112,15 @@ def run(srv, mode, n_sweeps, keyed=False):
     c = srv.client
     eid, tok = new_env(c, f"{mode} {n_sweeps} {uuid.uuid4().hex[:6]}")
     w0, c0 = time.perf_counter(), srv.cpu()
-    if mode == "single":
+    if mode == "refused":
+        # The same request naming an unknown item: middleware, body, token and one read of
+        # the environment, then a 422 before any transaction (the per-request floor).
+        for k in range(n_sweeps):
+            for j, s in enumerate(SURFACES):
+                body = {"surface": s, "observed_at": T0 + k * 60_000, "items": ["zz"]}
+                st, raw = c.call("POST", f"/api/v1/environments/{eid}/snapshots", tok, body)
+                assert st == 422, raw
+    elif mode == "single":
         for k in range(n_sweeps):
             for j, s in enumerate(SURFACES):
                 body = {"surface": s, "observed_at": T0 + k * 60_000, "items": seen(k, j)}
@@ -169,7 +177,8 @@ def bench(spat, backend, url, n_single, n_sweep, n_bulk, late):
         run(srv, "single", 10)
         run(srv, "sweep", 10)
         rows = []
-        for mode, n, keyed in [("single", n_single, False), ("single", n_single, True),
+        for mode, n, keyed in [("refused", n_single, False),
+                               ("single", n_single, False), ("single", n_single, True),
                                ("sweep", n_sweep, False), ("bulk", n_bulk, False)]:
             snaps, wall, cpu = run(srv, mode, n, keyed)[:3]
             rows.append((mode + (" (keyed)" if keyed else ""), snaps, wall, cpu))
@@ -179,7 +188,7 @@ def bench(spat, backend, url, n_single, n_sweep, n_bulk, late):
         print("|---|---:|---:|---:|---:|---:|")
         per = {}
         for name, snaps, wall, cpu in rows:
-            reqs = snaps if name.startswith("single") else (
+            reqs = snaps if name.startswith(("single", "refused")) else (
                 snaps // 7 if name == "sweep" else max(1, -(-snaps // (20_000 // 7 * 7))))
             per[name] = (snaps / wall, cpu * 1000 / snaps)
             print(f"| {name} | {snaps} | {wall:.2f} | {snaps / wall:.0f} | "

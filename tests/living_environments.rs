@@ -824,7 +824,10 @@ async fn patch_races_ingest(t: &TestApp) {
         .ingest_observations(&stale, std::slice::from_ref(&o), &model, 24 * 3600 * 1000)
         .await
         .unwrap();
-    assert!(r.lists_changed, "checked against lists a committed PATCH changed");
+    assert!(
+        r.lists_changed,
+        "checked against lists a committed PATCH changed"
+    );
     assert!(r.records.is_empty());
     assert_eq!(t.counts().await.snapshots, before, "nothing written");
     let r = post(
@@ -856,9 +859,13 @@ async fn patch_races_ingest(t: &TestApp) {
                     .header("content-type", "application/json")
                     .body(axum::body::Body::from(body.to_string()))
                     .unwrap();
-                let res = tower::ServiceExt::oneshot((*app).clone(), req).await.unwrap();
+                let res = tower::ServiceExt::oneshot((*app).clone(), req)
+                    .await
+                    .unwrap();
                 let status = res.status().as_u16();
-                let bytes = axum::body::to_bytes(res.into_body(), usize::MAX).await.unwrap();
+                let bytes = axum::body::to_bytes(res.into_body(), usize::MAX)
+                    .await
+                    .unwrap();
                 answers.push((status, String::from_utf8_lossy(&bytes).to_string()));
             }
             answers
@@ -879,7 +886,9 @@ async fn patch_races_ingest(t: &TestApp) {
                     .header("content-type", "application/json")
                     .body(axum::body::Body::from(body.to_string()))
                     .unwrap();
-                let res = tower::ServiceExt::oneshot((*app).clone(), req).await.unwrap();
+                let res = tower::ServiceExt::oneshot((*app).clone(), req)
+                    .await
+                    .unwrap();
                 assert_eq!(res.status().as_u16(), 200);
                 n += 1;
                 tokio::time::sleep(std::time::Duration::from_millis(3)).await;

@@ -390,11 +390,7 @@ fn surface_events(surface: &str, history: &[HistoryEvent]) -> Vec<SurfaceEvent> 
 }
 
 impl ObservationModel for BatchModel {
-    fn needs_history(
-        &self,
-        stats: &str,
-        fresh: &[&NewObservation],
-    ) -> Result<HistoryNeed, String> {
+    fn needs_history(&self, stats: &str, fresh: &[&NewObservation]) -> Result<HistoryNeed, String> {
         let stats = EnvStats::parse(stats)?;
         let (late, gaps_late) = lateness(&stats, fresh);
         let surfaces: BTreeSet<&str> = fresh

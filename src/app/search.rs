@@ -393,13 +393,8 @@ impl App {
             // move without a time is "now" at its first arrival, so compare without it).
             let named = (&item, &from, &to, m.at.as_ref().map(|_| at));
             let key = super::idempotency::IdempotencyKey::of(idempotency_key, token, &named)?;
-            let snap = persistence::move_snapshot(
-                &item,
-                &from,
-                &to,
-                at,
-                key.as_ref().map(|k| k.stored()),
-            );
+            let snap =
+                persistence::move_snapshot(&item, &from, &to, at, key.as_ref().map(|k| k.stored()));
             let slot = MoveSlot::default();
             let update = persistence::move_update(&item, &from, &to, at, slot.clone());
             let r = self
@@ -414,7 +409,9 @@ impl App {
                 )
                 .await?;
             match r {
-                crate::store::RecordIngest::Stored(rec, created) => break (rec, created, item, from, to, slot),
+                crate::store::RecordIngest::Stored(rec, created) => {
+                    break (rec, created, item, from, to, slot);
+                }
                 crate::store::RecordIngest::KeyReused => return Err(super::idempotency::reused()),
                 crate::store::RecordIngest::ListsChanged => {
                     attempts += 1;

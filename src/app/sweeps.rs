@@ -319,8 +319,7 @@ impl App {
                 let raw = line.idempotency_key.as_deref().map(str::as_bytes);
                 validate::idempotency_key(raw).map_err(|e| prefix(e, n))?;
                 let field = format!("line {}: ", n + 1);
-                let time =
-                    observed_at(&format!("{field}observed_at"), line.observed_at.as_ref())?;
+                let time = observed_at(&format!("{field}observed_at"), line.observed_at.as_ref())?;
                 let key = raw.map(|r| (r, token));
                 let o = check(
                     env,

@@ -83,6 +83,9 @@ pub async fn open_sqlite(url: &str, config: &StoreConfig) -> anyhow::Result<Sqli
     let pool = SqlitePoolOptions::new()
         // An in-memory database lives in one connection.
         .max_connections(config.max_connections.unwrap_or(if memory { 1 } else { 8 }))
+        // A connection to a local file does not go stale; the default ping before every
+        // acquire is one more trip to the connection's thread per request.
+        .test_before_acquire(false)
         .acquire_timeout(config.acquire_timeout)
         .connect_with(opts)
         .await?;

@@ -419,8 +419,7 @@ pub struct ObservationOutput {
 /// The persistence-model update of a batch of observations, run inside its transaction.
 pub trait ObservationModel: Send + Sync {
     /// What of the stored history [`ObservationModel::apply`] needs (late data).
-    fn needs_history(&self, stats: &str, fresh: &[&NewObservation])
-    -> Result<HistoryNeed, String>;
+    fn needs_history(&self, stats: &str, fresh: &[&NewObservation]) -> Result<HistoryNeed, String>;
     fn apply(&self, input: ObservationInput<'_>) -> Result<ObservationOutput, String>;
 }
 

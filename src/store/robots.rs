@@ -6,8 +6,8 @@ use super::error::{conflict_on_unique, not_found};
 use super::query::decode_all;
 use super::sweeps::{KEYED_COLUMNS, KeyedSnapshot, LockedEnvironment, forget_keys};
 use super::{
-    EnvironmentRecord, NewSnapshot, RecordIngest, Page, PersistenceInput, PersistenceState, PersistenceUpdate,
-    SnapshotRecord, Store, StoreError, StoredPair, now_ms, with_pool,
+    EnvironmentRecord, NewSnapshot, Page, PersistenceInput, PersistenceState, PersistenceUpdate,
+    RecordIngest, SnapshotRecord, Store, StoreError, StoredPair, now_ms, with_pool,
 };
 
 /// Writes one pair's persistence state (new or changed), as the Alg. 5 update produced it.

@@ -11,8 +11,8 @@
 use super::backend::Backend;
 use super::error::{conflict_on_unique, not_found};
 use super::{
-    EnvironmentRecord, HistoryEvent, NewObservation, ObservationInput, ObservationModel, ObservationsIngested,
-    SnapshotRecord, Store, StoreError, StoredPair, now_ms, with_pool,
+    EnvironmentRecord, HistoryEvent, NewObservation, ObservationInput, ObservationModel,
+    ObservationsIngested, SnapshotRecord, Store, StoreError, StoredPair, now_ms, with_pool,
 };
 use std::collections::{BTreeSet, HashMap};
 
@@ -501,10 +501,9 @@ impl Store {
                             .bind(o.learn as i64)
                             .bind(&o.fingerprint);
                     }
-                    let mut got = q
-                        .fetch_all(&mut *tx)
-                        .await
-                        .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
+                    let mut got = q.fetch_all(&mut *tx).await.map_err(|e| {
+                        conflict_on_unique(e, || "idempotency key already used".into())
+                    })?;
                     got.sort_unstable();
                     ids.extend(got);
                 }
