@@ -102,7 +102,6 @@ where
 
 #[derive(sqlx::FromRow)]
 struct HistoryRow {
-    #[allow(dead_code)] // ordering only
     id: i64,
     surface: String,
     observed_at: i64,
@@ -374,24 +373,55 @@ impl Store {
             } else {
                 // The late surfaces' observations, and every robot move (few; the model
                 // keeps those from or to a late surface), merged in arrival order.
-                let sql = format!(
+                let union = format!(
                     "SELECT id, surface, observed_at, items, kind, learn, out_of_order \
                      FROM snapshots WHERE {} AND kind = '{OBSERVATION_KIND}' \
                      UNION ALL SELECT id, surface, observed_at, items, kind, learn, \
                      out_of_order FROM snapshots WHERE environment_id = {} \
-                     AND kind = '{ROBOT_MOVE_KIND}' ORDER BY id",
+                     AND kind = '{ROBOT_MOVE_KIND}'",
                     env_and_in("surface", need.surfaces.len(), anon),
                     if anon { "?" } else { "$1" },
                 );
-                let mut q =
-                    sqlx::query_as::<_, HistoryRow>(sqlx::AssertSqlSafe(sql)).bind(environment_id);
-                for s in &need.surfaces {
-                    q = q.bind(s.as_str());
-                }
-                if anon {
-                    q = q.bind(environment_id);
-                }
-                let rows = q.fetch_all(&mut *tx).await?;
+                let mut rows: Vec<HistoryRow> = if anon {
+                    // SQLite hands rows one by one from its connection's thread; one
+                    // aggregated row is one hand-over instead of thousands.
+                    let sql = format!(
+                        "SELECT json_group_array(json_array(id, surface, observed_at, items, \
+                         kind, learn, out_of_order)) FROM ({union})"
+                    );
+                    let mut q = sqlx::query_scalar::<_, Option<String>>(sqlx::AssertSqlSafe(sql))
+                        .bind(environment_id);
+                    for s in &need.surfaces {
+                        q = q.bind(s.as_str());
+                    }
+                    let json = q.bind(environment_id).fetch_one(&mut *tx).await?;
+                    type Row = (i64, String, i64, String, String, i64, i64);
+                    let rows: Vec<Row> = serde_json::from_str(json.as_deref().unwrap_or("[]"))?;
+                    rows.into_iter()
+                        .map(
+                            |(id, surface, observed_at, items, kind, learn, out_of_order)| {
+                                HistoryRow {
+                                    id,
+                                    surface,
+                                    observed_at,
+                                    items,
+                                    kind,
+                                    learn,
+                                    out_of_order,
+                                }
+                            },
+                        )
+                        .collect()
+                } else {
+                    let sql = format!("{union} ORDER BY id");
+                    let mut q = sqlx::query_as::<_, HistoryRow>(sqlx::AssertSqlSafe(sql))
+                        .bind(environment_id);
+                    for s in &need.surfaces {
+                        q = q.bind(s.as_str());
+                    }
+                    q.fetch_all(&mut *tx).await?
+                };
+                rows.sort_by_key(|r| r.id);
                 let mut events = Vec::with_capacity(rows.len());
                 for r in rows {
                     events.push(HistoryEvent {
@@ -406,13 +436,24 @@ impl Store {
                 Some(events)
             };
             let times = if need.times {
-                let t: Vec<i64> = sqlx::query_scalar(
-                    "SELECT observed_at FROM snapshots \
-                     WHERE environment_id = $1 AND kind = 'observation'",
-                )
-                .bind(environment_id)
-                .fetch_all(&mut *tx)
-                .await?;
+                let t: Vec<i64> = if anon {
+                    let json: Option<String> = sqlx::query_scalar(
+                        "SELECT json_group_array(observed_at) FROM snapshots \
+                         WHERE environment_id = $1 AND kind = 'observation'",
+                    )
+                    .bind(environment_id)
+                    .fetch_one(&mut *tx)
+                    .await?;
+                    serde_json::from_str(json.as_deref().unwrap_or("[]"))?
+                } else {
+                    sqlx::query_scalar(
+                        "SELECT observed_at FROM snapshots \
+                         WHERE environment_id = $1 AND kind = 'observation'",
+                    )
+                    .bind(environment_id)
+                    .fetch_all(&mut *tx)
+                    .await?
+                };
                 Some(t)
             } else {
                 None
