@@ -2,7 +2,9 @@
 //! 7-surface sweeps posted as single snapshots, as sweeps, and as NDJSON bulk uploads
 //! (the workload of the transport bench). Prints wall time, snapshots/s and CPU ms per
 //! snapshot; asserts nothing about speed. Run with
-//! `cargo test --release --test ingest_bench -- --ignored --nocapture`.
+//! `cargo test --release --test ingest_bench -- --ignored --nocapture`. Its CPU column is
+//! the whole test process (router and client); the server's own CPU, with `spat serve` as
+//! its own process, is what `bench/ingest_cpu.py` measures.
 
 mod common;
 
