@@ -211,7 +211,7 @@ pub async fn enforce(State(st): State<AppState>, req: Request, next: Next) -> Re
         (Policy::Environment(a), Some(id)) => (Resource::Environment(id), a),
         (Policy::Task(a), Some(id)) => (Resource::Task(id), a),
         (Policy::Session(a), Some(id)) => (Resource::Session(id), a),
-        (Policy::PublicTask, Some(id)) => match st.app.store.task_is_public(id).await {
+        (Policy::PublicTask, Some(id)) => match st.app.task_is_public(id).await {
             Ok(true) => return next.run(Request::from_parts(parts, body)).await,
             Ok(false) => (Resource::Task(id), Action::Read),
             Err(e) => return ApiError::from(e).into_response(),

@@ -205,21 +205,19 @@ async fn metrics(State(st): State<AppState>) -> Response {
 
 /// Records every request in the metrics.
 async fn track(State(st): State<AppState>, req: Request, next: Next) -> Response {
-    let route = req
-        .extensions()
-        .get::<MatchedPath>()
-        .map(|m| m.as_str().to_string())
-        .unwrap_or_else(|| "unmatched".into());
-    let method = req.method().to_string();
+    let route = req.extensions().get::<MatchedPath>().cloned();
+    let method = req.method().clone();
     let start = Instant::now();
     let mut res = next.run(req).await;
-    res.extensions_mut().insert(RouteName(route.clone()));
     st.http_metrics.record(
-        &method,
-        &route,
+        method.as_str(),
+        route.as_ref().map_or("unmatched", MatchedPath::as_str),
         res.status().as_u16(),
         start.elapsed().as_secs_f64(),
     );
+    if let Some(r) = route {
+        res.extensions_mut().insert(RouteName(r));
+    }
     res
 }
 
@@ -237,20 +235,16 @@ async fn request_id(req: Request, next: Next) -> Response {
                     .all(|b| b.is_ascii_alphanumeric() || b"-_.:".contains(&b))
         })
         .map(str::to_string)
-        .unwrap_or_else(|| crate::app::auth::new_token()[..16].to_string());
+        .unwrap_or_else(|| format!("{:016x}", rand::random::<u64>()));
     let method = req.method().clone();
-    let path = req.uri().path().to_string();
+    let uri = req.uri().clone();
     let start = Instant::now();
     let mut res = error::REQUEST_ID.scope(id.clone(), next.run(req)).await;
-    let route = res
-        .extensions()
-        .get::<RouteName>()
-        .map(|r| r.0.clone())
-        .unwrap_or(path);
+    let route = res.extensions().get::<RouteName>().map(|r| r.0.clone());
     tracing::info!(
         request_id = %id,
         method = %method,
-        route = %route,
+        route = %route.as_ref().map_or(uri.path(), MatchedPath::as_str),
         status = res.status().as_u16(),
         latency_ms = start.elapsed().as_secs_f64() * 1000.0,
         "request"
@@ -263,7 +257,7 @@ async fn request_id(req: Request, next: Next) -> Response {
 
 /// The matched route of a request, carried on its response for the request log.
 #[derive(Clone)]
-struct RouteName(String);
+struct RouteName(MatchedPath);
 
 /// Security headers on every response; pages that set their own CSP keep it.
 async fn security_headers(State(st): State<AppState>, req: Request, next: Next) -> Response {

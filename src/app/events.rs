@@ -62,9 +62,9 @@ impl App {
 
     /// The current suggestion for every item of an environment (thesis Eq. 7.3, `tpm`).
     pub async fn all_suggestions(&self, environment_id: i64) -> AppResult<Vec<Suggestion>> {
-        let env = self.store.get_environment(environment_id).await?;
-        let mut out = Vec::with_capacity(env.items.len());
-        for item in env.items {
+        let env = self.cache.environment(&self.store, environment_id).await?;
+        let mut out = Vec::with_capacity(env.env.items.len());
+        for item in env.env.items.iter().cloned() {
             out.push(
                 self.search(
                     environment_id,

@@ -4,6 +4,7 @@
 //! nothing themselves. See `docs/design.md` for the layers and the data flows.
 //!
 //! - [`auth`]: tokens and who may do what;
+//! - [`cache`]: the in-memory read caches of the serving path and how they stay fresh;
 //! - [`validate`]: input rules shared by the use cases;
 //! - [`worlds`], [`tasks`]: worlds, configurations, items, tasks, crowd sessions, imports
 //!   (thesis §4.2, §5.3.1);
@@ -13,6 +14,7 @@
 //!   moves and the object-search queries over the persistence models (thesis Ch. 7).
 
 pub mod auth;
+pub mod cache;
 pub mod environments;
 pub mod error;
 pub mod events; // transport: change feeds
@@ -55,12 +57,15 @@ pub struct App {
     admin_token_hash: Arc<String>,
     /// Parsed template versions.
     templates: Arc<templates::TemplateCache>,
+    /// Task heads, environments, tokens (`cache`), shared by every `App` of the store.
+    pub(crate) cache: Arc<cache::ReadCache>,
     notifier: Option<Arc<dyn Notifier>>,
 }
 
 impl App {
     pub fn new(store: Arc<Store>, admin_token_hash: String) -> App {
         App {
+            cache: cache::ReadCache::of(&store),
             store,
             admin_token_hash: Arc::new(admin_token_hash),
             templates: Arc::default(),

@@ -210,9 +210,10 @@ impl App {
         }
         let layout = self.world_layout(id, &r.world).await?;
         let pin = self
-            .store
-            .list_pins(id)
+            .cache
+            .task_head(&self.store, id)
             .await?
+            .pins
             .iter()
             .find(|p| p.item == r.item)
             .and_then(pin_reference);
@@ -269,9 +270,10 @@ impl App {
         let reweighed = reweigh(&l, w).await?;
         let layout = self.world_layout(id, &r.world).await?;
         let pins = self
-            .store
-            .list_pins(id)
+            .cache
+            .task_head(&self.store, id)
             .await?
+            .pins
             .iter()
             .filter_map(|p| pin_reference(p).map(|rf| (p.item.clone(), rf)))
             .collect();

@@ -201,8 +201,9 @@ impl App {
 
     /// Where to look for an item: every surface ranked by the chosen strategy.
     pub async fn search(&self, id: i64, q: SearchQuery) -> AppResult<Suggestion> {
-        let env = self.store.get_environment(id).await?;
-        let item = known_item(&env, "item", q.item.as_deref())?;
+        let entry = self.cache.environment(&self.store, id).await?;
+        let env = &entry.env;
+        let item = known_item(env, "item", q.item.as_deref())?;
         let at = parse_time("at", q.at.as_deref())?.unwrap_or_else(now_ms);
         let strategy: Strategy = match q.strategy.as_deref() {
             None => Strategy::Tpm,
@@ -229,7 +230,8 @@ impl App {
                 }
             },
         };
-        let (stats, pairs) = self.load_models(id, Some(&item)).await?;
+        let models = self.cache.models(&self.store, &entry, Some(&item)).await?;
+        let (stats, pairs) = (&models.stats, &models.pairs);
         let clocks = stats.clocks_of(&env.surfaces);
         let ctx = QueryContext {
             strategy,
@@ -252,7 +254,8 @@ impl App {
     /// The pair models (first/last seen, presence, μ and its history) of an environment,
     /// one page at a time, of one item and/or surface if asked.
     pub async fn models(&self, id: i64, q: ModelsQuery) -> AppResult<ModelsView> {
-        let env = self.store.get_environment(id).await?;
+        let entry = self.cache.environment(&self.store, id).await?;
+        let env = &entry.env;
         let page = validate::page(q.offset, q.limit)?;
         let item = match q.item.as_deref() {
             Some(i) => Some(any_name(
@@ -279,10 +282,13 @@ impl App {
             Some("tod") => true,
             Some(_) => return Err(AppError::invalid("detail", "must be `tod`")),
         };
-        let (stats, pairs) = self.load_models(id, item.as_deref()).await?;
-        let matching: Vec<PairState> = pairs
-            .into_iter()
+        let models = self.cache.models(&self.store, &entry, item.as_deref()).await?;
+        let stats = &models.stats;
+        let matching: Vec<PairState> = models
+            .pairs
+            .iter()
             .filter(|p| surface.as_ref().is_none_or(|s| &p.surface == s))
+            .cloned()
             .collect();
         let total = matching.len() as i64;
         let pairs = matching
@@ -311,7 +317,8 @@ impl App {
 
     /// The persistence curve of one pair over a window.
     pub async fn curve(&self, id: i64, q: CurveQuery) -> AppResult<Curve> {
-        let env = self.store.get_environment(id).await?;
+        let entry = self.cache.environment(&self.store, id).await?;
+        let env = &entry.env;
         // Retired names keep their models, so their curves stay readable.
         let item = q
             .item
@@ -338,8 +345,9 @@ impl App {
                 .parse::<usize>()
                 .map_err(|_| AppError::invalid("points", "must be a whole number"))?,
         };
-        let (_, pairs) = self.load_models(id, Some(&item)).await?;
-        let pair = pairs
+        let models = self.cache.models(&self.store, &entry, Some(&item)).await?;
+        let pair = models
+            .pairs
             .iter()
             .find(|p| p.item == item && p.surface == surface)
             .ok_or_else(|| {

@@ -34,6 +34,10 @@ fn render(body: &impl Serialize) -> AppResult<Rendered> {
     Ok(Rendered { json, etag })
 }
 
+/// Parsed versions kept at most; beyond it only each task's newest stays (a service that
+/// retrains for days would otherwise keep every version it ever served).
+const MAX_PARSED_VERSIONS: usize = 64;
+
 /// Parsed template versions, keyed by (task, version); versions are immutable.
 #[derive(Default)]
 pub struct TemplateCache {
@@ -42,7 +46,7 @@ pub struct TemplateCache {
 
 /// A stored version, parsed, with its default view cached (for the pins it showed).
 pub struct Loaded {
-    rendered: Mutex<Option<(Vec<Pin>, Arc<Rendered>)>>,
+    rendered: Mutex<Option<(Arc<Vec<Pin>>, Arc<Rendered>)>>,
     pub version: i64,
     pub etag: String,
     pub watermark: i64,
@@ -241,7 +245,7 @@ impl App {
         let v = match version {
             Some(v) if v < 1 => return Err(AppError::invalid("version", "must be 1 or more")),
             Some(v) => v,
-            None => match self.store.template_head(task_id).await? {
+            None => match self.cache.task_head(&self.store, task_id).await?.version {
                 Some(v) => v,
                 None => {
                     self.store.get_task(task_id).await?;
@@ -288,10 +292,21 @@ impl App {
             template,
             k_selection: extras.k_selection,
         });
-        cache
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .insert((task_id, v), loaded.clone());
+        let mut map = cache.lock().unwrap_or_else(|p| p.into_inner());
+        if map.len() >= MAX_PARSED_VERSIONS {
+            // Keep the newest version of each task (what default reads ask for); older
+            // ones are parsed again when asked for.
+            let mut newest: HashMap<i64, i64> = HashMap::new();
+            for &(t, v) in map.keys() {
+                let n = newest.entry(t).or_insert(v);
+                *n = (*n).max(v);
+            }
+            map.retain(|(t, v), _| newest.get(t) == Some(v));
+            if map.len() >= MAX_PARSED_VERSIONS {
+                map.clear();
+            }
+        }
+        map.insert((task_id, v), loaded.clone());
         Ok(loaded)
     }
 
@@ -299,18 +314,18 @@ impl App {
     /// rendered once per version and set of pins.
     pub async fn template(&self, id: i64, q: TemplateQuery) -> AppResult<Arc<Rendered>> {
         let l = self.load_template(id, q.version).await?;
-        let pins = self.store.list_pins(id).await?;
+        let pins = self.cache.task_head(&self.store, id).await?.pins.clone();
         if q.alpha.is_none() && q.delta.is_none() && q.valid != Some(true) {
             let cached = l.rendered.lock().unwrap_or_else(|p| p.into_inner()).clone();
             return Ok(match cached {
-                Some((p, r)) if p == pins => r,
+                Some((p, r)) if Arc::ptr_eq(&p, &pins) || p == pins => r,
                 _ => {
                     let r = Arc::new(render(&template_view(
                         id,
                         &l,
                         &l.template,
                         false,
-                        pins.clone(),
+                        pins.to_vec(),
                     ))?);
                     *l.rendered.lock().unwrap_or_else(|p| p.into_inner()) = Some((pins, r.clone()));
                     r
@@ -328,7 +343,7 @@ impl App {
             &l,
             t,
             q.valid == Some(true),
-            pins,
+            pins.to_vec(),
         ))?))
     }
 
@@ -462,6 +477,14 @@ impl App {
 
     pub async fn list_pins(&self, id: i64) -> AppResult<Vec<Pin>> {
         self.store.get_task(id).await?;
-        Ok(self.store.list_pins(id).await?)
+        Ok(self.cache.task_head(&self.store, id).await?.pins.to_vec())
+    }
+}
+
+impl App {
+    /// Whether an admin marked task `id` public (false for a task that does not exist),
+    /// from the read cache.
+    pub async fn task_is_public(&self, id: i64) -> AppResult<bool> {
+        Ok(self.cache.task_head(&self.store, id).await?.public)
     }
 }

@@ -1,7 +1,8 @@
 //! Access decisions and scoped tokens (docs/access.md): [`App::authorize`] decides whether
 //! a bearer token may do an action on a resource; the admin mints, lists and revokes
-//! scoped tokens. Every check reads the token table, so a revocation holds at once on
-//! every node sharing the database.
+//! scoped tokens. Tokens are looked up through the read cache (`super::cache`): a
+//! revocation holds for the next request on the node that revoked, and on other nodes as
+//! soon as the database's change announcement arrives.
 
 use super::auth::{Action, Grant, Resource, SCOPES, hash_token, new_token, token_matches};
 use super::{AdminGrant, App, AppError, AppResult};
@@ -91,7 +92,7 @@ impl App {
         if token_matches(token, &self.admin_token_hash) {
             return Ok(Some(Grant::Admin));
         }
-        if let Some(t) = self.store.token_by_hash(&hash_token(token)).await? {
+        if let Some(t) = self.cache.token(&self.store, &hash_token(token)).await? {
             if t.revoked_at.is_some() {
                 return Err(AppError::Unauthorized("the token was revoked".into()));
             }
@@ -101,8 +102,8 @@ impl App {
             return Ok(Some(Grant::Scoped(t)));
         }
         let found = match resource {
-            Resource::Environment(id) => match self.store.get_environment(id).await {
-                Ok(e) => token_matches(token, &e.robot_token_hash)
+            Resource::Environment(id) => match self.cache.environment(&self.store, id).await {
+                Ok(e) => token_matches(token, &e.env.robot_token_hash)
                     .then_some(Grant::Robot { environment_id: id }),
                 Err(StoreError::NotFound(_)) => None,
                 Err(e) => return Err(e.into()),

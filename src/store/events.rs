@@ -151,16 +151,27 @@ impl Store {
 }
 
 /// The PostgreSQL channel on which the database announces changes (triggers of the
-/// migration `change_notify`): payloads `template:<task id>` and `snapshots:<environment id>`.
+/// migrations `change_notify` and `cache_notify`): payloads `template:<task id>`,
+/// `snapshots:<environment id>`, `task:<task id>` (pins, settings, deletion),
+/// `environment:<environment id>` (its item and surface lists) and `tokens:<token id>`.
 pub const CHANGES_CHANNEL: &str = "spat_changes";
 
-/// A change announced on [`CHANGES_CHANNEL`].
+/// A change announced on [`CHANGES_CHANNEL`], or noted by this process's own writes
+/// ([`Store::changed`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StoredChange {
     /// A template version of the task was stored.
     Template(i64),
-    /// Snapshots of the environment were stored.
+    /// Snapshots of the environment were stored (and its persistence models updated).
     Snapshots(i64),
+    /// The task's pins or settings (the `public` flag) changed, or the task was deleted.
+    Task(i64),
+    /// The environment's item or surface lists changed.
+    Environment(i64),
+    /// A scoped token was minted, revoked or removed.
+    Tokens,
+    /// Anything may have changed (a cascade over many rows, such as deleting a world).
+    Everything,
 }
 
 impl StoredChange {
@@ -171,7 +182,54 @@ impl StoredChange {
         match kind {
             "template" => Some(StoredChange::Template(id)),
             "snapshots" => Some(StoredChange::Snapshots(id)),
+            "task" => Some(StoredChange::Task(id)),
+            "environment" => Some(StoredChange::Environment(id)),
+            "tokens" => Some(StoredChange::Tokens),
             _ => None,
+        }
+    }
+}
+
+/// Whoever keeps state derived from the store in memory (the read caches of
+/// `crate::app::cache`) and must hear of this process's writes the moment they commit.
+pub trait ChangeObserver: Send + Sync {
+    fn changed(&self, change: StoredChange);
+}
+
+/// The observers of one store's writes (weak: an observer that is gone is dropped).
+#[derive(Default)]
+pub struct LocalChanges {
+    observers: std::sync::RwLock<Vec<std::sync::Weak<dyn ChangeObserver>>>,
+}
+
+impl std::fmt::Debug for LocalChanges {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("LocalChanges")
+    }
+}
+
+impl Store {
+    /// Registers `o` to hear of every write this process commits through this store.
+    pub fn observe(&self, o: std::sync::Weak<dyn ChangeObserver>) {
+        let mut v = self
+            .local
+            .observers
+            .write()
+            .unwrap_or_else(|p| p.into_inner());
+        v.retain(|w| w.strong_count() > 0);
+        v.push(o);
+    }
+
+    /// Tells the observers that a write committed `change` (called after the commit, so
+    /// an observer that reads again sees the new rows).
+    pub fn changed(&self, change: StoredChange) {
+        let v = self
+            .local
+            .observers
+            .read()
+            .unwrap_or_else(|p| p.into_inner());
+        for o in v.iter().filter_map(std::sync::Weak::upgrade) {
+            o.changed(change);
         }
     }
 }

@@ -335,6 +335,8 @@ impl Store {
                 }
             }
             tx.commit().await?;
+            // A new version (or none): the task's newest version is read again.
+            self.changed(super::StoredChange::Template(task_id));
             Ok(true)
         })
     }

@@ -13,7 +13,7 @@ pub mod backend;
 mod crowd;
 mod events; // rosbridge + SSE change feeds
 pub use events::TemplateVersionEvent;
-pub use events::{CHANGES_CHANNEL, StoredChange};
+pub use events::{CHANGES_CHANNEL, ChangeObserver, LocalChanges, StoredChange};
 mod error;
 mod jobs;
 mod query;
@@ -58,6 +58,8 @@ pub enum Pool {
 pub struct Store {
     pool: Pool,
     config: StoreConfig,
+    /// Who hears of this process's writes (`events::ChangeObserver`).
+    local: Arc<LocalChanges>,
 }
 
 /// Whether the store can serve reads and writes now.
@@ -92,12 +94,16 @@ impl Store {
         } else {
             Pool::Sqlite(backend::open_sqlite(url, &config).await?)
         };
-        Ok(Store { pool, config })
+        Ok(Store::from_pool(pool, config))
     }
 
     /// A store over a pool opened elsewhere; the schema must already be migrated.
     pub fn from_pool(pool: Pool, config: StoreConfig) -> Store {
-        Store { pool, config }
+        Store {
+            pool,
+            config,
+            local: Arc::default(),
+        }
     }
 
     /// The pool, for tools that need raw access (tests, diagnostics).

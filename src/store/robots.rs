@@ -168,6 +168,7 @@ impl Store {
             .await?
             .rows_affected()
         });
+        self.changed(super::StoredChange::Environment(old.id));
         if n == 0 {
             self.get_environment(old.id).await?;
             return Err(StoreError::Conflict(
@@ -323,6 +324,7 @@ impl Store {
             .await
             .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
             tx.commit().await?;
+            self.changed(super::StoredChange::Snapshots(environment_id));
             let record = SnapshotRecord {
                 id,
                 environment_id,

@@ -307,6 +307,7 @@ impl Store {
                 .execute(&mut *tx)
                 .await?;
             tx.commit().await?;
+            self.changed(super::StoredChange::Snapshots(environment_id));
 
             let mut records = Vec::with_capacity(batch.len());
             let mut created = Vec::with_capacity(batch.len());

@@ -4,7 +4,7 @@
 use super::backend::Backend;
 use super::error::{conflict_on_unique, not_found};
 use super::{
-    Pin, Store, StoreError, TaskSettingsRecord, TemplateVersionRecord, TemplateVersionSummary,
+    Pin, Store, StoredChange, StoreError, TaskSettingsRecord, TemplateVersionRecord, TemplateVersionSummary,
     TrainOverrideRecord, now_ms, with_pool,
 };
 
@@ -95,6 +95,7 @@ impl Store {
                 .map_err(|e| conflict_on_unique(e, || "pin exists".into()))?;
             tx.commit().await?;
         });
+        self.changed(StoredChange::Task(pin.task_id));
         Ok(pin.clone())
     }
 
@@ -112,6 +113,7 @@ impl Store {
             tx.commit().await?;
             n
         });
+        self.changed(StoredChange::Task(task_id));
         if n == 0 {
             return Err(not_found("pin for item", item));
         }
@@ -187,6 +189,7 @@ impl Store {
                 .map_err(|e| conflict_on_unique(e, || format!("task {task_id} does not exist")))?;
             tx.commit().await?;
         });
+        self.changed(StoredChange::Task(task_id));
         Ok(rec)
     }
 

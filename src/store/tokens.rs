@@ -2,7 +2,7 @@
 //! request that presents one, revoked by setting `revoked_at`.
 
 use super::backend::Backend;
-use super::{Store, StoreError, now_ms, with_pool};
+use super::{Store, StoreError, StoredChange, now_ms, with_pool};
 use serde::Serialize;
 use utoipa::ToSchema;
 
@@ -63,6 +63,7 @@ impl Store {
                 .fetch_one(&mut *tx)
                 .await?;
             tx.commit().await?;
+            self.changed(StoredChange::Tokens);
             Ok(rec)
         })
     }
@@ -105,6 +106,7 @@ impl Store {
                 .fetch_optional(&mut *tx)
                 .await?;
             tx.commit().await?;
+            self.changed(StoredChange::Tokens);
             rec.ok_or_else(|| StoreError::NotFound(format!("token {id}")))
         })
     }

@@ -172,8 +172,11 @@ impl Store {
     /// Deletes a world (and, by cascade, what refers to it).
     #[tracing::instrument(skip_all)]
     pub async fn delete_world(&self, id: i64) -> Result<(), StoreError> {
-        self.delete_by_id("DELETE FROM worlds WHERE id = $1", id)
-            .await?
+        let deleted = self
+            .delete_by_id("DELETE FROM worlds WHERE id = $1", id)
+            .await?;
+        self.changed(super::StoredChange::Everything);
+        deleted
             .then_some(())
             .ok_or_else(|| not_found("world", id))
     }
@@ -352,8 +355,11 @@ impl Store {
     /// Deletes a task (and, by cascade, its sessions, placements, jobs and templates).
     #[tracing::instrument(skip_all)]
     pub async fn delete_task(&self, id: i64) -> Result<(), StoreError> {
-        self.delete_by_id("DELETE FROM tasks WHERE id = $1", id)
-            .await?
+        let deleted = self
+            .delete_by_id("DELETE FROM tasks WHERE id = $1", id)
+            .await?;
+        self.changed(super::StoredChange::Task(id));
+        deleted
             .then_some(())
             .ok_or_else(|| not_found("task", id))
     }

@@ -1,0 +1,333 @@
+//! In-memory read caches of the serving path (docs/design.md, "Read caches"): what a
+//! cached template, plan, placement or search answer needs from the database besides the
+//! immutable template versions — a task's newest version, pins and `public` flag; an
+//! environment's record and its parsed persistence models; scoped tokens by hash — kept
+//! in memory so a cached read costs no database round trip.
+//!
+//! Freshness:
+//! - **this process's writes**: every store write that changes one of these commits and
+//!   then calls [`Store::changed`]; the cache drops the entry before the write's answer is
+//!   sent, so the next request on this node reads the new rows;
+//! - **other nodes' writes** (PostgreSQL): the database announces every such change on
+//!   the change channel (migrations `change_notify` and `cache_notify`); a listener drops
+//!   the entries it names. While the listener is not connected (at start, after a dropped
+//!   connection) the caches are bypassed and emptied, since announcements may be lost.
+//!   SQLite serves one process, whose writes are all noted directly.
+//!
+//! A reader that loaded from the database stores its result only if no change was noted
+//! since it started reading (an epoch counter), so an entry read before a commit can never
+//! outlive the invalidation of that commit.
+
+use super::persistence::{EnvStats, decode_pairs};
+use super::{AppError, AppResult};
+use crate::store::{
+    ChangeObserver, EnvironmentRecord, Pin, Store, StoreError, StoredChange, TokenRecord,
+};
+use spat_core::search::PairState;
+use std::collections::HashMap;
+use std::hash::Hash;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, LazyLock, Mutex, RwLock, Weak};
+use std::time::Duration;
+
+/// Entries per map beyond which a map is emptied (ids and tokens come from requests, so
+/// their number is not bounded by the data).
+const MAX_ENTRIES: usize = 50_000;
+
+/// What a template answer needs of its task besides the version itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskHead {
+    /// The newest stored version (none before the first training, or no such task).
+    pub version: Option<i64>,
+    /// The task's pins, by item.
+    pub pins: Arc<Vec<Pin>>,
+    /// An admin marked the task public (false for a task that does not exist).
+    pub public: bool,
+}
+
+/// An environment's record and, loaded on demand, its parsed persistence models.
+pub struct EnvEntry {
+    pub env: EnvironmentRecord,
+    /// By item (`None`: every pair).
+    models: RwLock<HashMap<Option<String>, Arc<Models>>>,
+}
+
+/// The persistence models of an environment (of one item, or all), parsed.
+#[derive(Debug)]
+pub struct Models {
+    pub stats: EnvStats,
+    pub pairs: Vec<PairState>,
+}
+
+/// The read caches of one store (shared by every [`super::App`] over it).
+#[derive(Default)]
+pub struct ReadCache {
+    /// Bumped by every noted change.
+    epoch: AtomicU64,
+    /// The caches may be used (always on SQLite; on PostgreSQL while the listener is up).
+    trusted: AtomicBool,
+    /// A PostgreSQL listener task is running.
+    listening: AtomicBool,
+    postgres: bool,
+    tasks: RwLock<HashMap<i64, Arc<TaskHead>>>,
+    envs: RwLock<HashMap<i64, Arc<EnvEntry>>>,
+    tokens: RwLock<HashMap<String, Option<TokenRecord>>>,
+}
+
+type Caches = Mutex<Vec<(Weak<Store>, Arc<ReadCache>)>>;
+
+/// One cache per store of the process (tests open many stores in one process).
+static CACHES: LazyLock<Caches> = LazyLock::new(Caches::default);
+
+fn read<T>(l: &RwLock<T>) -> std::sync::RwLockReadGuard<'_, T> {
+    l.read().unwrap_or_else(|p| p.into_inner())
+}
+
+fn write<T>(l: &RwLock<T>) -> std::sync::RwLockWriteGuard<'_, T> {
+    l.write().unwrap_or_else(|p| p.into_inner())
+}
+
+impl ReadCache {
+    /// The cache of `store`, registered to hear of its writes.
+    pub fn of(store: &Arc<Store>) -> Arc<ReadCache> {
+        let mut caches = CACHES.lock().unwrap_or_else(|p| p.into_inner());
+        caches.retain(|(s, _)| s.strong_count() > 0);
+        if let Some((_, c)) = caches
+            .iter()
+            .find(|(s, _)| s.upgrade().is_some_and(|s| Arc::ptr_eq(&s, store)))
+        {
+            return c.clone();
+        }
+        let postgres = store.backend() == "postgres";
+        let c = Arc::new(ReadCache {
+            trusted: AtomicBool::new(!postgres),
+            postgres,
+            ..ReadCache::default()
+        });
+        let weak: Weak<dyn ChangeObserver> = Arc::downgrade(&c) as Weak<ReadCache>;
+        store.observe(weak);
+        caches.push((Arc::downgrade(store), c.clone()));
+        c
+    }
+
+    /// Whether entries may be served; on PostgreSQL starts the listener on first use.
+    fn usable(self: &Arc<Self>, store: &Arc<Store>) -> bool {
+        if self.postgres
+            && !self.listening.load(Ordering::Acquire)
+            && tokio::runtime::Handle::try_current().is_ok()
+            && self
+                .listening
+                .compare_exchange(false, true, Ordering::AcqRel, Ordering::Acquire)
+                .is_ok()
+        {
+            tokio::spawn(listen(Arc::downgrade(self), Arc::downgrade(store)));
+        }
+        self.trusted.load(Ordering::Acquire)
+    }
+
+    /// The epoch a reader notes before reading the database.
+    fn begin(&self) -> u64 {
+        self.epoch.load(Ordering::Acquire)
+    }
+
+    /// Stores `v` under `k` unless a change was noted since `epoch`.
+    fn keep<K: Eq + Hash, V>(&self, map: &RwLock<HashMap<K, V>>, epoch: u64, k: K, v: V) {
+        if !self.trusted.load(Ordering::Acquire) {
+            return;
+        }
+        let mut m = write(map);
+        if self.epoch.load(Ordering::Acquire) != epoch {
+            return;
+        }
+        if m.len() >= MAX_ENTRIES {
+            m.clear();
+        }
+        m.insert(k, v);
+    }
+
+    /// Drops every entry.
+    fn clear(&self) {
+        let mut t = write(&self.tasks);
+        let mut e = write(&self.envs);
+        let mut k = write(&self.tokens);
+        self.epoch.fetch_add(1, Ordering::AcqRel);
+        t.clear();
+        e.clear();
+        k.clear();
+    }
+
+    /// The newest version, pins and `public` flag of task `id`.
+    pub async fn task_head(
+        self: &Arc<Self>,
+        store: &Arc<Store>,
+        id: i64,
+    ) -> Result<Arc<TaskHead>, StoreError> {
+        if self.usable(store)
+            && let Some(h) = read(&self.tasks).get(&id)
+        {
+            return Ok(h.clone());
+        }
+        let epoch = self.begin();
+        let head = Arc::new(TaskHead {
+            version: store.template_head(id).await?,
+            pins: Arc::new(store.list_pins(id).await?),
+            public: store.task_is_public(id).await?,
+        });
+        self.keep(&self.tasks, epoch, id, head.clone());
+        Ok(head)
+    }
+
+    /// Environment `id` (its record; models load through [`ReadCache::models`]).
+    pub async fn environment(
+        self: &Arc<Self>,
+        store: &Arc<Store>,
+        id: i64,
+    ) -> Result<Arc<EnvEntry>, StoreError> {
+        if self.usable(store)
+            && let Some(e) = read(&self.envs).get(&id)
+        {
+            return Ok(e.clone());
+        }
+        let epoch = self.begin();
+        let entry = Arc::new(EnvEntry {
+            env: store.get_environment(id).await?,
+            models: RwLock::default(),
+        });
+        self.keep(&self.envs, epoch, id, entry.clone());
+        Ok(entry)
+    }
+
+    /// The persistence models of environment `entry` (of `item` only, if given), parsed.
+    pub async fn models(
+        self: &Arc<Self>,
+        store: &Arc<Store>,
+        entry: &EnvEntry,
+        item: Option<&str>,
+    ) -> AppResult<Arc<Models>> {
+        let key = item.map(str::to_string);
+        if self.usable(store)
+            && let Some(m) = read(&entry.models).get(&key)
+        {
+            return Ok(m.clone());
+        }
+        let id = entry.env.id;
+        let epoch = self.begin();
+        let state = match item {
+            Some(item) => store.item_persistence_state(id, item).await?,
+            None => store.persistence_state(id).await?,
+        };
+        let models = Arc::new(Models {
+            stats: EnvStats::parse(&state.stats).map_err(AppError::Internal)?,
+            pairs: decode_pairs(&state.pairs).map_err(AppError::Internal)?,
+        });
+        // Only into the entry the map still holds: a dropped entry is not revived.
+        if self.trusted.load(Ordering::Acquire) {
+            let envs = read(&self.envs);
+            if self.epoch.load(Ordering::Acquire) == epoch
+                && envs
+                    .get(&id)
+                    .is_some_and(|e| std::ptr::eq(Arc::as_ptr(e), entry))
+            {
+                write(&entry.models).insert(key, models.clone());
+            }
+        }
+        Ok(models)
+    }
+
+    /// The scoped token whose hash is `hash`, revoked or not (`None`: no such token).
+    pub async fn token(
+        self: &Arc<Self>,
+        store: &Arc<Store>,
+        hash: &str,
+    ) -> Result<Option<TokenRecord>, StoreError> {
+        if self.usable(store)
+            && let Some(t) = read(&self.tokens).get(hash)
+        {
+            return Ok(t.clone());
+        }
+        let epoch = self.begin();
+        let t = store.token_by_hash(hash).await?;
+        self.keep(&self.tokens, epoch, hash.to_string(), t.clone());
+        Ok(t)
+    }
+}
+
+impl ChangeObserver for ReadCache {
+    fn changed(&self, change: StoredChange) {
+        match change {
+            StoredChange::Template(id) | StoredChange::Task(id) => {
+                let mut m = write(&self.tasks);
+                self.epoch.fetch_add(1, Ordering::AcqRel);
+                m.remove(&id);
+            }
+            StoredChange::Snapshots(id) | StoredChange::Environment(id) => {
+                let mut m = write(&self.envs);
+                self.epoch.fetch_add(1, Ordering::AcqRel);
+                m.remove(&id);
+            }
+            StoredChange::Tokens => {
+                let mut m = write(&self.tokens);
+                self.epoch.fetch_add(1, Ordering::AcqRel);
+                m.clear();
+            }
+            StoredChange::Everything => self.clear(),
+        }
+    }
+}
+
+/// How often an idle listener checks whether its cache or store is gone.
+const IDLE_CHECK: Duration = Duration::from_secs(5);
+
+/// Hears the changes other nodes store (PostgreSQL `LISTEN`) and drops what they name;
+/// distrusts and empties the cache whenever the connection is not up.
+async fn listen(cache: Weak<ReadCache>, store: Weak<Store>) {
+    loop {
+        let Some(s) = store.upgrade() else { break };
+        let listener = s.change_listener().await;
+        drop(s);
+        let mut listener = match listener {
+            Ok(Some(l)) => l,
+            Ok(None) => break,
+            Err(e) => {
+                tracing::warn!(error = %e, "read cache: could not listen; retrying");
+                tokio::time::sleep(Duration::from_secs(1)).await;
+                continue;
+            }
+        };
+        {
+            let Some(c) = cache.upgrade() else { break };
+            // What changed while nobody listened is unknown: start empty.
+            c.clear();
+            c.trusted.store(true, Ordering::Release);
+        }
+        loop {
+            tokio::select! {
+                n = listener.try_recv() => match n {
+                    Ok(Some(n)) => {
+                        let Some(c) = cache.upgrade() else { return };
+                        if let Some(change) = StoredChange::parse(n.payload()) {
+                            c.changed(change);
+                        }
+                    }
+                    Ok(None) => break,
+                    Err(e) => {
+                        tracing::warn!(error = %e, "read cache: listener stopped");
+                        break;
+                    }
+                },
+                _ = tokio::time::sleep(IDLE_CHECK) => {
+                    if cache.strong_count() == 0 || store.strong_count() == 0 {
+                        break;
+                    }
+                }
+            }
+        }
+        let Some(c) = cache.upgrade() else { break };
+        c.trusted.store(false, Ordering::Release);
+        c.clear();
+    }
+    if let Some(c) = cache.upgrade() {
+        c.trusted.store(false, Ordering::Release);
+        c.listening.store(false, Ordering::Release);
+    }
+}
