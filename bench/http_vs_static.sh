@@ -95,7 +95,7 @@ run_wrk() {
     out=$(RATE=$rate CONNS=$conns METHOD=$method wrk "${args[@]}" "$url")
   fi
   echo "$out" | awk '
-    /^requests/ { rps = $5; gsub(/[(\/s);]/, "", rps); err = $9 + $11 + $13 + $15 + $17 }
+    /^requests/ { rps = $6; gsub(/[(\/s);]/, "", rps); err = $9 + $11 + $13 + $15 + $17 }
     /^latency/ { p50 = $3; p90 = $6; p99 = $9 }
     END { printf "%s %s %s %s %s\n", rps, p50, p90, p99, err }'
 }

@@ -124,6 +124,18 @@ async fn place_fork(t: &Router, task: i64) -> Value {
     r.body
 }
 
+async fn set_public(t: &TestApp, task: i64, public: bool) -> u16 {
+    t.call(
+        Method::PATCH,
+        &format!("/api/v1/tasks/{task}"),
+        Some(ADMIN),
+        Some(json!({ "public": public })),
+    )
+    .await
+    .status
+    .as_u16()
+}
+
 /// Versions, pins and the public flag, each read (and so cached) before it changes.
 async fn task_changes_are_seen_at_once(t: &TestApp) {
     let _w = spawn_workers(t.store.clone(), &workers(), 1);
@@ -182,20 +194,12 @@ async fn task_changes_are_seen_at_once(t: &TestApp) {
     assert_eq!(place_fork(&t.app, task).await["pinned"], false);
 
     // The public flag: private at once, public again at once.
-    let patch = |public: bool| {
-        t.call(
-            Method::PATCH,
-            &format!("/api/v1/tasks/{task}"),
-            Some(ADMIN),
-            Some(json!({ "public": public })),
-        )
-    };
-    assert_eq!(patch(false).await.status, 200);
+    assert_eq!(set_public(t, task, false).await, 200);
     for uri in ["template", "plan"] {
         let r = call(&t.app, Method::GET, &format!("/api/v1/tasks/{task}/{uri}"), None, None).await;
         assert_eq!(r.status, 401, "{uri}: {}", r.text);
     }
-    assert_eq!(patch(true).await.status, 200);
+    assert_eq!(set_public(t, task, true).await, 200);
     template(&t.app, task).await;
 }
 
@@ -370,13 +374,15 @@ async fn postgres_changes_reach_the_other_nodes_cache() {
     ));
     let _w = spawn_workers(a.store.clone(), &workers(), 1);
     let (task, _) = trained_napkin(&a).await;
+    let bn = &b;
     let (env, robot) = environment(&a).await;
-    snapshot(&a, env, &robot, "Table", T0, json!(["Cup"])).await;
+    let robot = robot.as_str();
+    snapshot(&a, env, robot, "Table", T0, json!(["Cup"])).await;
     // Node b reads everything first, until its listener is up and it serves from memory.
     tokio::time::sleep(Duration::from_millis(300)).await;
     for _ in 0..3 {
         assert_eq!(template(&b, task).await["pins"], json!([]));
-        assert_eq!(best(&b, env, &robot, "Cup", T0 + M).await["surface"], "Table");
+        assert_eq!(best(&b, env, robot, "Cup", T0 + M).await["surface"], "Table");
     }
     let r = a
         .admin_post(
@@ -388,7 +394,8 @@ async fn postgres_changes_reach_the_other_nodes_cache() {
         r.body["id"].as_i64().unwrap(),
         r.body["token"].as_str().unwrap().to_string(),
     );
-    best(&b, env, &token, "Cup", T0 + M).await;
+    let token = token.as_str();
+    best(&b, env, token, "Cup", T0 + M).await;
 
     // Pin on a: b's template shows it.
     let r = a
@@ -400,8 +407,8 @@ async fn postgres_changes_reach_the_other_nodes_cache() {
         )
         .await;
     assert_eq!(r.status, 200, "{}", r.text);
-    eventually("the pin", || async {
-        template(&b, task).await["pins"].as_array().unwrap().len() == 1
+    eventually("the pin", move || async move {
+        template(bn, task).await["pins"].as_array().unwrap().len() == 1
     })
     .await;
     // Private on a: b refuses strangers.
@@ -412,18 +419,18 @@ async fn postgres_changes_reach_the_other_nodes_cache() {
         Some(json!({"public": false})),
     )
     .await;
-    eventually("the task made private", || async {
-        call(&b, Method::GET, &format!("/api/v1/tasks/{task}/template"), None, None)
+    eventually("the task made private", move || async move {
+        call(bn, Method::GET, &format!("/api/v1/tasks/{task}/template"), None, None)
             .await
             .status
             == 401
     })
     .await;
     // A snapshot on a: b's search moves.
-    snapshot(&a, env, &robot, "Table", T0 + 2 * M, json!([])).await;
-    snapshot(&a, env, &robot, "Counter", T0 + 2 * M, json!(["Cup"])).await;
-    eventually("the snapshot", || async {
-        best(&b, env, &robot, "Cup", T0 + 3 * M).await["surface"] == "Counter"
+    snapshot(&a, env, robot, "Table", T0 + 2 * M, json!([])).await;
+    snapshot(&a, env, robot, "Counter", T0 + 2 * M, json!(["Cup"])).await;
+    eventually("the snapshot", move || async move {
+        best(bn, env, robot, "Cup", T0 + 3 * M).await["surface"] == "Counter"
     })
     .await;
     // A new item on a: b searches it.
@@ -434,12 +441,12 @@ async fn postgres_changes_reach_the_other_nodes_cache() {
         Some(json!({"add_items": ["Plant"]})),
     )
     .await;
-    eventually("the new item", || async {
+    eventually("the new item", move || async move {
         call(
-            &b,
+            bn,
             Method::GET,
             &format!("/api/v1/environments/{env}/search?item=Plant"),
-            Some(&robot),
+            Some(robot),
             None,
         )
         .await
@@ -455,12 +462,12 @@ async fn postgres_changes_reach_the_other_nodes_cache() {
         None,
     )
     .await;
-    eventually("the revocation", || async {
+    eventually("the revocation", move || async move {
         call(
-            &b,
+            bn,
             Method::GET,
             &format!("/api/v1/environments/{env}/search?item=Cup"),
-            Some(&token),
+            Some(token),
             None,
         )
         .await

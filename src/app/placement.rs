@@ -140,6 +140,10 @@ pub struct PlanView {
     pub grounded: Option<Vec<GroundedStep>>,
 }
 
+/// At most this many samples, without a world or reweighting, a placement answer is
+/// computed on the request's own task.
+const SMALL_SAMPLES: usize = 100;
+
 /// Runs CPU work (reweighting re-plans, Alg. 4 search, sampling) on the blocking pool.
 async fn off_runtime<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> AppResult<T> {
     tokio::task::spawn_blocking(f)
@@ -149,6 +153,9 @@ async fn off_runtime<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) 
 
 /// The loaded version reweighted for `w` (`None`: use it as stored), off the runtime.
 async fn reweigh(l: &Arc<Loaded>, w: Weights) -> AppResult<Option<TrainedTemplate>> {
+    if w.alpha.is_none() && w.delta.is_none() {
+        return Ok(None);
+    }
     let l = l.clone();
     off_runtime(move || weigh(&l.template, w)).await?
 }
@@ -209,6 +216,7 @@ impl App {
             ));
         }
         let layout = self.world_layout(id, &r.world).await?;
+        let r_small = r.samples <= SMALL_SAMPLES && layout.is_none() && reweighed.is_none();
         let pin = self
             .cache
             .task_head(&self.store, id)
@@ -217,7 +225,7 @@ impl App {
             .iter()
             .find(|p| p.item == r.item)
             .and_then(pin_reference);
-        off_runtime(move || {
+        let answer = move || {
             let t = reweighed.as_ref().unwrap_or(&l.template);
             let world = layout.as_ref().map(|layout| World {
                 layout,
@@ -255,29 +263,48 @@ impl App {
                 samples_in_world,
                 alternatives: a.alternatives,
             })
-        })
-        .await?
+        };
+        // Eq. 5.1 over one item's models with a few samples takes microseconds: answered
+        // in place, where a hop to the blocking pool would cost more than the work.
+        if r_small {
+            answer()
+        } else {
+            off_runtime(answer).await?
+        }
     }
 
     /// The execution order (Alg. 3 greedy or Alg. 4 optimal), honouring pins and, given a
     /// world, only its surfaces and POI types, with the steps grounded in that world.
     pub async fn plan(&self, id: i64, r: PlanRequest) -> AppResult<PlanView> {
         let l = self.load_template(id, r.version).await?;
+        let head_pins = self.cache.task_head(&self.store, id).await?.pins.clone();
+        // Without overrides or a world the plan depends only on the (immutable) version,
+        // the strategy and the pins: computed once per version, strategy and pins.
+        let plain = r.alpha.is_none()
+            && r.delta.is_none()
+            && r.world.configuration_id.is_none()
+            && r.world.layout.is_none();
+        if plain {
+            let plans = l.plans.lock().unwrap_or_else(|p| p.into_inner());
+            if let Some((_, _, v)) = plans
+                .iter()
+                .find(|(s, p, _)| *s == r.strategy && (Arc::ptr_eq(p, &head_pins) || *p == head_pins))
+            {
+                return Ok(PlanView::clone(v));
+            }
+        }
         let w = Weights {
             alpha: r.alpha,
             delta: r.delta,
         };
         let reweighed = reweigh(&l, w).await?;
         let layout = self.world_layout(id, &r.world).await?;
-        let pins = self
-            .cache
-            .task_head(&self.store, id)
-            .await?
-            .pins
+        let pins = head_pins
             .iter()
             .filter_map(|p| pin_reference(p).map(|rf| (p.item.clone(), rf)))
             .collect();
-        off_runtime(move || {
+        let loaded = l.clone();
+        let view = off_runtime(move || {
             let t = reweighed.as_ref().unwrap_or(&l.template);
             let opts = PlanOptions {
                 pins,
@@ -294,7 +321,7 @@ impl App {
             let grounded = layout
                 .as_ref()
                 .map(|lay| grounding::ground_plan(&plan, t, lay, &r.world.items));
-            Ok(PlanView {
+            Ok::<_, AppError>(PlanView {
                 task_id: id,
                 version: l.version,
                 strategy: r.strategy,
@@ -302,6 +329,12 @@ impl App {
                 grounded,
             })
         })
-        .await?
+        .await??;
+        if plain {
+            let mut plans = loaded.plans.lock().unwrap_or_else(|p| p.into_inner());
+            plans.retain(|(s, _, _)| *s != view.strategy);
+            plans.push((view.strategy, head_pins, Arc::new(view.clone())));
+        }
+        Ok(view)
     }
 }

@@ -47,6 +47,8 @@ pub struct TemplateCache {
 /// A stored version, parsed, with its default view cached (for the pins it showed).
 pub struct Loaded {
     rendered: Mutex<Option<(Arc<Vec<Pin>>, Arc<Rendered>)>>,
+    /// Plans without overrides or a world, by strategy, for the pins they honoured.
+    pub(super) plans: Mutex<Vec<(super::placement::Strategy, Arc<Vec<Pin>>, Arc<super::placement::PlanView>)>>,
     pub version: i64,
     pub etag: String,
     pub watermark: i64,
@@ -282,6 +284,7 @@ impl App {
         .map_err(|e| AppError::internal(format!("template version {v} could not be read: {e}")))?;
         let loaded = Arc::new(Loaded {
             rendered: Mutex::new(None),
+            plans: Mutex::new(Vec::new()),
             version: rec.version,
             etag: rec.etag,
             watermark: rec.watermark,
