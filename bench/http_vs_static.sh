@@ -107,10 +107,15 @@ if [ "$MIXED_MINUTES" != 0 ]; then
   secs=$((MIXED_MINUTES * 60))
   echo "mixed load for $MIXED_MINUTES min: template 300/s, plan 100/s, place 200/s, search 200/s, snapshots 50/s, crowd placements 10/s"
   echo "minute 0: RSS $(rss) MiB"
+  load=()
   RATE=300 CONNS=2 wrk -t1 -c2 -d"${secs}s" -s bench/paced.lua "$BASE/api/v1/tasks/$task/template" >"$tmp/m1" &
+  load+=("$!")
   RATE=100 CONNS=1 wrk -t1 -c1 -d"${secs}s" -s bench/paced.lua "$BASE/api/v1/tasks/$task/plan" >"$tmp/m2" &
+  load+=("$!")
   RATE=200 CONNS=2 METHOD=POST BODY=$PLACE wrk -t1 -c2 -d"${secs}s" -s bench/paced.lua "$BASE/api/v1/tasks/$task/place" >"$tmp/m3" &
+  load+=("$!")
   RATE=200 CONNS=2 wrk -t1 -c2 -d"${secs}s" -s bench/paced.lua -H "$ADMIN" "$BASE/api/v1/environments/$env_id/search?item=$item" >"$tmp/m4" &
+  load+=("$!")
   # Snapshots: the observed time moves on with the clock (now), so each one is in order.
   cat >"$tmp/snap.lua" <<LUA
 request = function()
@@ -120,6 +125,7 @@ end
 delay = function() return 20 end
 LUA
   wrk -t1 -c1 -d"${secs}s" -s "$tmp/snap.lua" "$BASE/api/v1/environments/$env_id/snapshots" >"$tmp/m5" &
+  load+=("$!")
   (
     end=$(( $(date +%s) + secs ))
     while [ "$(date +%s)" -lt "$end" ]; do
@@ -134,11 +140,13 @@ LUA
       curl -s -o /dev/null -X POST "$BASE/api/v1/sessions/$sid/complete" -H "Authorization: Bearer $tok"
     done
   ) &
+  load+=("$!")
   for m in $(seq 1 "$MIXED_MINUTES"); do
     sleep 60
     echo "minute $m: RSS $(rss) MiB  ($(uptime | sed 's/.*load/load/'))"
   done
-  wait_for=$(jobs -p); for p in $wait_for; do [ "$p" = "$spat_pid" ] || wait "$p" 2>/dev/null || true; done
+  for p in "${load[@]}"; do wait "$p" 2>/dev/null || true; done
+  echo "after the load: RSS $(rss) MiB"
   for f in m1 m2 m3 m4; do echo "$f: $(grep -E '^requests' "$tmp/$f")"; done
   echo "snapshots: $(grep -E 'Requests/sec|Non-2xx' "$tmp/m5" | tr '\n' ' ')"
   echo "template version at the end: $(curl -s "$BASE/api/v1/tasks/$task/template" | jq .version)"
