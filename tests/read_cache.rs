@@ -100,26 +100,36 @@ async fn train_and_wait(t: &TestApp, task: i64) {
             return;
         }
         assert_ne!(j["state"], "failed", "{j}");
-        assert!(start.elapsed() < Duration::from_secs(90), "job never ran: {j}");
+        assert!(
+            start.elapsed() < Duration::from_secs(90),
+            "job never ran: {j}"
+        );
         tokio::time::sleep(Duration::from_millis(20)).await;
     }
 }
 
 async fn template(t: &Router, task: i64) -> Value {
-    let r = call(t, Method::GET, &format!("/api/v1/tasks/{task}/template"), None, None).await;
+    let r = call(
+        t,
+        Method::GET,
+        &format!("/api/v1/tasks/{task}/template"),
+        None,
+        None,
+    )
+    .await;
     assert_eq!(r.status, 200, "{}", r.text);
     r.body
 }
 
 async fn place_fork(t: &Router, task: i64) -> Value {
     let r = call(
-            t,
-            Method::POST,
-            &format!("/api/v1/tasks/{task}/place"),
-            None,
-            Some(json!({"item": "Fork"})),
-        )
-        .await;
+        t,
+        Method::POST,
+        &format!("/api/v1/tasks/{task}/place"),
+        None,
+        Some(json!({"item": "Fork"})),
+    )
+    .await;
     assert_eq!(r.status, 200, "{}", r.text);
     r.body
 }
@@ -170,9 +180,15 @@ async fn task_changes_are_seen_at_once(t: &TestApp) {
     let pins = &template(&t.app, task).await["pins"];
     assert_eq!(pins.as_array().unwrap().len(), 1, "{pins}");
     assert_eq!(place_fork(&t.app, task).await["pinned"], true);
-    let plan = call(&t.app, Method::GET, &format!("/api/v1/tasks/{task}/plan"), None, None)
-        .await
-        .body;
+    let plan = call(
+        &t.app,
+        Method::GET,
+        &format!("/api/v1/tasks/{task}/plan"),
+        None,
+        None,
+    )
+    .await
+    .body;
     let fork = plan["plan"]["steps"]
         .as_array()
         .unwrap()
@@ -196,7 +212,14 @@ async fn task_changes_are_seen_at_once(t: &TestApp) {
     // The public flag: private at once, public again at once.
     assert_eq!(set_public(t, task, false).await, 200);
     for uri in ["template", "plan"] {
-        let r = call(&t.app, Method::GET, &format!("/api/v1/tasks/{task}/{uri}"), None, None).await;
+        let r = call(
+            &t.app,
+            Method::GET,
+            &format!("/api/v1/tasks/{task}/{uri}"),
+            None,
+            None,
+        )
+        .await;
         assert_eq!(r.status, 401, "{uri}: {}", r.text);
     }
     assert_eq!(set_public(t, task, true).await, 200);
@@ -231,13 +254,13 @@ async fn snapshot(t: &TestApp, env: i64, robot: &str, surface: &str, at: i64, it
 
 async fn best(t: &Router, env: i64, token: &str, item: &str, at: i64) -> Value {
     let r = call(
-            t,
-            Method::GET,
-            &format!("/api/v1/environments/{env}/search?item={item}&at={at}"),
-            Some(token),
-            None,
-        )
-        .await;
+        t,
+        Method::GET,
+        &format!("/api/v1/environments/{env}/search?item={item}&at={at}"),
+        Some(token),
+        None,
+    )
+    .await;
     assert_eq!(r.status, 200, "{}", r.text);
     r.body["surfaces"][0].clone()
 }
@@ -382,7 +405,10 @@ async fn postgres_changes_reach_the_other_nodes_cache() {
     tokio::time::sleep(Duration::from_millis(300)).await;
     for _ in 0..3 {
         assert_eq!(template(&b, task).await["pins"], json!([]));
-        assert_eq!(best(&b, env, robot, "Cup", T0 + M).await["surface"], "Table");
+        assert_eq!(
+            best(&b, env, robot, "Cup", T0 + M).await["surface"],
+            "Table"
+        );
     }
     let r = a
         .admin_post(
@@ -420,9 +446,15 @@ async fn postgres_changes_reach_the_other_nodes_cache() {
     )
     .await;
     eventually("the task made private", move || async move {
-        call(bn, Method::GET, &format!("/api/v1/tasks/{task}/template"), None, None)
-            .await
-            .status
+        call(
+            bn,
+            Method::GET,
+            &format!("/api/v1/tasks/{task}/template"),
+            None,
+            None,
+        )
+        .await
+        .status
             == 401
     })
     .await;

@@ -286,10 +286,9 @@ impl App {
             && r.world.layout.is_none();
         if plain {
             let plans = l.plans.lock().unwrap_or_else(|p| p.into_inner());
-            if let Some((_, _, v)) = plans
-                .iter()
-                .find(|(s, p, _)| *s == r.strategy && (Arc::ptr_eq(p, &head_pins) || *p == head_pins))
-            {
+            if let Some((_, _, v)) = plans.iter().find(|(s, p, _)| {
+                *s == r.strategy && (Arc::ptr_eq(p, &head_pins) || *p == head_pins)
+            }) {
                 return Ok(PlanView::clone(v));
             }
         }

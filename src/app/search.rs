@@ -282,7 +282,10 @@ impl App {
             Some("tod") => true,
             Some(_) => return Err(AppError::invalid("detail", "must be `tod`")),
         };
-        let models = self.cache.models(&self.store, &entry, item.as_deref()).await?;
+        let models = self
+            .cache
+            .models(&self.store, &entry, item.as_deref())
+            .await?;
         let stats = &models.stats;
         let matching: Vec<PairState> = models
             .pairs

@@ -48,7 +48,13 @@ pub struct TemplateCache {
 pub struct Loaded {
     rendered: Mutex<Option<(Arc<Vec<Pin>>, Arc<Rendered>)>>,
     /// Plans without overrides or a world, by strategy, for the pins they honoured.
-    pub(super) plans: Mutex<Vec<(super::placement::Strategy, Arc<Vec<Pin>>, Arc<super::placement::PlanView>)>>,
+    pub(super) plans: Mutex<
+        Vec<(
+            super::placement::Strategy,
+            Arc<Vec<Pin>>,
+            Arc<super::placement::PlanView>,
+        )>,
+    >,
     pub version: i64,
     pub etag: String,
     pub watermark: i64,

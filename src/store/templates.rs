@@ -4,8 +4,8 @@
 use super::backend::Backend;
 use super::error::{conflict_on_unique, not_found};
 use super::{
-    Pin, Store, StoredChange, StoreError, TaskSettingsRecord, TemplateVersionRecord, TemplateVersionSummary,
-    TrainOverrideRecord, now_ms, with_pool,
+    Pin, Store, StoreError, StoredChange, TaskSettingsRecord, TemplateVersionRecord,
+    TemplateVersionSummary, TrainOverrideRecord, now_ms, with_pool,
 };
 
 const VERSION_COLUMNS: &str = "id, task_id, version, watermark, placements, code_version, etag, \

@@ -176,9 +176,7 @@ impl Store {
             .delete_by_id("DELETE FROM worlds WHERE id = $1", id)
             .await?;
         self.changed(super::StoredChange::Everything);
-        deleted
-            .then_some(())
-            .ok_or_else(|| not_found("world", id))
+        deleted.then_some(()).ok_or_else(|| not_found("world", id))
     }
 
     #[tracing::instrument(skip_all)]
@@ -359,9 +357,7 @@ impl Store {
             .delete_by_id("DELETE FROM tasks WHERE id = $1", id)
             .await?;
         self.changed(super::StoredChange::Task(id));
-        deleted
-            .then_some(())
-            .ok_or_else(|| not_found("task", id))
+        deleted.then_some(()).ok_or_else(|| not_found("task", id))
     }
 
     /// Sessions, completed sessions and placements of a task.
