@@ -44,17 +44,18 @@ pub struct TemplateCache {
     map: Mutex<HashMap<(i64, i64), Arc<Loaded>>>,
 }
 
+/// Plans of a version without overrides or a world: strategy, the pins honoured, the plan.
+type PlainPlans = Vec<(
+    super::placement::Strategy,
+    Arc<Vec<Pin>>,
+    Arc<super::placement::PlanView>,
+)>;
+
 /// A stored version, parsed, with its default view cached (for the pins it showed).
 pub struct Loaded {
     rendered: Mutex<Option<(Arc<Vec<Pin>>, Arc<Rendered>)>>,
     /// Plans without overrides or a world, by strategy, for the pins they honoured.
-    pub(super) plans: Mutex<
-        Vec<(
-            super::placement::Strategy,
-            Arc<Vec<Pin>>,
-            Arc<super::placement::PlanView>,
-        )>,
-    >,
+    pub(super) plans: Mutex<PlainPlans>,
     pub version: i64,
     pub etag: String,
     pub watermark: i64,
