@@ -44,6 +44,9 @@ pub struct TemplateCache {
     map: Mutex<HashMap<(i64, i64), Arc<Loaded>>>,
 }
 
+/// The default rendering of a version, for the pins it showed.
+type DefaultView = (Arc<Vec<Pin>>, Arc<Rendered>);
+
 /// Plans of a version without overrides or a world: strategy, the pins honoured, the plan.
 type PlainPlans = Vec<(
     super::placement::Strategy,
@@ -53,7 +56,7 @@ type PlainPlans = Vec<(
 
 /// A stored version, parsed, with its default view cached (for the pins it showed).
 pub struct Loaded {
-    rendered: Mutex<Option<(Arc<Vec<Pin>>, Arc<Rendered>)>>,
+    rendered: Mutex<Option<DefaultView>>,
     /// Plans without overrides or a world, by strategy, for the pins they honoured.
     pub(super) plans: Mutex<PlainPlans>,
     pub version: i64,
