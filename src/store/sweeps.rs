@@ -573,6 +573,7 @@ impl Store {
                     .await?;
             }
             tx.commit().await?;
+            self.changed(super::StoredChange::Snapshots(environment_id));
 
             let mut records = Vec::with_capacity(batch.len());
             let mut created = Vec::with_capacity(batch.len());
