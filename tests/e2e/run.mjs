@@ -5,7 +5,7 @@ import { fileURLToPath, pathToFileURL } from 'node:url';
 import { SHOTS } from './lib.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
-const files = ['unit.test.mjs', 'crowd.test.mjs', 'crowd-touch.test.mjs', 'crowd-errors.test.mjs', 'dashboard.test.mjs', 'dashboard-admin.test.mjs', 'wiring.test.mjs', 'live.test.mjs'].filter((f) => !process.argv[2] || f.includes(process.argv[2]));
+const files = ['unit.test.mjs', 'crowd.test.mjs', 'crowd-touch.test.mjs', 'crowd-errors.test.mjs', 'dashboard.test.mjs', 'dashboard-admin.test.mjs', 'wiring.test.mjs', 'live.test.mjs', 'task-live.test.mjs'].filter((f) => !process.argv[2] || f.includes(process.argv[2]));
 let failed = 0;
 for (const f of files) {
   const t0 = Date.now();
