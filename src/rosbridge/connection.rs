@@ -298,7 +298,7 @@ impl Conn {
             topics::SUGGESTIONS => match &self.filter {
                 Some(f) => Source::Suggestions {
                     filter: f.clone(),
-                    last: HashMap::new(),
+                    last: Default::default(),
                 },
                 None => {
                     let d = "call /spat/suggestion_filter first to say which environment and items to follow";

@@ -3,6 +3,7 @@
 //! becomes the same `App` call the REST handler makes, and failures are reported as
 //! rosbridge `status` messages carrying the REST problem document.
 //!
+//! - [`clock`]: the time subscriptions run on (real, or simulated for benchmarks);
 //! - [`protocol`]: frames, compression (`none`, `png`, `cbor`), fragments;
 //! - [`services`]: `call_service` → `service_response`;
 //! - [`topics`]: `/spat/snapshots`, `/spat/template_updates`, `/spat/suggestions`.
@@ -11,6 +12,7 @@
 //! header, or an `auth` op with the token in `mac` (what roslibjs's `authenticate()`
 //! sends). Tokens are never read from the URL and never logged.
 
+pub mod clock;
 pub mod connection;
 pub mod protocol;
 pub mod services;

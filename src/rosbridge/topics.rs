@@ -8,6 +8,7 @@
 //! tf2_web_republisher that the thesis measures in Ch. 3: a client names a threshold and
 //! gets a message only when the ranking changes or some P moved by more than it.
 
+use super::clock::Clock;
 use super::protocol::{self, Compression, Frame};
 use crate::app::environments::SnapshotInput;
 use crate::app::events::{Change, ChangeFeed, SAFETY_POLL};
@@ -18,7 +19,7 @@ use serde::Deserialize;
 use serde_json::{Map, Value, json};
 use spat_core::search::Suggestion;
 use std::collections::{HashMap, VecDeque};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 use tokio::sync::mpsc;
 
 pub const SNAPSHOTS: &str = "/spat/snapshots";
@@ -79,16 +80,18 @@ impl SuggestionFilter {
             strategy,
         };
         // The strategy is checked by running the query once.
-        f.query(app, &f.items[0]).await?;
+        f.query(app, &f.items[0], None).await?;
         Ok(f)
     }
 
-    async fn query(&self, app: &App, item: &str) -> AppResult<Suggestion> {
+    /// The suggestion for `item` at `at` (epoch ms; `None`: now), as `GET …/search`.
+    pub async fn query(&self, app: &App, item: &str, at: Option<i64>) -> AppResult<Suggestion> {
         app.search(
             self.environment_id,
             SearchQuery {
                 item: Some(item.to_string()),
                 strategy: self.strategy.clone(),
+                at: at.map(|t| t.to_string()),
                 ..SearchQuery::default()
             },
         )
@@ -195,13 +198,36 @@ pub enum Source {
     },
     Suggestions {
         filter: SuggestionFilter,
-        last: HashMap<String, Suggestion>,
+        last: LastSuggestions,
     },
 }
 
+/// What a `/spat/suggestions` subscriber has been given, per item: a new suggestion is
+/// compared with the one waiting in the queue if any, else with the last one *sent*, never
+/// with the last one computed, so that a P drifting by less than the delta per
+/// re-evaluation is republished once it has moved by more than the delta in all.
+#[derive(Debug, Default)]
+pub struct LastSuggestions {
+    sent: HashMap<String, Suggestion>,
+    queued: HashMap<String, Suggestion>,
+}
+
+impl LastSuggestions {
+    fn basis(&self, item: &str) -> Option<&Suggestion> {
+        self.queued.get(item).or_else(|| self.sent.get(item))
+    }
+}
+
+/// A message waiting to be sent; `item` names the suggestion it carries.
+struct Outgoing {
+    item: Option<String>,
+    msg: Value,
+}
+
 impl Source {
-    /// New messages since the last call.
-    async fn poll(&mut self, app: &App) -> AppResult<Vec<Value>> {
+    /// New messages since the last call; suggestions are evaluated at `at` (epoch ms;
+    /// `None`: now).
+    async fn poll(&mut self, app: &App, at: Option<i64>) -> AppResult<Vec<Outgoing>> {
         match self {
             Source::Templates { after_id, token } => {
                 let rows = app.store.template_versions_after(*after_id, 100).await?;
@@ -215,30 +241,50 @@ impl Source {
                     {
                         continue;
                     }
-                    out.push(
-                        json!({"task_id": r.task_id, "version": r.version, "etag": r.etag,
+                    out.push(Outgoing {
+                        item: None,
+                        msg: json!({"task_id": r.task_id, "version": r.version, "etag": r.etag,
                         "placements": r.placements, "trained_at": r.trained_at}),
-                    );
+                    });
                 }
                 Ok(out)
             }
             Source::Suggestions { filter, last } => {
                 let mut out = Vec::new();
                 for item in filter.items.clone() {
-                    let s = filter.query(app, &item).await?;
+                    let s = filter.query(app, &item, at).await?;
                     let publish = last
-                        .get(&item)
+                        .basis(&item)
                         .is_none_or(|old| changed(old, &s, filter.delta));
                     if publish {
                         let mut v = serde_json::to_value(&s)
                             .map_err(|e| AppError::internal(e.to_string()))?;
                         v["environment_id"] = json!(filter.environment_id);
-                        out.push(v);
-                        last.insert(item, s);
+                        out.push(Outgoing {
+                            item: Some(item.clone()),
+                            msg: v,
+                        });
+                        last.queued.insert(item, s);
                     }
                 }
                 Ok(out)
             }
+        }
+    }
+
+    /// `m` went out to the client.
+    fn sent(&mut self, m: &Outgoing) {
+        if let (Source::Suggestions { last, .. }, Some(item)) = (self, &m.item)
+            && let Some(s) = last.queued.remove(item)
+        {
+            last.sent.insert(item.clone(), s);
+        }
+    }
+
+    /// `m` was dropped from a full queue: the item's basis is its last sent message again.
+    fn dropped(&mut self, m: &Outgoing) {
+        if let (Source::Suggestions { last, .. }, Some(item)) = (self, &m.item) {
+            last.queued.remove(item);
         }
     }
 }
@@ -248,11 +294,23 @@ impl Source {
 /// relevant change (PostgreSQL `NOTIFY` from any node), and at least every `poll` for
 /// suggestions (their P moves with time alone, thesis Eq. 7.3) or, for template updates,
 /// every `poll` on SQLite and every [`SAFETY_POLL`] when changes are pushed.
-pub async fn run(
+pub async fn run(app: App, source: Source, d: Delivery, poll: Duration, out: mpsc::Sender<Frame>) {
+    run_with_clock(app, source, d, poll, Clock::Real, out).await
+}
+
+/// [`run`] on a given clock: real time in production, a [`super::clock::SimClock`] when a
+/// benchmark drives simulated hours through this same loop.
+///
+/// Messages wait in a queue of `queue_length` while `throttle_rate` holds them back (the
+/// oldest dropped when it is full, as rosbridge does); a newer suggestion for an item
+/// replaces the one of that item still waiting, so a throttled subscriber never receives
+/// an item's older state after its newer one.
+pub async fn run_with_clock(
     app: App,
     mut source: Source,
     d: Delivery,
     poll: Duration,
+    clock: Clock,
     out: mpsc::Sender<Frame>,
 ) {
     let mut waiter = ChangeFeed::of(&app.store).subscribe(poll);
@@ -265,25 +323,35 @@ pub async fn run(
         (None, Change::Template(_)) => true,
         _ => false,
     };
-    let mut queue: VecDeque<Value> = VecDeque::new();
-    let mut last_sent: Option<Instant> = None;
-    let mut last_poll: Option<Instant> = None;
+    let mut queue: VecDeque<Outgoing> = VecDeque::new();
+    let mut last_sent: Option<Duration> = None;
+    let mut last_poll: Option<Duration> = None;
     let mut due = true;
+    let since = |t: Duration| clock.now().saturating_sub(t);
     loop {
         let fallback = if suggestions_of.is_some() || !waiter.pushed() {
             poll
         } else {
             SAFETY_POLL
         };
-        if due || last_poll.is_none_or(|t| t.elapsed() >= fallback) {
+        if due || last_poll.is_none_or(|t| since(t) >= fallback) {
             due = false;
-            last_poll = Some(Instant::now());
-            match source.poll(&app).await {
+            last_poll = Some(clock.now());
+            match source.poll(&app, clock.at()).await {
                 Ok(msgs) => {
                     for m in msgs {
+                        if let Some(item) = &m.item
+                            && let Some(waiting) =
+                                queue.iter_mut().find(|q| q.item.as_ref() == Some(item))
+                        {
+                            *waiting = m;
+                            continue;
+                        }
                         queue.push_back(m);
                         while queue.len() > d.queue_length.max(1) {
-                            queue.pop_front();
+                            if let Some(old) = queue.pop_front() {
+                                source.dropped(&old);
+                            }
                         }
                     }
                 }
@@ -295,26 +363,27 @@ pub async fn run(
                 }
             }
         }
-        while let Some(m) = queue.front() {
-            if last_sent.is_some_and(|t| t.elapsed() < d.throttle) {
+        while !queue.is_empty() {
+            if last_sent.is_some_and(|t| since(t) < d.throttle) {
                 break;
             }
-            let msg = json!({"op": "publish", "topic": d.topic, "msg": m});
-            queue.pop_front();
+            let Some(m) = queue.pop_front() else { break };
+            let msg = json!({"op": "publish", "topic": d.topic, "msg": m.msg});
             for f in protocol::encode(&msg, d.compression, d.fragment_size) {
                 if out.send(f).await.is_err() {
                     return;
                 }
             }
-            last_sent = Some(Instant::now());
+            source.sent(&m);
+            last_sent = Some(clock.now());
         }
         // Sleep until a change, the next read, or the throttle lets a queued message go.
-        let next_read = last_poll.map_or(Duration::ZERO, |t| fallback.saturating_sub(t.elapsed()));
+        let next_read = last_poll.map_or(Duration::ZERO, |t| fallback.saturating_sub(since(t)));
         let limit = match (queue.is_empty(), last_sent) {
-            (false, Some(t)) => next_read.min(d.throttle.saturating_sub(t.elapsed())),
+            (false, Some(t)) => next_read.min(d.throttle.saturating_sub(since(t))),
             _ => next_read,
         };
-        if waiter.changed_within(limit, wanted).await {
+        if clock.wait(&mut waiter, limit, wanted).await {
             due = true;
         }
         if out.is_closed() || crate::app::events::closing() {
