@@ -329,7 +329,12 @@ async fn suggestions_follow_the_last_sent_message_and_the_throttle() {
                 .find(|m| m.at <= *at)
                 .unwrap_or_else(|| panic!("{item}: nothing sent by {at}"));
             if last.at == *at {
-                assert_eq!(*last, answer, "{item}: the message sent at {at} is the answer");
+                // As JSON: an infinite μ travels as null.
+                assert_eq!(
+                    serde_json::to_value(last).unwrap(),
+                    serde_json::to_value(answer).unwrap(),
+                    "{item}: the message sent at {at} is the answer"
+                );
             } else {
                 assert!(
                     !changed(last, answer, delta),
