@@ -18,13 +18,13 @@ use common::ADMIN;
 use serde_json::Value;
 use spat::app::App;
 use spat::app::environments::SnapshotInput;
+use spat::app::events::ChangeFeed;
 use spat::rosbridge::BridgeConfig;
 use spat::rosbridge::clock::SimClock;
 use spat::rosbridge::protocol::{self, Compression, Frame};
 use spat::rosbridge::topics::{Delivery, Source, SuggestionFilter, changed, run_with_clock};
 use spat_core::search::Suggestion;
 use spat_lab::sim::{Apartment, HOUR, MINUTE, robot_schedule};
-use spat::app::events::ChangeFeed;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -229,7 +229,9 @@ async fn the_simulated_clock_wakes_sleepers_in_order_and_waits_for_them() {
                 // Work that takes real time finishes before the clock moves on.
                 tokio::time::sleep(Duration::from_millis(2)).await;
                 log.lock().unwrap().push((period, c.now_ms()));
-                if p.wait(&mut waiter, Duration::from_millis(period), |_| true).await {
+                if p.wait(&mut waiter, Duration::from_millis(period), |_| true)
+                    .await
+                {
                     log.lock().unwrap().push((period, -c.now_ms()));
                 }
             }
@@ -241,13 +243,24 @@ async fn the_simulated_clock_wakes_sleepers_in_order_and_waits_for_them() {
     seen.sort_by_key(|&(p, t)| (t, p));
     assert_eq!(
         seen,
-        [(300, 1_000), (500, 1_000), (300, 1_300), (500, 1_500), (300, 1_600), (300, 1_900), (500, 2_000)]
+        [
+            (300, 1_000),
+            (500, 1_000),
+            (300, 1_300),
+            (500, 1_500),
+            (300, 1_600),
+            (300, 1_900),
+            (500, 2_000)
+        ]
     );
     log.lock().unwrap().clear();
     clock.announce_change().await;
     let mut seen = log.lock().unwrap().clone();
     seen.sort();
-    assert_eq!(seen, [(300, -2_000), (300, 2_000), (500, -2_000), (500, 2_000)]);
+    assert_eq!(
+        seen,
+        [(300, -2_000), (300, 2_000), (500, -2_000), (500, 2_000)]
+    );
     for task in tasks {
         task.abort();
         let _ = task.await;
@@ -369,8 +382,15 @@ async fn suggestions_follow_the_last_sent_message_and_the_throttle() {
         thr.len()
     );
     for item in &w.items {
-        let ats: Vec<i64> = thr.iter().filter(|m| &m.item == item).map(|m| m.at).collect();
-        assert!(ats.windows(2).all(|p| p[0] < p[1]), "{item}: {ats:?} in order");
+        let ats: Vec<i64> = thr
+            .iter()
+            .filter(|m| &m.item == item)
+            .map(|m| m.at)
+            .collect();
+        assert!(
+            ats.windows(2).all(|p| p[0] < p[1]),
+            "{item}: {ats:?} in order"
+        );
     }
 }
 
