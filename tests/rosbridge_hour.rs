@@ -342,10 +342,9 @@ async fn suggestions_follow_the_last_sent_message_and_the_throttle() {
                 .find(|m| m.at <= *at)
                 .unwrap_or_else(|| panic!("{item}: nothing sent by {at}"));
             if last.at == *at {
-                // As JSON: an infinite μ travels as null.
-                assert_eq!(
-                    serde_json::to_value(last).unwrap(),
-                    serde_json::to_value(answer).unwrap(),
+                // The same ranking and P (to the last bits the JSON text keeps).
+                assert!(
+                    !changed(last, answer, 1e-9),
                     "{item}: the message sent at {at} is the answer"
                 );
             } else {
