@@ -26,8 +26,11 @@ Each size is measured back to back: ours (on every thread count of `--threads`),
 scikit-learn, with the 1-minute load average printed beside each figure (the machine is
 shared; compare ratios taken side by side).
 
+`--method goal`: the training-time goal of the default K choice (ours `noise_bic` at most 2x
+our Alg. 1, and at least 10x faster than scikit-learn's Alg. 1 CV), all on one thread.
+
 Usage: python3 bench/sklearn_compare.py [--sizes 1000,10000,100000] [--runs 3]
-       [--noise 0.3] [--method thesis_cv|noise_bic] [--threads 1,2]
+       [--noise 0.3] [--method thesis_cv|noise_bic|goal] [--threads 1,2]
        [--ours-json FILE]  (figures from a previous run instead of running cargo)
 """
 import argparse
@@ -206,7 +209,7 @@ def main():
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--ours-json", help="our figures from a previous run (JSON list)")
     ap.add_argument("--noise", type=float, default=0.0, help="share of uniform noise points")
-    ap.add_argument("--method", default="thesis_cv", choices=["thesis_cv", "noise_bic"])
+    ap.add_argument("--method", default="thesis_cv", choices=["thesis_cv", "noise_bic", "goal"])
     ap.add_argument("--threads", default="1", help="our thread counts, comma-separated")
     args = ap.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
@@ -217,6 +220,8 @@ def main():
 
     threads = [int(t) for t in args.threads.split(",")]
     test = bench_points(10_000, 2, args.noise)
+    if args.method == "goal":
+        return goal(sizes, args.runs, repo, args.noise, test)
     rows = []
     for i, n in enumerate(sizes):
         mine = {}
@@ -249,6 +254,31 @@ def main():
             print(f"{a['n']:>8} {t:>3} {a['median_s']*1e3:>8.1f}ms {aload:>5.2f} {b['median_s']*1e3:>8.1f}ms {bload:>5.2f} "
                   f"{1/ratio:>7.1f}x {a['k']:>2}/{b['k']:<2} {a['fits']:>4}/{b['fits']:<4} "
                   f"{a['heldout_mean_ll']:>11.4f} {b['heldout_mean_ll']:>9.4f} {dll:>+7.2f}")
+
+
+def goal(sizes, runs, repo, noise, test):
+    """The training-time goal of the default K choice, one thread, back to back per size:
+    ours with `noise_bic` (the default) and with `thesis_cv` (Alg. 1), then scikit-learn's
+    Alg. 1 CV. Goal: noise_bic <= 2x our Alg. 1, and >= 10x faster than scikit-learn's CV."""
+    print(f"scikit-learn {sklearn.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
+          f"one thread everywhere, {os.cpu_count()} CPUs, {100 * noise:.0f} % uniform noise, medians over "
+          f"{runs} runs; load = 1-min load average before each figure")
+    print(f"{'points':>8} {'noise_bic':>11} {'load':>5} {'thesis_cv':>11} {'load':>5} {'sklearn CV':>11} {'load':>5} "
+          f"{'nb/Alg1':>8} {'sk/nb':>7} {'K nb/Alg1/sk':>13}  goal")
+    for n in sizes:
+        l1 = os.getloadavg()[0]
+        nb = ours([n], runs, repo, noise, "noise_bic", 1)[0]
+        l2 = os.getloadavg()[0]
+        a1 = ours([n], runs, repo, noise, "thesis_cv", 1)[0]
+        l3 = os.getloadavg()[0]
+        with threadpool_limits(limits=1):
+            sk = sklearn_figures([n], runs, test, noise, "thesis_cv")[0]
+        r_alg1 = nb["median_s"] / a1["median_s"]
+        r_sk = sk["median_s"] / nb["median_s"]
+        ok = "met" if r_alg1 <= 2.0 and r_sk >= 10.0 else "NOT met"
+        print(f"{n:>8} {nb['median_s']*1e3:>9.1f}ms {l1:>5.2f} {a1['median_s']*1e3:>9.1f}ms {l2:>5.2f} "
+              f"{sk['median_s']*1e3:>9.1f}ms {l3:>5.2f} {r_alg1:>7.2f}x {r_sk:>6.1f}x "
+              f"{nb['k']:>4}/{a1['k']}/{sk['k']:<4}  {ok}", flush=True)
 
 
 if __name__ == "__main__":

@@ -208,6 +208,12 @@ async fn crowd_flow(t: &TestApp) {
         .await;
     assert_problem(&off, 422);
     assert_eq!(off.body["field"], "/pose");
+    // The Counter's footprint is the world's own, and the refusal says so.
+    let detail = off.body["detail"].as_str().unwrap();
+    assert!(
+        detail.contains("off the \"Counter\" footprint (2 × 0.6 m, as the world gives it"),
+        "{detail}"
+    );
     assert_problem(
         &t.call(
             Method::POST,

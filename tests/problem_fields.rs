@@ -253,6 +253,58 @@ async fn thesis_worlds_post_and_round_trip(t: &TestApp) {
         json!({"width": 0.1, "depth": 0.1})
     );
     assert_eq!(bed["position"]["theta"], -3.14);
+    // Defaulted footprints say so.
+    assert_eq!(bed["footprint_defaulted"], true, "{bed}");
+    assert_eq!(bed["poi"][0]["footprint_defaulted"], true, "{bed}");
+
+    // A placement off a defaulted footprint is refused, and the refusal says the footprint
+    // is a default the world never gave.
+    let r = t
+        .admin_post(
+            "/api/v1/items",
+            json!({"name": "Pillow case", "footprint": {"width": 0.3, "depth": 0.2}}),
+        )
+        .await;
+    assert_eq!(r.status, 201, "{}", r.text);
+    let r = t
+        .admin_post(
+            "/api/v1/tasks",
+            json!({"name": "make the bed", "world_id": id,
+                   "items": [{"item": "Pillow case", "count": 1}]}),
+        )
+        .await;
+    assert_eq!(r.status, 201, "{}", r.text);
+    let task = r.body["id"].as_i64().unwrap();
+    let r = t
+        .call(
+            Method::POST,
+            &format!("/api/v1/tasks/{task}/sessions"),
+            None,
+            None,
+        )
+        .await;
+    assert_eq!(r.status, 201, "{}", r.text);
+    let sid = r.body["session"]["id"].as_i64().unwrap();
+    let token = r.body["token"].as_str().unwrap().to_string();
+    let place = |x: f64| {
+        json!({"item": "Pillow case", "surface": "Bed",
+               "pose": {"x": x, "y": 0.1, "theta": 0.0}, "seq": 0})
+    };
+    let url = format!("/api/v1/sessions/{sid}/placements");
+    let off = t
+        .call(Method::POST, &url, Some(&token), Some(place(0.7)))
+        .await;
+    assert_problem(&off, 422);
+    assert_eq!(off.body["field"], "/pose");
+    let detail = off.body["detail"].as_str().unwrap();
+    assert!(
+        detail.contains("off the \"Bed\" footprint (1 × 1 m, a default: the world gave no footprint for this surface"),
+        "{detail}"
+    );
+    let on = t
+        .call(Method::POST, &url, Some(&token), Some(place(0.4)))
+        .await;
+    assert_eq!(on.status, 201, "{}", on.text);
 
     // Named, with its own footprints and types kept.
     let mut named = thesis_world();
@@ -266,6 +318,9 @@ async fn thesis_worlds_post_and_round_trip(t: &TestApp) {
     let bed = &shown["configurations"][0]["rooms"][0]["surface"][0];
     assert_eq!(bed["footprint"], json!({"width": 2.0, "depth": 1.4}));
     assert_eq!(bed["poi"][0]["type"], "Pillow");
+    // A given footprint is not marked; the POI's (not given) still is.
+    assert!(bed.get("footprint_defaulted").is_none(), "{bed}");
+    assert_eq!(bed["poi"][0]["footprint_defaulted"], true, "{bed}");
 
     // What GET returns posts back as is: delete the world, post its shape, read the same.
     let r = t
@@ -293,6 +348,30 @@ async fn thesis_worlds_post_and_round_trip(t: &TestApp) {
         v
     };
     assert_eq!(strip(&back), strip(&shown));
+    assert_eq!(
+        back["configurations"][0]["rooms"][0]["surface"][0]["poi"][0]["footprint_defaulted"],
+        true
+    );
+
+    // `footprint_defaulted` with a footprint other than the default contradicts itself:
+    // refused at the flag, nothing stored.
+    let mut odd = shown.clone();
+    odd["name"] = json!("Odd");
+    odd["configurations"][0]["rooms"][0]["surface"][0]["poi"][0]["footprint"] =
+        json!({"width": 0.3, "depth": 0.3});
+    let r = t.admin_post("/api/v1/worlds", odd).await;
+    assert_problem(&r, 422);
+    assert_eq!(
+        r.body["field"],
+        "/configurations/0/rooms/0/surface/0/poi/0/footprint_defaulted"
+    );
+    let mut odd = thesis_world();
+    odd["name"] = json!("Odd");
+    odd["rooms"][0]["surface"][0]["footprint"] = json!({"width": 2.0, "depth": 1.0});
+    odd["rooms"][0]["surface"][0]["footprint_defaulted"] = json!(true);
+    let r = t.admin_post("/api/v1/worlds", odd).await;
+    assert_problem(&r, 422);
+    assert_eq!(r.body["field"], "/rooms/0/surface/0/footprint_defaulted");
 
     // Bad thesis-format input names its field and stores nothing.
     let mut bad = thesis_world();
@@ -311,7 +390,12 @@ async fn thesis_worlds_post_and_round_trip(t: &TestApp) {
     assert_problem(&r, 422);
     assert_eq!(r.body["field"], "/configurations");
     let list = t.get("/api/v1/worlds?limit=500").await.text;
-    assert!(!list.contains("\"Bad\"") && !list.contains("\"Both\"") && !list.contains("\"Empty\""));
+    assert!(
+        !list.contains("\"Bad\"")
+            && !list.contains("\"Both\"")
+            && !list.contains("\"Empty\"")
+            && !list.contains("\"Odd\"")
+    );
 }
 
 both_backends!(

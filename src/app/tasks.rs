@@ -316,10 +316,18 @@ fn check_placement(
         ));
     };
     if !surface.footprint.contains(p.pose.x, p.pose.y) {
+        // A footprint the world never gave is the service's default: say so, so the
+        // refusal is not read as a fact about the world.
+        let whose = if surface.footprint_defaulted {
+            "a default: the world gave no footprint for this surface"
+        } else {
+            "as the world gives it"
+        };
         return Err(AppError::invalid(
             format!("{field}pose"),
             format!(
-                "({}, {}) is off the {:?} footprint ({} × {} m, centred on the surface frame)",
+                "({}, {}) is off the {:?} footprint ({} × {} m, {whose}; centred on the \
+                 surface frame)",
                 p.pose.x, p.pose.y, p.surface, surface.footprint.width, surface.footprint.depth
             ),
         ));

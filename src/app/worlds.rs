@@ -10,12 +10,14 @@ use std::collections::HashSet;
 use utoipa::ToSchema;
 
 /// Footprint of a surface posted without one (thesis §4.2.2 gives none): 1 m × 1 m. The
-/// placement check of a crowd placement (it must lie on its surface) uses it.
+/// placement check of a crowd placement (it must lie on its surface) uses it and says so
+/// when it refuses a placement; the surface is marked `footprint_defaulted`.
 pub const DEFAULT_SURFACE_FOOTPRINT: Footprint = Footprint {
     width: 1.0,
     depth: 1.0,
 };
-/// Footprint of a POI posted without one: 0.1 m × 0.1 m (only drawn; no check uses it).
+/// Footprint of a POI posted without one: 0.1 m × 0.1 m (only drawn; no check uses it);
+/// the POI is marked `footprint_defaulted`.
 pub const DEFAULT_POI_FOOTPRINT: Footprint = Footprint {
     width: 0.1,
     depth: 0.1,
@@ -36,9 +38,14 @@ pub struct PoiInput {
     pub poi_type: Option<String>,
     /// Pose in the surface frame.
     pub position: Pose,
-    /// Default 0.1 m × 0.1 m.
+    /// Default 0.1 m × 0.1 m (then marked `footprint_defaulted`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub footprint: Option<Footprint>,
+    /// As `GET` returns it: true when the footprint is the default because the world gave
+    /// none. Posted back with the default footprint (or none) it keeps that meaning; with
+    /// any other footprint it is refused as a contradiction.
+    #[serde(default)]
+    pub footprint_defaulted: bool,
 }
 
 /// A surface as the thesis writes it; `footprint` optional.
@@ -47,9 +54,15 @@ pub struct SurfaceInput {
     pub name: String,
     /// Pose in the room frame.
     pub position: Pose,
-    /// Default 1 m × 1 m; crowd placements must lie on it.
+    /// Default 1 m × 1 m (then marked `footprint_defaulted`); crowd placements must lie
+    /// on it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub footprint: Option<Footprint>,
+    /// As `GET` returns it: true when the footprint is the default because the world gave
+    /// none. Posted back with the default footprint (or none) it keeps that meaning; with
+    /// any other footprint it is refused as a contradiction.
+    #[serde(default)]
+    pub footprint_defaulted: bool,
     #[serde(default)]
     pub poi: Vec<PoiInput>,
 }
@@ -66,32 +79,75 @@ pub struct RoomInput {
     pub surface: Vec<SurfaceInput>,
 }
 
+/// The footprint to store and whether it is the default: none given (or the default given
+/// back with `footprint_defaulted`) is the default; `footprint_defaulted` with another
+/// footprint is refused at `at/footprint_defaulted`.
+fn resolve_footprint(
+    at: &str,
+    given: Option<Footprint>,
+    defaulted: bool,
+    default: Footprint,
+    what: &str,
+) -> AppResult<(Footprint, bool)> {
+    match given {
+        None => Ok((default, true)),
+        Some(f) if defaulted && f != default => Err(AppError::invalid(
+            format!("{at}/footprint_defaulted"),
+            format!(
+                "is true but the footprint ({} × {} m) is not the {what} default ({} × {} m): \
+                 leave `footprint_defaulted` out to give this footprint, or leave the \
+                 footprint out to use the default",
+                f.width, f.depth, default.width, default.depth
+            ),
+        )),
+        Some(f) => Ok((f, defaulted)),
+    }
+}
+
 impl RoomInput {
-    fn into_room(self) -> Room {
-        Room {
+    /// The stored room; `at` is the JSON pointer of this room in the request.
+    fn into_room(self, at: &str) -> AppResult<Room> {
+        let mut surfaces = Vec::with_capacity(self.surface.len());
+        for (si, s) in self.surface.into_iter().enumerate() {
+            let sat = format!("{at}/surface/{si}");
+            let (footprint, footprint_defaulted) = resolve_footprint(
+                &sat,
+                s.footprint,
+                s.footprint_defaulted,
+                DEFAULT_SURFACE_FOOTPRINT,
+                "surface",
+            )?;
+            let mut poi = Vec::with_capacity(s.poi.len());
+            for (pi, p) in s.poi.into_iter().enumerate() {
+                let (footprint, footprint_defaulted) = resolve_footprint(
+                    &format!("{sat}/poi/{pi}"),
+                    p.footprint,
+                    p.footprint_defaulted,
+                    DEFAULT_POI_FOOTPRINT,
+                    "POI",
+                )?;
+                poi.push(Poi {
+                    name: p.name,
+                    poi_type: p.poi_type.unwrap_or_else(|| DEFAULT_POI_TYPE.into()),
+                    position: p.position,
+                    footprint,
+                    footprint_defaulted,
+                });
+            }
+            surfaces.push(Surface {
+                name: s.name,
+                position: s.position,
+                footprint,
+                footprint_defaulted,
+                poi,
+            });
+        }
+        Ok(Room {
             name: self.name,
             position: self.position,
             footprint: self.footprint,
-            surface: self
-                .surface
-                .into_iter()
-                .map(|s| Surface {
-                    name: s.name,
-                    position: s.position,
-                    footprint: s.footprint.unwrap_or(DEFAULT_SURFACE_FOOTPRINT),
-                    poi: s
-                        .poi
-                        .into_iter()
-                        .map(|p| Poi {
-                            name: p.name,
-                            poi_type: p.poi_type.unwrap_or_else(|| DEFAULT_POI_TYPE.into()),
-                            position: p.position,
-                            footprint: p.footprint.unwrap_or(DEFAULT_POI_FOOTPRINT),
-                        })
-                        .collect(),
-                })
-                .collect(),
-        }
+            surface: surfaces,
+        })
     }
 }
 
@@ -104,9 +160,16 @@ pub struct NewConfiguration {
 }
 
 impl NewConfiguration {
-    fn layout(self) -> (String, Layout) {
-        let rooms = self.rooms.into_iter().map(RoomInput::into_room).collect();
-        (self.name, Layout { rooms })
+    /// The name and the stored layout; `at` is the JSON pointer of this configuration in
+    /// the request (`""` when its `rooms` are the body's).
+    fn layout(self, at: &str) -> AppResult<(String, Layout)> {
+        let rooms = self
+            .rooms
+            .into_iter()
+            .enumerate()
+            .map(|(ri, r)| r.into_room(&format!("{at}/rooms/{ri}")))
+            .collect::<AppResult<_>>()?;
+        Ok((self.name, Layout { rooms }))
     }
 }
 
@@ -181,14 +244,19 @@ impl App {
                 let name = w
                     .name
                     .ok_or_else(|| AppError::invalid("/name", "a world needs a name"))?;
-                (name, c.into_iter().map(NewConfiguration::layout).collect())
+                let c = c
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, c)| c.layout(&format!("/configurations/{i}")))
+                    .collect::<AppResult<_>>()?;
+                (name, c)
             }
             (None, Some(rooms)) => {
                 let (_, layout) = NewConfiguration {
                     name: DEFAULT_CONFIGURATION.into(),
                     rooms,
                 }
-                .layout();
+                .layout("")?;
                 let name = match w.name {
                     Some(n) => n,
                     None => default_world_name(&layout)?,
@@ -264,7 +332,7 @@ impl App {
         world_id: i64,
         c: NewConfiguration,
     ) -> AppResult<ConfigurationRecord> {
-        let (cname, layout) = c.layout();
+        let (cname, layout) = c.layout("")?;
         name("name", &cname)?;
         validate::layout("", &layout)?;
         Ok(self

@@ -33,6 +33,10 @@ pub struct Poi {
     /// Pose in the surface frame.
     pub position: Pose,
     pub footprint: Footprint,
+    /// True when the world gave no footprint and `footprint` is the service's default
+    /// (the thesis's world JSON, §4.2.2, has none); left out when false.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub footprint_defaulted: bool,
 }
 
 /// A placement location (a counter top, a table).
@@ -43,6 +47,10 @@ pub struct Surface {
     /// Pose in the room frame.
     pub position: Pose,
     pub footprint: Footprint,
+    /// True when the world gave no footprint and `footprint` is the service's default
+    /// (the thesis's world JSON, §4.2.2, has none); left out when false.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub footprint_defaulted: bool,
     #[serde(default)]
     pub poi: Vec<Poi>,
 }
@@ -111,6 +119,10 @@ pub struct TaskItem {
     pub item: String,
     #[serde(default = "one")]
     pub count: u32,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 fn one() -> u32 {

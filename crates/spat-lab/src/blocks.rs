@@ -41,6 +41,7 @@ pub fn world_layouts() -> BTreeMap<i64, Layout> {
                     width: 4.0,
                     depth: 4.0,
                 },
+                footprint_defaulted: false,
                 poi: vec![],
             }],
         }],

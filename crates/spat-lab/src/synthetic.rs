@@ -34,6 +34,7 @@ pub fn layouts() -> BTreeMap<i64, Layout> {
                     width: 0.45,
                     depth: 0.45,
                 },
+                footprint_defaulted: false,
             };
             let table = Surface {
                 name: "Dining Table".into(),
@@ -42,6 +43,7 @@ pub fn layouts() -> BTreeMap<i64, Layout> {
                     width: 1.6,
                     depth: 1.0,
                 },
+                footprint_defaulted: false,
                 // Chair frames: x points into the table.
                 poi: vec![
                     chair(1, -0.4, -0.5, PI / 2.0),
@@ -57,6 +59,7 @@ pub fn layouts() -> BTreeMap<i64, Layout> {
                     width: 2.0,
                     depth: 0.6,
                 },
+                footprint_defaulted: false,
                 poi: vec![],
             };
             let coffee = Surface {
@@ -66,6 +69,7 @@ pub fn layouts() -> BTreeMap<i64, Layout> {
                     width: 1.0,
                     depth: 0.6,
                 },
+                footprint_defaulted: false,
                 poi: vec![],
             };
             let room = Room {

@@ -733,6 +733,7 @@ fn ties_follow_the_documented_order() {
                 name: "Sink Unit".into(),
                 position: Pose::new(1.0, 2.0, 0.3),
                 footprint: fp,
+                footprint_defaulted: false,
                 poi: vec![Poi {
                     name: "Sink Tub".into(),
                     poi_type: "Sink".into(),
@@ -741,6 +742,7 @@ fn ties_follow_the_documented_order() {
                         width: 0.4,
                         depth: 0.4,
                     },
+                    footprint_defaulted: false,
                 }],
             }],
         }],

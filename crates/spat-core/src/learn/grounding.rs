@@ -237,6 +237,7 @@ mod tests {
                 width: 0.4,
                 depth: 0.4,
             },
+            footprint_defaulted: false,
         }
     }
 
@@ -249,6 +250,7 @@ mod tests {
                 width: 1.0,
                 depth: 1.0,
             },
+            footprint_defaulted: false,
             poi,
         };
         Layout {

@@ -1,4 +1,4 @@
-//! `spat eval kselect` (and `kselect-full`): how well each K method of
+//! `spat eval kselect` (and `kselect-small`, `kselect-wide`, `kselect-full`): how well each K method of
 //! [`spat_core::learn::KMethod`] finds the clusters that generated a dataset.
 //!
 //! A grid of placement-like datasets with known truth: K ∈ {1, 2, 3, 5} Gaussian clusters
@@ -8,7 +8,8 @@
 //! recovered, how often reruns with other seeds (other partitions, other EM starts)
 //! choose the same K, the held-out log-likelihood per point on fresh points beside the
 //! generating density's, and the time. The default grid (N = 100, 1 000, 10 000) runs in
-//! a few minutes; `kselect-full` adds N = 100 000 and more reruns.
+//! a few minutes; `kselect-wide` adds N = 100 000, `kselect-full` also both θ placements
+//! per dataset and four reruns.
 
 use super::EvalOptions;
 use serde::Serialize;
@@ -197,6 +198,9 @@ pub enum GridSize {
     Small,
     /// N = 100, 1 000, 10 000, two reruns (`spat eval kselect`).
     Default,
+    /// The default grid's datasets and two more sizes' worth: N = 100 … 100 000, two
+    /// reruns (`spat eval kselect-wide`; its first 72 datasets are the default grid's).
+    Wide,
     /// N up to 100 000, both θ placements, four reruns (`spat eval kselect-full`).
     Full,
 }
@@ -207,6 +211,7 @@ fn grid(size: GridSize, seed: u64, seeds: usize) -> (Vec<Case>, usize) {
     let sizes: &[usize] = match size {
         GridSize::Small => &[100, 1_000],
         GridSize::Default => &[100, 1_000, 10_000],
+        GridSize::Wide => &[100, 1_000, 10_000, 100_000],
         GridSize::Full => &[100, 1_000, 10_000, 100_000],
     };
     let mut cases = Vec::new();
@@ -241,7 +246,7 @@ fn grid(size: GridSize, seed: u64, seeds: usize) -> (Vec<Case>, usize) {
     }
     let reruns = match size {
         GridSize::Small => 1,
-        GridSize::Default => 2,
+        GridSize::Default | GridSize::Wide => 2,
         GridSize::Full => 4,
     };
     (cases, reruns)
@@ -270,7 +275,8 @@ fn run_case(case: &Case, methods: &[Variant], reruns: usize) -> CaseResult {
             let seconds = t.elapsed().as_secs_f64();
             let rerun_k = (1..=reruns as u64)
                 .map(|r| {
-                    let s = case.seed ^ r.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+                    // Within 0..=2^63 − 1, the range a task seed may take.
+                    let s = (case.seed ^ r.wrapping_mul(0x9E37_79B9_7F4A_7C15)) & (i64::MAX as u64);
                     select_and_fit(&points, &params(s), s)
                         .map(|(sel, _)| sel.k)
                         .unwrap_or(0)
@@ -296,6 +302,8 @@ fn run_case(case: &Case, methods: &[Variant], reruns: usize) -> CaseResult {
 fn run_all(cases: &[Case], methods: &[Variant], reruns: usize, threads: usize) -> Vec<CaseResult> {
     use std::sync::Mutex;
     use std::sync::atomic::{AtomicUsize, Ordering};
+    // One line per finished dataset on stderr with `SPAT_KSELECT_PROGRESS` set (long runs).
+    let progress = std::env::var_os("SPAT_KSELECT_PROGRESS").is_some();
     let next = AtomicUsize::new(0);
     let out: Mutex<Vec<Option<CaseResult>>> = Mutex::new(vec![None; cases.len()]);
     std::thread::scope(|s| {
@@ -307,6 +315,22 @@ fn run_all(cases: &[Case], methods: &[Variant], reruns: usize, threads: usize) -
                         break;
                     }
                     let r = run_case(&cases[i], methods, reruns);
+                    if progress {
+                        let ks: Vec<String> = r
+                            .outcomes
+                            .iter()
+                            .map(|o| format!("{} K={} reruns={:?} {:.2}s", o.method, o.k, o.rerun_k, o.seconds))
+                            .collect();
+                        eprintln!(
+                            "case {i}: true K={} noise={} n={} loose={} near_pi={}: {}",
+                            r.case.k,
+                            r.case.noise,
+                            r.case.n,
+                            r.case.loose,
+                            r.case.near_pi,
+                            ks.join("; ")
+                        );
+                    }
                     out.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(r);
                 }
             });
@@ -514,7 +538,7 @@ mod tests {
     }
 
     /// Variants from `SPAT_KSELECT_VARIANTS` (`name=json-params;…`), on the grid of
-    /// `SPAT_KSELECT_GRID` (small, default, full): for trying K methods by hand.
+    /// `SPAT_KSELECT_GRID` (small, default, wide, full): for trying K methods by hand.
     #[test]
     #[ignore = "exploration"]
     fn print_variants() {
@@ -535,6 +559,7 @@ mod tests {
         let size = match std::env::var("SPAT_KSELECT_GRID").as_deref() {
             Ok("full") => GridSize::Full,
             Ok("default") => GridSize::Default,
+            Ok("wide") => GridSize::Wide,
             _ => GridSize::Small,
         };
         let opts = EvalOptions {

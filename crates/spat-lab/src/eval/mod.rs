@@ -17,7 +17,7 @@ pub struct EvalOptions {
 }
 
 /// Every experiment [`run`] knows, in the order the CLI lists them.
-pub const EXPERIMENTS: [&str; 8] = [
+pub const EXPERIMENTS: [&str; 9] = [
     "tower",
     "pyramid",
     "household",
@@ -25,6 +25,7 @@ pub const EXPERIMENTS: [&str; 8] = [
     "mobility",
     "kselect-small",
     "kselect",
+    "kselect-wide",
     "kselect-full",
 ];
 
@@ -36,6 +37,7 @@ pub fn run(name: &str, opts: &EvalOptions) -> anyhow::Result<String> {
         "apartment" | "mobility" => search_eval::run(name, opts),
         "kselect-small" => kselect::run(kselect::GridSize::Small, opts),
         "kselect" => kselect::run(kselect::GridSize::Default, opts),
+        "kselect-wide" => kselect::run(kselect::GridSize::Wide, opts),
         "kselect-full" => kselect::run(kselect::GridSize::Full, opts),
         other => anyhow::bail!(
             "unknown experiment {other:?}: choose one of {}",

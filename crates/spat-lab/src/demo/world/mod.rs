@@ -91,6 +91,7 @@ fn poi(name: &str, poi_type: &str, x: f64, y: f64, theta: f64, footprint: Footpr
         poi_type: poi_type.to_string(),
         position: Pose::new(x, y, theta),
         footprint,
+        footprint_defaulted: false,
     }
 }
 
@@ -368,6 +369,7 @@ fn build_configurations(specs: &[RoomSpec]) -> Vec<Layout> {
                                 name: s.name.to_string(),
                                 position,
                                 footprint: s.footprint,
+                                footprint_defaulted: false,
                                 poi: s.poi.clone(),
                             })
                             .collect(),
