@@ -319,7 +319,12 @@ fn run_all(cases: &[Case], methods: &[Variant], reruns: usize, threads: usize) -
                         let ks: Vec<String> = r
                             .outcomes
                             .iter()
-                            .map(|o| format!("{} K={} reruns={:?} {:.2}s", o.method, o.k, o.rerun_k, o.seconds))
+                            .map(|o| {
+                                format!(
+                                    "{} K={} reruns={:?} {:.2}s",
+                                    o.method, o.k, o.rerun_k, o.seconds
+                                )
+                            })
                             .collect();
                         eprintln!(
                             "case {i}: true K={} noise={} n={} loose={} near_pi={}: {}",
