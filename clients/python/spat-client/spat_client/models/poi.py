@@ -8,6 +8,7 @@ from attrs import field as _attrs_field
 
 from ..types import UNSET, Unset
 
+from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
@@ -32,12 +33,16 @@ class Poi:
             name (str): Unique within the configuration, e.g. `"Chair 2"`.
             position (Pose): A planar pose: position in metres and heading in radians, relative to a parent frame.
             type_ (str): The POI type datasets are built over, e.g. `"Chair"` (thesis Alg. 2 lines 11–15).
+            footprint_defaulted (bool | Unset): True when the world gave no footprint and `footprint` is the service's
+                default
+                (the thesis's world JSON, §4.2.2, has none); left out when false.
      """
 
     footprint: Footprint
     name: str
     position: Pose
     type_: str
+    footprint_defaulted: bool | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
 
@@ -55,6 +60,8 @@ class Poi:
 
         type_ = self.type_
 
+        footprint_defaulted = self.footprint_defaulted
+
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
@@ -64,6 +71,8 @@ class Poi:
             "position": position,
             "type": type_,
         })
+        if footprint_defaulted is not UNSET:
+            field_dict["footprint_defaulted"] = footprint_defaulted
 
         return field_dict
 
@@ -88,11 +97,14 @@ class Poi:
 
         type_ = d.pop("type")
 
+        footprint_defaulted = d.pop("footprint_defaulted", UNSET)
+
         poi = cls(
             footprint=footprint,
             name=name,
             position=position,
             type_=type_,
+            footprint_defaulted=footprint_defaulted,
         )
 
 

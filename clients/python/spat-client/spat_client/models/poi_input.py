@@ -32,12 +32,17 @@ class PoiInput:
             name (str):
             position (Pose): A planar pose: position in metres and heading in radians, relative to a parent frame.
             footprint (Footprint | None | Unset):
+            footprint_defaulted (bool | Unset): As `GET` returns it: true when the footprint is the default because the
+                world gave
+                none. Posted back with the default footprint (or none) it keeps that meaning; with
+                any other footprint it is refused as a contradiction.
             type_ (None | str | Unset): The POI type datasets are built over (default `poi`).
      """
 
     name: str
     position: Pose
     footprint: Footprint | None | Unset = UNSET
+    footprint_defaulted: bool | Unset = UNSET
     type_: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -60,6 +65,8 @@ class PoiInput:
         else:
             footprint = self.footprint
 
+        footprint_defaulted = self.footprint_defaulted
+
         type_: None | str | Unset
         if isinstance(self.type_, Unset):
             type_ = UNSET
@@ -75,6 +82,8 @@ class PoiInput:
         })
         if footprint is not UNSET:
             field_dict["footprint"] = footprint
+        if footprint_defaulted is not UNSET:
+            field_dict["footprint_defaulted"] = footprint_defaulted
         if type_ is not UNSET:
             field_dict["type"] = type_
 
@@ -114,6 +123,8 @@ class PoiInput:
         footprint = _parse_footprint(d.pop("footprint", UNSET))
 
 
+        footprint_defaulted = d.pop("footprint_defaulted", UNSET)
+
         def _parse_type_(data: object) -> None | str | Unset:
             if data is None:
                 return data
@@ -128,6 +139,7 @@ class PoiInput:
             name=name,
             position=position,
             footprint=footprint,
+            footprint_defaulted=footprint_defaulted,
             type_=type_,
         )
 

@@ -33,12 +33,16 @@ class Surface:
                 y.
             name (str): Unique within the configuration, e.g. `"Dining Table"`.
             position (Pose): A planar pose: position in metres and heading in radians, relative to a parent frame.
+            footprint_defaulted (bool | Unset): True when the world gave no footprint and `footprint` is the service's
+                default
+                (the thesis's world JSON, §4.2.2, has none); left out when false.
             poi (list[Poi] | Unset):
      """
 
     footprint: Footprint
     name: str
     position: Pose
+    footprint_defaulted: bool | Unset = UNSET
     poi: list[Poi] | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -55,6 +59,8 @@ class Surface:
         name = self.name
 
         position = self.position.to_dict()
+
+        footprint_defaulted = self.footprint_defaulted
 
         poi: list[dict[str, Any]] | Unset = UNSET
         if not isinstance(self.poi, Unset):
@@ -73,6 +79,8 @@ class Surface:
             "name": name,
             "position": position,
         })
+        if footprint_defaulted is not UNSET:
+            field_dict["footprint_defaulted"] = footprint_defaulted
         if poi is not UNSET:
             field_dict["poi"] = poi
 
@@ -98,6 +106,8 @@ class Surface:
 
 
 
+        footprint_defaulted = d.pop("footprint_defaulted", UNSET)
+
         _poi = d.pop("poi", UNSET)
         poi: list[Poi] | Unset = UNSET
         if _poi is not UNSET:
@@ -114,6 +124,7 @@ class Surface:
             footprint=footprint,
             name=name,
             position=position,
+            footprint_defaulted=footprint_defaulted,
             poi=poi,
         )
 

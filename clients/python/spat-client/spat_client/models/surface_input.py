@@ -32,12 +32,17 @@ class SurfaceInput:
             name (str):
             position (Pose): A planar pose: position in metres and heading in radians, relative to a parent frame.
             footprint (Footprint | None | Unset):
+            footprint_defaulted (bool | Unset): As `GET` returns it: true when the footprint is the default because the
+                world gave
+                none. Posted back with the default footprint (or none) it keeps that meaning; with
+                any other footprint it is refused as a contradiction.
             poi (list[PoiInput] | Unset):
      """
 
     name: str
     position: Pose
     footprint: Footprint | None | Unset = UNSET
+    footprint_defaulted: bool | Unset = UNSET
     poi: list[PoiInput] | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -61,6 +66,8 @@ class SurfaceInput:
         else:
             footprint = self.footprint
 
+        footprint_defaulted = self.footprint_defaulted
+
         poi: list[dict[str, Any]] | Unset = UNSET
         if not isinstance(self.poi, Unset):
             poi = []
@@ -79,6 +86,8 @@ class SurfaceInput:
         })
         if footprint is not UNSET:
             field_dict["footprint"] = footprint
+        if footprint_defaulted is not UNSET:
+            field_dict["footprint_defaulted"] = footprint_defaulted
         if poi is not UNSET:
             field_dict["poi"] = poi
 
@@ -119,6 +128,8 @@ class SurfaceInput:
         footprint = _parse_footprint(d.pop("footprint", UNSET))
 
 
+        footprint_defaulted = d.pop("footprint_defaulted", UNSET)
+
         _poi = d.pop("poi", UNSET)
         poi: list[PoiInput] | Unset = UNSET
         if _poi is not UNSET:
@@ -135,6 +146,7 @@ class SurfaceInput:
             name=name,
             position=position,
             footprint=footprint,
+            footprint_defaulted=footprint_defaulted,
             poi=poi,
         )
 
