@@ -424,6 +424,11 @@ impl ObservationModel for BatchModel {
         for o in &input.fresh {
             let surface = o.snapshot.surface.as_str();
             if late_surfaces.contains(surface) {
+                // Its surface is rebuilt below; the environment's gap statistics still
+                // take its time here, in batch order, unless they are rebuilt too.
+                if !gaps_late {
+                    stats.gaps.record(o.snapshot.observed_at);
+                }
                 continue;
             }
             let pairs = by_surface.entry(surface.to_string()).or_default();

@@ -709,8 +709,20 @@ proptest! {
         prop_assert_eq!(fa.selection.k, fb.selection.k);
         prop_assert!(rel_close(ma.pi, mb.pi), "π {} vs {}", ma.pi, mb.pi);
         prop_assert!((ma.psi - mb.psi).abs() < 1e-9, "ψ {} vs {}", ma.psi, mb.psi);
-        prop_assert_eq!(fa.labels, fb.labels);
+        // The same partition; which component is numbered first may differ (the order of
+        // components is not a property of the fit).
+        prop_assert!(same_partition(&fa.labels, &fb.labels), "labels {:?} vs {:?}", fa.labels, fb.labels);
     }
+}
+
+/// Whether two labelings name the same partition of the points (equal up to renaming).
+fn same_partition(a: &[usize], b: &[usize]) -> bool {
+    use std::collections::HashMap;
+    let (mut ab, mut ba) = (HashMap::new(), HashMap::new());
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| *ab.entry(*x).or_insert(*y) == *y && *ba.entry(*y).or_insert(*x) == *x)
 }
 
 /// A world whose one surface carries one POI at a fixed offset: D(item | surface) and
