@@ -25,8 +25,12 @@ pub fn train_task(
     params: &LearnParams,
 ) -> Result<Trained, String> {
     let start = std::time::Instant::now();
-    let mut template =
-        spat_core::learn::train(placements, layouts, params).map_err(|e| e.to_string())?;
+    // Every core of the machine: measured on the idle 2-core machine, Alg. 1 on one
+    // dataset took 0.50 s on two threads against 0.79 s on one (10 000 points;
+    // bench/RESULTS-learn.md). The template is the same for any thread count.
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut template = spat_core::learn::train_with_threads(placements, layouts, params, threads)
+        .map_err(|e| e.to_string())?;
     let k_selection = crate::app::learning::selections(&template.datasets);
     let datasets = std::mem::take(&mut template.datasets);
     let datasets_json = serde_json::to_string(&DatasetsDoc {
