@@ -689,3 +689,63 @@ fn duplicate_items_in_a_snapshot_count_once() {
     assert_eq!(a.pairs, b.pairs);
     assert_eq!(a.pair("cup", "t").unwrap().observations, 1);
 }
+
+/// The presence runs ([`PairState::runs`]): `[t_s, t_l, learned]` of each removal, the
+/// track-only ones marked, at most [`model::RUNS_KEPT`] (the oldest dropped), and — being
+/// local to the surface — rebuilt exactly from a shuffled history with late snapshots.
+#[test]
+fn presence_runs_are_learned_capped_and_replayed_exactly() {
+    let surfaces = ["a", "b"];
+    let mut snaps = Vec::new();
+    for k in 0..(model::RUNS_KEPT as i64 + 20) {
+        let t = k * 100;
+        snaps.push((snap("a", t, &["cup"]), UpdateMode::Learn));
+        snaps.push((snap("a", t + 10, &["cup"]), UpdateMode::Learn));
+        let mode = if k % 5 == 4 {
+            UpdateMode::TrackOnly
+        } else {
+            UpdateMode::Learn
+        };
+        snaps.push((snap("b", t + 30, &["cup"]), mode));
+        snaps.push((snap("a", t + 30, &[]), mode));
+        snaps.push((snap("b", t + 60, &[]), UpdateMode::Learn));
+    }
+    let sampler = SeededSampler { seed: 7 };
+    let mut ordered = env1(&surfaces);
+    for (sn, mode) in &snaps {
+        ordered.ingest_with(sn, &sampler, *mode).unwrap();
+    }
+    let a = ordered.pair("cup", "a").unwrap();
+    assert_eq!(a.runs.len(), model::RUNS_KEPT);
+    let last = *a.runs.last().unwrap();
+    let k = model::RUNS_KEPT as i64 + 19;
+    assert_eq!(last, [k * 100 * M, (k * 100 + 10) * M, 1]);
+    // Every fifth removal from a was only tracked: kept, marked not learned.
+    assert!(
+        a.runs
+            .iter()
+            .all(|r| ((r[0] / M / 100) % 5 != 4) == (r[2] == 1))
+    );
+    let n = snaps.len() / 5;
+    assert_eq!(a.removals as usize, n - n / 5);
+    let b = ordered.pair("cup", "b").unwrap();
+    assert!(b.runs.iter().all(|r| r[1] - r[0] == 0));
+    let mut shuffled = snaps.clone();
+    crate::rng::SplitMix64::new(3).shuffle(&mut shuffled);
+    let mut late = env1(&surfaces);
+    late.keep_history();
+    for (sn, mode) in &shuffled {
+        assert!(late.ingest_with(sn, &sampler, *mode).unwrap().applied);
+    }
+    for s in surfaces {
+        assert_eq!(ordered.pair("cup", s), late.pair("cup", s));
+    }
+    let json = serde_json::to_string(a).unwrap();
+    let back: PairState = serde_json::from_str(&json).unwrap();
+    assert_eq!(&back, a);
+    // A pair stored before the field existed reads with no runs.
+    let mut v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    v.as_object_mut().unwrap().remove("runs");
+    let old: PairState = serde_json::from_value(v).unwrap();
+    assert!(old.runs.is_empty());
+}

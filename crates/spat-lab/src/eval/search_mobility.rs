@@ -301,44 +301,77 @@ pub(crate) mod explore {
     /// `bench/RESULTS-search.md`).
     pub(crate) fn variants() -> Vec<(String, RoutineParams)> {
         let d = RoutineParams::DEFAULT;
-        vec![
-            ("routine (served)".into(), d),
-            (
-                "earlier reading (no posterior)".into(),
-                RoutineParams {
-                    posterior_unlearned: false,
-                    ..d
-                },
-            ),
-            (
-                "posterior also for learned pairs".into(),
-                RoutineParams {
-                    posterior_learned: true,
-                    ..d
-                },
-            ),
-            (
-                "flat hazard (hazard prior 1e9)".into(),
-                RoutineParams {
-                    hazard_prior: 1e9,
-                    ..d
-                },
-            ),
-            (
-                "Q prior weight 0.5".into(),
-                RoutineParams {
-                    prior_weight: 0.5,
-                    ..d
-                },
-            ),
-            (
-                "Q prior weight 8".into(),
-                RoutineParams {
-                    prior_weight: 8.0,
-                    ..d
-                },
-            ),
-        ]
+        let mut v: Vec<(String, RoutineParams)> = vec![("routine (served)".into(), d)];
+        let only = std::env::var("SPAT_VARIANTS").unwrap_or_default();
+        let with = |label: &str, f: &dyn Fn(&mut RoutineParams)| {
+            let mut p = d;
+            f(&mut p);
+            (label.to_string(), p)
+        };
+        let extra: Vec<(String, RoutineParams)> = vec![
+            with("unlearned prior: median mu", &|p| p.prior_quantile = 0.5),
+            with("unlearned prior: lower quartile mu", &|p| {
+                p.prior_quantile = 0.25
+            }),
+            with("transitions s->s' Q 0.2", &|p| {
+                p.trans_weight = 0.2;
+                p.analog_tracked = true;
+            }),
+            with("transitions s->s' Q 0.3", &|p| {
+                p.trans_weight = 0.3;
+                p.analog_tracked = true;
+            }),
+            with("transitions Q 0.3, learned runs only", &|p| {
+                p.trans_weight = 0.3
+            }),
+            with("median prior + transitions Q 0.2", &|p| {
+                p.prior_quantile = 0.5;
+                p.trans_weight = 0.2;
+                p.analog_tracked = true;
+            }),
+            with("median prior + transitions Q 0.3", &|p| {
+                p.prior_quantile = 0.5;
+                p.trans_weight = 0.3;
+                p.analog_tracked = true;
+            }),
+            with("time-of-day analogue Q 0.5", &|p| {
+                p.analog_weight = 0.5;
+                p.analog_nearest = true;
+                p.analog_tracked = true;
+            }),
+            with("time-of-day analogue final 0.3", &|p| {
+                p.analog_final = 0.3;
+                p.analog_nearest = true;
+                p.analog_tracked = true;
+            }),
+            with("elapsed-time analogue final 0.7", &|p| {
+                p.elapsed_final = 0.7;
+                p.analog_nearest = true;
+                p.analog_tracked = true;
+            }),
+            with("elapsed-time analogue Q 0.8 (prev, tod 0.2)", &|p| {
+                p.elapsed_q = 0.8;
+                p.elapsed_other_prev = 0.2;
+                p.elapsed_other_tod = 0.2;
+                p.analog_nearest = true;
+                p.analog_tracked = true;
+            }),
+            with("stay calibrated on itinerary (c = 3)", &|p| {
+                p.stay_pseudo = 3.0;
+                p.analog_nearest = true;
+                p.analog_tracked = true;
+            }),
+        ];
+        v.extend(
+            extra
+                .into_iter()
+                .enumerate()
+                .filter(|(i, _)| {
+                    only.is_empty() || only.split(',').any(|x| x.parse() == Ok(*i + 1))
+                })
+                .map(|(_, x)| x),
+        );
+        v
     }
 
     #[test]
@@ -370,6 +403,136 @@ pub(crate) mod explore {
                 .map(|u| means[li][u] - means[0][u].max(means[1][u]))
                 .fold(f64::INFINITY, f64::min);
             println!("{l:<28} mean {m:6.2}  worst user vs max(LS,TPM) {worst:+.2}");
+        }
+    }
+
+    /// Where the served routine loses against Last Seen (and wins): per user, test fixes
+    /// split by whether the person stayed in the last-seen cell and by how often the true
+    /// cell was seen while learning (`SPAT_SEEDS` trials, variant `SPAT_VARIANT` of
+    /// [`variants`], default the served one).
+    #[test]
+    #[ignore]
+    fn explore_mobility_errors() {
+        let n: u64 = std::env::var("SPAT_SEEDS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(3);
+        let vi: usize = std::env::var("SPAT_VARIANT")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0);
+        let prm = variants()[vi].1;
+        println!("variant {}", variants()[vi].0);
+        for p in mobility_users() {
+            let cells = discretise(&trajectory(&p, 1), 10);
+            let mut c = [0u64; 9];
+            for trial_seed in 1..=n {
+                let mut rng = spat_core::rng::SplitMix64::derive(trial_seed, b"mobility-sample");
+                let mut idx: Vec<usize> = (0..cells.len()).collect();
+                rng.shuffle(&mut idx);
+                let n_train = cells.len() / 10;
+                let n_test = (cells.len() - n_train) / 10;
+                let mut events: Vec<(usize, bool)> = idx[..n_train]
+                    .iter()
+                    .map(|&i| (i, true))
+                    .chain(idx[n_train..n_train + n_test].iter().map(|&i| (i, false)))
+                    .collect();
+                events.sort_unstable();
+                let names: Vec<String> = (0..100).map(|c| format!("cell {c:02}")).collect();
+                let mut visited: Vec<usize> = cells.iter().map(|c| c.1).collect();
+                visited.sort_unstable();
+                visited.dedup();
+                let refs: Vec<&str> = visited.iter().map(|&c| names[c].as_str()).collect();
+                let mut env = Environment::new(trial_seed, &refs, Some(&["person"])).expect("grid");
+                let sampler = spat_core::search::SeededSampler { seed: trial_seed };
+                for (i, is_train) in events {
+                    let (t, cell) = cells[i];
+                    let mode = if is_train {
+                        UpdateMode::Learn
+                    } else {
+                        let truth = names[cell].as_str();
+                        let ls = env.best("person", t, Strategy::LastSeen, trial_seed);
+                        let r = argmax(&env, "person", t, &prm);
+                        let ls_ok = ls.as_deref() == Some(truth);
+                        let r_ok = r.as_deref() == Some(truth);
+                        let rare = env.pair("person", truth).map_or(0, |p| p.observations) < 5;
+                        c[8] += 1;
+                        match (r_ok, ls_ok) {
+                            (false, true) => c[0] += 1,
+                            (true, false) => {
+                                c[2] += 1;
+                                c[3] += rare as u64;
+                            }
+                            (false, false) => {
+                                c[5] += 1;
+                                c[6] += rare as u64;
+                                c[7] += env.pair("person", truth).is_none() as u64;
+                                if std::env::var("SPAT_DETAIL").is_ok() && !rare {
+                                    let obs = |s: Option<&str>| {
+                                        s.and_then(|s| env.pair("person", s))
+                                            .map_or(0, |p| p.observations)
+                                    };
+                                    let age = env
+                                        .pair("person", ls.as_deref().unwrap_or(""))
+                                        .map_or(0, |p| (p.last_seen - p.first_seen) / 60_000);
+                                    let since = env
+                                        .pair("person", ls.as_deref().unwrap_or(""))
+                                        .map_or(0, |p| (t - p.last_seen) / 60_000);
+                                    let lsp = env.pair("person", ls.as_deref().unwrap_or(""));
+                                    println!(
+                                        "  detail {}: truth obs {} | LS obs {} age {age} min, {since} min ago mu {:?} rem {} | R {} obs {}",
+                                        p.name,
+                                        obs(Some(truth)),
+                                        obs(ls.as_deref()),
+                                        lsp.map(|p| (p.mu / 60_000.0).round()),
+                                        lsp.map_or(0, |p| p.removals),
+                                        if r == ls { "=LS" } else { "other" },
+                                        obs(r.as_deref())
+                                    );
+                                }
+                                c[4] += env
+                                    .pair("person", truth)
+                                    .is_some_and(|p| p.observations == 0)
+                                    as u64;
+                            }
+                            _ => {}
+                        }
+                        UpdateMode::TrackOnly
+                    };
+                    let gone: Vec<String> = env
+                        .item_pairs("person")
+                        .filter(|p| p.present && p.surface != names[cell])
+                        .map(|p| p.surface.clone())
+                        .collect();
+                    let seen = Snapshot {
+                        surface: names[cell].clone(),
+                        time: t,
+                        items: vec!["person".into()],
+                    };
+                    env.ingest_with(&seen, &sampler, mode).expect("valid");
+                    for g in gone {
+                        let empty = Snapshot {
+                            surface: g,
+                            time: t,
+                            items: vec![],
+                        };
+                        env.ingest_with(&empty, &sampler, mode).expect("valid");
+                    }
+                }
+            }
+            let f = |x: u64| x as f64 / n as f64;
+            println!(
+                "{:<8} | R-wrong LS-right {:6.1} | R-right LS-wrong {:6.1} ({:5.1} rare) | both wrong {:6.1} ({:5.1} rare, {:5.1} never seen, {:5.1} only tracked) | tests {:6.1}",
+                p.name,
+                f(c[0]),
+                f(c[2]),
+                f(c[3]),
+                f(c[5]),
+                f(c[6]),
+                f(c[7]),
+                f(c[4]),
+                f(c[8])
+            );
         }
     }
 }
