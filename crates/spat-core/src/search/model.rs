@@ -92,20 +92,7 @@ pub struct PairState {
     /// model's time-of-day hazard ([`super::routine`]); empty until the first removal.
     #[serde(default)]
     pub left_tod: Vec<u32>,
-    /// The item's most recent finished presence runs on this surface, oldest first, at
-    /// most [`RUNS_KEPT`]: `[t_s, t_l, learned]` of each run whose end was detected —
-    /// `learned` 1 when the removal was folded into μ (Alg. 5's sampled removal or a robot
-    /// move), 0 when it was only tracked ([`super::UpdateMode::TrackOnly`]). Put side by
-    /// side over the item's pairs they give its recent itinerary, from which the routine
-    /// model reads where it went from where ([`super::routine`]). Local to the pair (one
-    /// surface's events), so replay stays exact; empty until the first removal.
-    #[serde(default)]
-    #[schema(value_type = Vec<Vec<i64>>)]
-    pub runs: Vec<[Millis; 3]>,
 }
-
-/// Presence runs kept per pair in [`PairState::runs`].
-pub const RUNS_KEPT: usize = 64;
 
 impl PairState {
     /// A pair first seen at `t`.
@@ -122,7 +109,6 @@ impl PairState {
             mu: f64::INFINITY,
             tod: Vec::new(),
             left_tod: Vec::new(),
-            runs: Vec::new(),
         }
     }
 
@@ -169,16 +155,6 @@ impl PairState {
             self.left_tod = vec![0; TOD_BINS];
         }
         self.left_tod[tod_bin(instant)] += 1;
-        self.push_run(true);
-    }
-
-    /// Keeps the run that just ended ([`PairState::runs`]).
-    pub(crate) fn push_run(&mut self, learned: bool) {
-        if self.runs.len() >= RUNS_KEPT {
-            self.runs.remove(0);
-        }
-        self.runs
-            .push([self.first_seen, self.last_seen, Millis::from(learned)]);
     }
 }
 

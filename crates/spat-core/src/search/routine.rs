@@ -14,9 +14,12 @@
 //!    removals). With a learned μ (Alg. 5), P_stay = exp(−g / μ): with a flat profile
 //!    exactly Eq. 7.3. Without one (μ = ∞: never seen to leave while learning, or seen
 //!    only in track-only mode) P_stay is the Bayesian predictive of [`stay_probability`]:
-//!    the exponential dwell of Eq. 7.2 with an unknown rate, a gamma prior at the item's
-//!    mean μ, updated by the current run's censored exposure t_l − t_s — an item seen
-//!    staying for hours stays, a single track-only sighting carries no dwell at all.
+//!    the exponential dwell of Eq. 7.2 with an unknown rate, a gamma prior at the
+//!    *median* of the item's finite μ ([`PRIOR_QUANTILE`]), updated by the current run's
+//!    censored exposure t_l − t_s — an item seen staying for hours stays, a single
+//!    track-only sighting carries no dwell at all, and a first sighting on a cell the
+//!    person only passes through is not held there by a few long stays elsewhere (the
+//!    mean μ the earlier reading used is dominated by them).
 //! 2. **Where it is otherwise.** Q(s) = where the item is seen at this time of day: the
 //!    smoothed sighting histogram of each surface at the query's bin, plus [`PRIOR_WEIGHT`]
 //!    pseudo-sightings spread like the item's all-day sightings. A time of day without any
@@ -35,7 +38,7 @@
 
 use std::collections::HashMap;
 
-use super::model::{Millis, PairState, RUNS_KEPT, TOD_BIN_MS, TOD_BINS, tod_bin};
+use super::model::{Millis, PairState, TOD_BIN_MS, TOD_BINS, tod_bin};
 use super::query::item_mean_mu;
 use super::update::SurfaceClock;
 
@@ -43,6 +46,9 @@ use super::update::SurfaceClock;
 pub const PRIOR_WEIGHT: f64 = 2.0;
 /// Pseudo-bins of the average removal rate in the time-of-day hazard.
 pub const HAZARD_PRIOR: f64 = 2.0;
+/// Quantile of the item's finite μ used as the dwell prior of a pair without a learned
+/// removal (the median).
+pub const PRIOR_QUANTILE: f64 = 0.5;
 /// Add-α smoothing of the all-day distribution.
 const ALPHA: f64 = 0.5;
 /// Kernel over a bin and its two neighbours (±15 min); a sighting in the bin counts 1.
@@ -135,35 +141,9 @@ pub struct RoutineParams {
     /// track-only mode): the posterior if true; if false the exponential with the item's
     /// longest finite μ (the earlier reading).
     pub posterior_unlearned: bool,
-    /// Weight of the itinerary analogue [`analog`] in Q (0: off).
-    pub analog_weight: f64,
-    /// Weight of the other day type (weekday vs weekend, UTC) in the analogue.
-    pub analog_daytype: f64,
-    /// Weight of the transition distribution [`transitions`] in Q (0: off).
-    pub trans_weight: f64,
-    /// Weight of the analogue mixed into the final distribution (0: off).
-    pub analog_final: f64,
-    /// The itinerary also uses runs whose end was only tracked (track-only mode).
-    pub analog_tracked: bool,
-    /// Between two runs, the itinerary places the item on the nearer one in time (else on
-    /// the earlier: where it was last seen).
-    pub analog_nearest: bool,
-    /// Weight of the elapsed-time analogue [`elapsed`] mixed into the final distribution.
-    pub elapsed_final: f64,
-    /// Weight of the elapsed-time analogue in Q.
-    pub elapsed_q: f64,
-    /// In the elapsed-time analogue, weight of a past run that came from another surface
-    /// than the current run did.
-    pub elapsed_other_prev: f64,
-    /// In the elapsed-time analogue, weight of a past run that ended more than 2 h of
-    /// time of day away from t_l.
-    pub elapsed_other_tod: f64,
-    /// "Still there" calibrated on the itinerary: with n earlier runs on s_l (weighted as
-    /// in [`elapsed`]) of which a share e still had the item on s_l the same time later,
-    /// P_stay ← (n·e + c·P_stay) / (n + c) with c this many pseudo-runs (0: off).
-    pub stay_pseudo: f64,
-    /// Prior μ of the dwell posterior of a pair without a learned removal: the item's mean
-    /// finite μ if negative, else this quantile of the item's finite μ (0.5: the median).
+    /// Prior μ (the gamma prior's scale β) of that posterior: the item's mean finite μ if
+    /// negative (the earlier reading), else this quantile of the item's finite μ (0.5:
+    /// the median).
     pub prior_quantile: f64,
 }
 
@@ -173,204 +153,14 @@ impl RoutineParams {
         hazard_prior: HAZARD_PRIOR,
         posterior_learned: false,
         posterior_unlearned: true,
-        analog_weight: 0.0,
-        analog_daytype: 1.0,
-        trans_weight: 0.0,
-        analog_final: 0.0,
-        analog_tracked: false,
-        analog_nearest: false,
-        elapsed_final: 0.0,
-        elapsed_q: 0.0,
-        elapsed_other_prev: 1.0,
-        elapsed_other_tod: 1.0,
-        stay_pseudo: 0.0,
-        prior_quantile: -1.0,
+        prior_quantile: PRIOR_QUANTILE,
     };
-}
-
-/// One presence run of the item's itinerary: [start, end] on surface index `k`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct Run {
-    start: Millis,
-    end: Millis,
-    k: usize,
-}
-
-/// The item's recent itinerary: every kept run ([`PairState::runs`]) and each pair's
-/// current (or last, unlearned) run, sorted by start; and the time from which it is
-/// complete (no pair has dropped an older run after it).
-fn itinerary(slots: &[Option<&PairState>], tracked: bool) -> (Vec<Run>, Millis) {
-    let mut runs = Vec::new();
-    let mut from = Millis::MIN;
-    for (k, p) in slots.iter().enumerate() {
-        let Some(p) = p else { continue };
-        for r in p.runs.iter().filter(|r| tracked || r[2] != 0) {
-            runs.push(Run {
-                start: r[0],
-                end: r[1],
-                k,
-            });
-        }
-        if p.runs.len() >= RUNS_KEPT {
-            from = from.max(p.runs[0][0]);
-        }
-        if p.runs
-            .last()
-            .is_none_or(|r| r[..2] != [p.first_seen, p.last_seen])
-        {
-            runs.push(Run {
-                start: p.first_seen,
-                end: p.last_seen,
-                k,
-            });
-        }
-    }
-    runs.sort_unstable_by_key(|r| (r.start, r.end, r.k));
-    if let Some(first) = runs.first() {
-        from = from.max(first.start);
-    }
-    (runs, from)
-}
-
-/// Where the itinerary has the item at `x`: the latest run started at or before `x`.
-fn located(runs: &[Run], x: Millis, nearest: bool) -> Option<usize> {
-    let i = runs.partition_point(|r| r.start <= x);
-    if i == 0 {
-        return None;
-    }
-    let a = runs[i - 1];
-    if nearest && x > a.end && i < runs.len() && runs[i].start - x < x - a.end {
-        return Some(runs[i].k);
-    }
-    Some(a.k)
-}
-
-/// The elapsed-time analogue: after each earlier run of the item on `kl` (its last
-/// sighting r.end), where was it `at − t_l` later? Votes per surface, a run weighted by
-/// whether it came from the same surface as the current run and ended near the same time
-/// of day; normalised, `None` without an earlier run on `kl`.
-#[allow(clippy::too_many_arguments)]
-fn elapsed(
-    runs: &[Run],
-    kl: usize,
-    t_l: Millis,
-    at: Millis,
-    n: usize,
-    nearest: bool,
-    other_prev: f64,
-    other_tod: f64,
-) -> Option<(Vec<f64>, f64)> {
-    let dt = at - t_l;
-    // The current run: the latest one on kl; its age at t_l; the surface before it.
-    let cur = runs.iter().rposition(|r| r.k == kl)?;
-    let age = t_l - runs[cur].start;
-    let prev_of = |i: usize| {
-        runs[..i]
-            .iter()
-            .rev()
-            .find(|r| r.k != runs[i].k)
-            .map(|r| r.k)
-    };
-    let cur_prev = prev_of(cur);
-    let tod = |t: Millis| t.rem_euclid(DAY_MS);
-    let mut votes = vec![0.0; n];
-    let mut total = 0.0;
-    for i in 0..cur {
-        let r = runs[i];
-        // A past run on kl that lasted at least as long as the current one has so far.
-        if r.k != kl || r.end - r.start < age {
-            continue;
-        }
-        let x0 = r.start + age;
-        let x = x0 + dt;
-        if x > t_l {
-            continue;
-        }
-        let Some(k) = located(runs, x, nearest) else {
-            continue;
-        };
-        let mut w = 1.0;
-        if prev_of(i) != cur_prev {
-            w *= other_prev;
-        }
-        let dtod = (tod(x0) - tod(t_l)).abs();
-        if dtod.min(DAY_MS - dtod) > 2 * 3_600_000 {
-            w *= other_tod;
-        }
-        votes[k] += w;
-        total += w;
-    }
-    (total > 0.0).then(|| (votes.iter().map(|v| v / total).collect(), total))
-}
-
-fn weekend(t: Millis) -> bool {
-    // 1970-01-01 was a Thursday: day 0 → weekday index 3 (Monday = 0).
-    (t.div_euclid(DAY_MS) + 3).rem_euclid(7) >= 5
-}
-
-/// The itinerary analogue: on each earlier day d on which the item was on `kl` at the
-/// time of day of the last sighting (t_l − d days), where was it at the time of day of
-/// the query (t − d days)? Votes per surface (days of the other day type weighted
-/// `other_type`), normalised; `None` without a matching day or for a gap of a day or
-/// more.
-fn analog(
-    runs: &[Run],
-    from: Millis,
-    kl: usize,
-    t_l: Millis,
-    at: Millis,
-    n: usize,
-    other_type: f64,
-    nearest: bool,
-) -> Option<Vec<f64>> {
-    if at - t_l >= DAY_MS || runs.is_empty() {
-        return None;
-    }
-    let mut votes = vec![0.0; n];
-    let mut total = 0.0;
-    let day_type = weekend(at);
-    for d in 1.. {
-        let x = t_l - d * DAY_MS;
-        if x < from {
-            break;
-        }
-        if located(runs, x, nearest) != Some(kl) {
-            continue;
-        }
-        if let Some(k) = located(runs, at - d * DAY_MS, nearest) {
-            let w = if weekend(at - d * DAY_MS) == day_type {
-                1.0
-            } else {
-                other_type
-            };
-            votes[k] += w;
-            total += w;
-        }
-    }
-    (total > 0.0).then(|| votes.iter().map(|v| v / total).collect())
-}
-
-/// Where the item went next after its runs on `kl` (the next run on another surface),
-/// normalised; `None` if it was never seen to leave `kl`.
-fn transitions(runs: &[Run], kl: usize, n: usize) -> Option<Vec<f64>> {
-    let mut counts = vec![0.0; n];
-    let mut total = 0.0;
-    let mut on_kl = false;
-    for r in runs {
-        if r.k == kl {
-            on_kl = true;
-        } else if on_kl {
-            counts[r.k] += 1.0;
-            total += 1.0;
-            on_kl = false;
-        }
-    }
-    (total > 0.0).then(|| counts.iter().map(|c| c / total).collect())
 }
 
 /// Bayesian "still there" for an exponential dwell time with unknown rate λ (Eq. 7.2's
-/// model with λ = 1/μ) under a Gamma(1, β) prior, β = the item's mean finite μ
-/// (`prior_mu`, 0 if it has none): after k learned runs of total length k·μ (Alg. 5's
+/// model with λ = 1/μ) under a Gamma(1, β) prior, β = `prior_mu` (the routine model
+/// passes a quantile of the item's finite μ, see [`RoutineParams::prior_quantile`]; 0 if
+/// it has none): after k learned runs of total length k·μ (Alg. 5's
 /// μ is their weighted mean) and the current run's censored exposure E = t_l − t_s, the
 /// posterior is Gamma(1 + k, β + k·μ + E), and the predictive probability of staying a
 /// further `g` (the hazard-weighted time since t_l) is the Lomax survival
@@ -429,32 +219,8 @@ pub fn scores_with(
     }
     let last_obs = last_observations(surfaces, clocks);
 
-    let itin = (prm.analog_weight > 0.0
-        || prm.trans_weight > 0.0
-        || prm.analog_final > 0.0
-        || prm.elapsed_final > 0.0
-        || prm.elapsed_q > 0.0
-        || prm.stay_pseudo > 0.0)
-        .then(|| itinerary(slots, prm.analog_tracked));
-    let el = itin.as_ref().and_then(|(runs, _)| {
-        (prm.elapsed_final > 0.0 || prm.elapsed_q > 0.0 || prm.stay_pseudo > 0.0)
-            .then(|| {
-                elapsed(
-                    runs,
-                    kl,
-                    t_l,
-                    at,
-                    n,
-                    prm.analog_nearest,
-                    prm.elapsed_other_prev,
-                    prm.elapsed_other_tod,
-                )
-            })
-            .flatten()
-    });
-
     // 1. Still there.
-    let mut p_stay = if pl.present {
+    let p_stay = if pl.present {
         let item_mu = item_mean_mu(slots.iter().flatten().copied());
         // Hazard-weighted time since the sighting (= span with a flat profile).
         let g = integrate(&hazard_profile(pl, prm.hazard_prior), t_l, at);
@@ -500,14 +266,6 @@ pub fn scores_with(
         0.0
     };
 
-    if pl.present
-        && prm.stay_pseudo > 0.0
-        && let Some((e, w)) = &el
-    {
-        let c = prm.stay_pseudo;
-        p_stay = (w * e[kl] + c * p_stay) / (w + c);
-    }
-
     // 2. Time-of-day distribution Q.
     let all: Vec<f64> = slots
         .iter()
@@ -541,61 +299,12 @@ pub fn scores_with(
     }
     let h_total: f64 = h.iter().sum();
     let pw = prm.prior_weight;
-    let mut q: Vec<f64> = (0..n)
+    let q: Vec<f64> = (0..n)
         .map(|k| (h[k] + pw * all[k] / all_total) / (h_total + pw))
         .collect();
-    let mut final_mix = None;
-    let mut final_w = 0.0;
-    if let Some((runs, from)) = &itin {
-        let a = if prm.analog_weight > 0.0 || prm.analog_final > 0.0 {
-            analog(
-                runs,
-                *from,
-                kl,
-                t_l,
-                at,
-                n,
-                prm.analog_daytype,
-                prm.analog_nearest,
-            )
-        } else {
-            None
-        };
-        let e = el.map(|(e, _)| e);
-        if let Some(e) = &e
-            && prm.elapsed_q > 0.0
-        {
-            let w = prm.elapsed_q;
-            q.iter_mut()
-                .zip(e)
-                .for_each(|(x, y)| *x = (1.0 - w) * *x + w * y);
-        }
-        if let Some(a) = &a {
-            let w = prm.analog_weight;
-            q.iter_mut()
-                .zip(a)
-                .for_each(|(x, y)| *x = (1.0 - w) * *x + w * y);
-        }
-        if prm.trans_weight > 0.0
-            && let Some(tr) = transitions(runs, kl, n)
-        {
-            let w = prm.trans_weight;
-            q.iter_mut()
-                .zip(&tr)
-                .for_each(|(x, y)| *x = (1.0 - w) * *x + w * y);
-        }
-        if prm.analog_final > 0.0 {
-            final_mix = a;
-            final_w = prm.analog_final;
-        } else if prm.elapsed_final > 0.0 {
-            final_mix = e;
-            final_w = prm.elapsed_final;
-        }
-    }
 
     // 3. Negative evidence.
     let span = (at - t_l) as f64;
-    let mut ds = vec![1.0; n];
     for k in 0..n {
         let d = if k == kl && pl.present {
             1.0
@@ -608,22 +317,17 @@ pub fn scores_with(
             }
         };
         p[k] = (1.0 - p_stay) * q[k] * d;
-        ds[k] = d;
     }
     p[kl] += p_stay;
-    normalise(&mut p);
-    if let Some(a) = final_mix {
-        let mut a: Vec<f64> = a.iter().zip(&ds).map(|(x, d)| x * d).collect();
-        normalise(&mut a);
-        let w = final_w;
-        p.iter_mut()
-            .zip(&a)
-            .for_each(|(x, y)| *x = (1.0 - w) * *x + w * y);
+    let total: f64 = p.iter().sum();
+    if total > 0.0 {
+        p.iter_mut().for_each(|x| *x /= total);
     }
     p
 }
 
-/// The `q` quantile (lower) of the item's finite μ; `None` if it has none.
+/// The `q` quantile (the lower one at a tie) of the item's finite μ; `None` if it has
+/// none. O(pairs log pairs).
 fn mu_quantile(slots: &[Option<&PairState>], q: f64) -> Option<f64> {
     let mut mus: Vec<f64> = slots
         .iter()
@@ -637,13 +341,6 @@ fn mu_quantile(slots: &[Option<&PairState>], q: f64) -> Option<f64> {
     mus.sort_unstable_by(f64::total_cmp);
     let i = ((mus.len() - 1) as f64 * q.clamp(0.0, 1.0)).floor() as usize;
     Some(mus[i])
-}
-
-fn normalise(p: &mut [f64]) {
-    let total: f64 = p.iter().sum();
-    if total > 0.0 {
-        p.iter_mut().for_each(|x| *x /= total);
-    }
 }
 
 #[cfg(test)]
@@ -730,6 +427,52 @@ mod tests {
             q[1],
             p[1]
         );
+    }
+
+    /// A first sighting on a cell the person only passes through (never seen to leave it
+    /// while learning): the median μ of the item (short transit cells) lets it move on
+    /// to where it usually is at this time; the mean μ (dominated by the long stays at home
+    /// and at work) held it on the transit cell.
+    #[test]
+    fn a_first_sighting_in_transit_moves_on() {
+        let min: Millis = 60_000;
+        let t_l: Millis = 1_704_067_200_000 + 8 * 60 * min; // 08:00 UTC
+        let names = ["home", "work", "c1", "c2", "c3", "c4", "c5"];
+        let surfaces: Vec<String> = names.iter().map(|s| s.to_string()).collect();
+        let mut pairs: Vec<PairState> = names
+            .iter()
+            .map(|s| {
+                let mut p = PairState::new("person", s, t_l - 600 * min);
+                p.present = false;
+                p.observations = 10;
+                p.removals = 5;
+                p.mu = 5.0 * min as f64;
+                p.tod = vec![1; TOD_BINS];
+                p
+            })
+            .collect();
+        pairs[0].mu = 8.0 * 60.0 * min as f64;
+        pairs[1].mu = 9.0 * 60.0 * min as f64;
+        // At work around 08:15 on every learned day.
+        for b in tod_bin(t_l)..tod_bin(t_l) + 3 {
+            pairs[1].tod[b] = 40;
+        }
+        // Just seen on c5 for the first time (learned, never seen to leave it).
+        let c5 = &mut pairs[6];
+        (c5.first_seen, c5.last_seen, c5.present) = (t_l, t_l, true);
+        (c5.observations, c5.removals, c5.mu) = (1, 0, f64::INFINITY);
+        let slots: Vec<Option<&PairState>> = pairs.iter().map(Some).collect();
+        let at = t_l + 15 * min;
+        let best = |p: &[f64]| (0..p.len()).max_by(|&a, &b| p[a].total_cmp(&p[b])).unwrap();
+        let p = scores(at, &surfaces, &slots, &[]);
+        assert_eq!(names[best(&p)], "work", "{p:?}");
+        let mean = RoutineParams {
+            prior_quantile: -1.0,
+            ..RoutineParams::DEFAULT
+        };
+        let q = scores_with(&mean, at, &surfaces, &slots, &[]);
+        assert_eq!(names[best(&q)], "c5", "{q:?}");
+        assert_eq!(mu_quantile(&slots, 0.5), Some(5.0 * min as f64));
     }
 
     #[test]

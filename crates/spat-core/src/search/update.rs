@@ -215,7 +215,6 @@ pub(crate) fn apply_validated(
                 pair.fold_removal(t_f);
                 Some(t_f)
             } else {
-                pair.push_run(false);
                 None
             };
             removals.push(Removal {

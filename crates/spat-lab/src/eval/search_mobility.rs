@@ -298,70 +298,36 @@ pub(crate) mod explore {
     }
 
     /// The served constants, then one change at a time (the ablation of
-    /// `bench/RESULTS-search.md`).
+    /// `bench/RESULTS-search.md`; `SPAT_VARIANTS=1,3` keeps only those extra rows).
     pub(crate) fn variants() -> Vec<(String, RoutineParams)> {
         let d = RoutineParams::DEFAULT;
-        let mut v: Vec<(String, RoutineParams)> = vec![("routine (served)".into(), d)];
-        let only = std::env::var("SPAT_VARIANTS").unwrap_or_default();
         let with = |label: &str, f: &dyn Fn(&mut RoutineParams)| {
             let mut p = d;
             f(&mut p);
             (label.to_string(), p)
         };
         let extra: Vec<(String, RoutineParams)> = vec![
-            with("unlearned prior: median mu", &|p| p.prior_quantile = 0.5),
-            with("unlearned prior: lower quartile mu", &|p| {
+            with("unlearned prior: mean mu (before)", &|p| {
+                p.prior_quantile = -1.0;
+            }),
+            with("unlearned prior: lower quartile", &|p| {
                 p.prior_quantile = 0.25
             }),
-            with("transitions s->s' Q 0.2", &|p| {
-                p.trans_weight = 0.2;
-                p.analog_tracked = true;
+            with("unlearned prior: upper quartile", &|p| {
+                p.prior_quantile = 0.75
             }),
-            with("transitions s->s' Q 0.3", &|p| {
-                p.trans_weight = 0.3;
-                p.analog_tracked = true;
+            with("earlier reading (no posterior)", &|p| {
+                p.posterior_unlearned = false;
             }),
-            with("transitions Q 0.3, learned runs only", &|p| {
-                p.trans_weight = 0.3
+            with("posterior also for learned pairs", &|p| {
+                p.posterior_learned = true;
             }),
-            with("median prior + transitions Q 0.2", &|p| {
-                p.prior_quantile = 0.5;
-                p.trans_weight = 0.2;
-                p.analog_tracked = true;
-            }),
-            with("median prior + transitions Q 0.3", &|p| {
-                p.prior_quantile = 0.5;
-                p.trans_weight = 0.3;
-                p.analog_tracked = true;
-            }),
-            with("time-of-day analogue Q 0.5", &|p| {
-                p.analog_weight = 0.5;
-                p.analog_nearest = true;
-                p.analog_tracked = true;
-            }),
-            with("time-of-day analogue final 0.3", &|p| {
-                p.analog_final = 0.3;
-                p.analog_nearest = true;
-                p.analog_tracked = true;
-            }),
-            with("elapsed-time analogue final 0.7", &|p| {
-                p.elapsed_final = 0.7;
-                p.analog_nearest = true;
-                p.analog_tracked = true;
-            }),
-            with("elapsed-time analogue Q 0.8 (prev, tod 0.2)", &|p| {
-                p.elapsed_q = 0.8;
-                p.elapsed_other_prev = 0.2;
-                p.elapsed_other_tod = 0.2;
-                p.analog_nearest = true;
-                p.analog_tracked = true;
-            }),
-            with("stay calibrated on itinerary (c = 3)", &|p| {
-                p.stay_pseudo = 3.0;
-                p.analog_nearest = true;
-                p.analog_tracked = true;
-            }),
+            with("flat hazard (hazard prior 1e9)", &|p| p.hazard_prior = 1e9),
+            with("Q prior weight 0.5", &|p| p.prior_weight = 0.5),
+            with("Q prior weight 8", &|p| p.prior_weight = 8.0),
         ];
+        let only = std::env::var("SPAT_VARIANTS").unwrap_or_default();
+        let mut v: Vec<(String, RoutineParams)> = vec![("routine (served)".into(), d)];
         v.extend(
             extra
                 .into_iter()
