@@ -11,8 +11,13 @@
 //!    left s_l in that 15-minute bin than on average — learned removals per sighting in
 //!    the bin ([`PairState::left_tod`] / [`PairState::tod`], smoothed over ±15 min and
 //!    shrunk towards 1 with [`HAZARD_PRIOR`] pseudo-bins; m = 1 without learned
-//!    removals). With a learned μ (Alg. 5), P_stay = exp(−g / μ): with a flat profile
-//!    exactly Eq. 7.3. Without one (μ = ∞: never seen to leave while learning, or seen
+//!    removals). With a learned μ (Alg. 5), P_stay = exp(−g / μ)·(1 − k / (n + 1))^α, k
+//!    the pair's removals and n its learned sightings, α = [`LEAVE_EXPONENT`]: with a
+//!    flat profile Eq. 7.3 times the share of sightings *not* followed by a removal. A
+//!    pair whose every sighting ended its run (a cell the person only passes through,
+//!    seen far less often than it is crossed) has a μ stretched by Alg. 5's sampled
+//!    removal time (half the gap to the next observation), and the factor says it is
+//!    usually left before the next look. Without one (μ = ∞: never seen to leave while learning, or seen
 //!    only in track-only mode) P_stay is the Bayesian predictive of [`stay_probability`]:
 //!    the exponential dwell of Eq. 7.2 with an unknown rate, a gamma prior at the
 //!    *median* of the item's finite μ ([`PRIOR_QUANTILE`]), updated by the current run's
@@ -49,6 +54,8 @@ pub const HAZARD_PRIOR: f64 = 2.0;
 /// Quantile of the item's finite μ used as the dwell prior of a pair without a learned
 /// removal (the median).
 pub const PRIOR_QUANTILE: f64 = 0.5;
+/// Exponent of the leaving factor on a learned pair's "still there".
+pub const LEAVE_EXPONENT: f64 = 0.5;
 /// Add-α smoothing of the all-day distribution.
 const ALPHA: f64 = 0.5;
 /// Kernel over a bin and its two neighbours (±15 min); a sighting in the bin counts 1.
@@ -145,6 +152,9 @@ pub struct RoutineParams {
     /// negative (the earlier reading), else this quantile of the item's finite μ (0.5:
     /// the median).
     pub prior_quantile: f64,
+    /// Exponent α of the leaving factor (1 − k / (n + 1))^α on the "still there" of a pair
+    /// with learned removals (k removals, n learned sightings; 0: off).
+    pub leave_exponent: f64,
 }
 
 impl RoutineParams {
@@ -154,6 +164,7 @@ impl RoutineParams {
         posterior_learned: false,
         posterior_unlearned: true,
         prior_quantile: PRIOR_QUANTILE,
+        leave_exponent: LEAVE_EXPONENT,
     };
 }
 
@@ -229,7 +240,13 @@ pub fn scores_with(
         if learned && pl.mu <= 0.0 {
             0.0
         } else if learned && !prm.posterior_learned {
-            (-g / pl.mu).exp()
+            let f = if prm.leave_exponent > 0.0 {
+                let r = pl.removals as f64 / (pl.observations as f64 + 1.0);
+                (1.0 - r).clamp(0.0, 1.0).powf(prm.leave_exponent)
+            } else {
+                1.0
+            };
+            (-g / pl.mu).exp() * f
         } else if learned {
             stay_probability(pl.removals, pl.mu, item_mu.unwrap_or(0.0), exposure, g)
         } else if prm.posterior_unlearned {
@@ -473,6 +490,38 @@ mod tests {
         let q = scores_with(&mean, at, &surfaces, &slots, &[]);
         assert_eq!(names[best(&q)], "c5", "{q:?}");
         assert_eq!(mu_quantile(&slots, 0.5), Some(5.0 * min as f64));
+    }
+
+    /// The leaving factor: a pair whose sightings are mostly followed by a removal keeps
+    /// the item less than Eq. 7.3 alone says; one with many sightings per run barely moves.
+    #[test]
+    fn the_leaving_factor_discounts_pass_through_pairs() {
+        let min: Millis = 60_000;
+        let t_l: Millis = 1_704_067_200_000 + 8 * 60 * min;
+        let surfaces = vec!["cell".to_string(), "home".to_string()];
+        let mut cell = PairState::new("person", "cell", t_l);
+        (cell.observations, cell.removals, cell.mu) = (4, 4, 6.0 * min as f64);
+        cell.tod = vec![1; TOD_BINS];
+        let mut home = PairState::new("person", "home", t_l - 600 * min);
+        home.present = false;
+        (home.observations, home.removals, home.mu) = (200, 4, 600.0 * min as f64);
+        home.tod = vec![1; TOD_BINS];
+        let at = t_l + 5 * min;
+        let off = RoutineParams {
+            leave_exponent: 0.0,
+            ..RoutineParams::DEFAULT
+        };
+        let with = scores(at, &surfaces, &[Some(&cell), Some(&home)], &[]);
+        let without = scores_with(&off, at, &surfaces, &[Some(&cell), Some(&home)], &[]);
+        assert!(with[0] < without[0], "{with:?} vs {without:?}");
+        // Home seen 200 times in 4 runs: the factor is (1 − 4/201)^0.5 ≈ 0.99.
+        let (mut h2, mut c2) = (home.clone(), cell.clone());
+        (h2.present, h2.last_seen, h2.first_seen) = (true, at - min, t_l - 600 * min);
+        c2.last_seen = t_l - 700 * min;
+        c2.present = false;
+        let a = scores(at, &surfaces, &[Some(&c2), Some(&h2)], &[]);
+        let b = scores_with(&off, at, &surfaces, &[Some(&c2), Some(&h2)], &[]);
+        assert!((a[1] - b[1]).abs() < 0.01, "{a:?} vs {b:?}");
     }
 
     #[test]

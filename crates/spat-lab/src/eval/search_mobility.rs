@@ -325,6 +325,9 @@ pub(crate) mod explore {
             with("flat hazard (hazard prior 1e9)", &|p| p.hazard_prior = 1e9),
             with("Q prior weight 0.5", &|p| p.prior_weight = 0.5),
             with("Q prior weight 8", &|p| p.prior_weight = 8.0),
+            with("no leaving factor (alpha 0)", &|p| p.leave_exponent = 0.0),
+            with("leaving factor alpha 1", &|p| p.leave_exponent = 1.0),
+            with("leaving factor alpha 2", &|p| p.leave_exponent = 2.0),
         ];
         let only = std::env::var("SPAT_VARIANTS").unwrap_or_default();
         let mut v: Vec<(String, RoutineParams)> = vec![("routine (served)".into(), d)];
