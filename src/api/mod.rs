@@ -70,9 +70,14 @@ impl Default for ApiConfig {
     }
 }
 
-/// Everything a handler needs: the application and the HTTP-only state.
+/// Everything a handler needs: the application and the HTTP-only state. A handle: every
+/// layer and extractor clones it per request, so it is one reference count.
 #[derive(Clone)]
-pub struct AppState {
+pub struct AppState(Arc<AppStateInner>);
+
+/// What [`AppState`] holds.
+#[derive(Clone)]
+pub struct AppStateInner {
     pub app: App,
     /// Request families of `/metrics` (`crate::metrics`).
     pub http_metrics: Arc<crate::metrics::HttpMetrics>,
@@ -82,6 +87,13 @@ pub struct AppState {
     pub config: ApiConfig,
 }
 
+impl std::ops::Deref for AppState {
+    type Target = AppStateInner;
+    fn deref(&self) -> &AppStateInner {
+        &self.0
+    }
+}
+
 impl AppState {
     pub fn new(store: Arc<Store>, admin_token_hash: String, config: ApiConfig) -> AppState {
         AppState::for_app(App::new(store, admin_token_hash), config)
@@ -89,7 +101,7 @@ impl AppState {
 
     /// The HTTP state around an existing application.
     pub fn for_app(app: App, config: ApiConfig) -> AppState {
-        AppState {
+        AppState(Arc::new(AppStateInner {
             app,
             http_metrics: Arc::default(),
             placement_limiter: Arc::new(RateLimiter::new(
@@ -102,12 +114,13 @@ impl AppState {
             )),
             token_limiter: Arc::new(RateLimiter::new(config.token_rate, config.token_rate * 5.0)),
             config,
-        }
+        }))
     }
 
     /// The same state, the application telling `notifier` about changes.
     pub fn with_notifier(mut self, notifier: Arc<dyn Notifier>) -> AppState {
-        self.app = self.app.with_notifier(notifier);
+        let inner = Arc::make_mut(&mut self.0);
+        inner.app = inner.app.clone().with_notifier(notifier);
         self
     }
 }
@@ -203,27 +216,13 @@ async fn metrics(State(st): State<AppState>) -> Response {
     res
 }
 
-/// Records every request in the metrics.
-async fn track(State(st): State<AppState>, req: Request, next: Next) -> Response {
-    let route = req.extensions().get::<MatchedPath>().cloned();
-    let method = req.method().clone();
-    let start = Instant::now();
-    let mut res = next.run(req).await;
-    st.http_metrics.record(
-        method.as_str(),
-        route.as_ref().map_or("unmatched", MatchedPath::as_str),
-        res.status().as_u16(),
-        start.elapsed().as_secs_f64(),
-    );
-    if let Some(r) = route {
-        res.extensions_mut().insert(RouteName(r));
-    }
-    res
-}
-
-/// Gives every request an id (its `X-Request-Id` when it is short and printable, else a
-/// fresh one), echoed in the response and in problem bodies, and logs one line per request.
-async fn request_id(req: Request, next: Next) -> Response {
+/// Frames every answer, in one layer (one future per request instead of one per concern):
+/// gives the request an id (its `X-Request-Id` when it is short and printable, else a fresh
+/// one), echoed in the response and in problem bodies; turns every error response that is
+/// not already problem+json (unknown routes, wrong methods, rejected paths or queries,
+/// timeouts) into one; sets the security headers (pages that set their own CSP keep it);
+/// records the request in the metrics and logs one line.
+async fn frame(State(st): State<AppState>, req: Request, next: Next) -> Response {
     let id = req
         .headers()
         .get("x-request-id")
@@ -236,17 +235,28 @@ async fn request_id(req: Request, next: Next) -> Response {
         })
         .map(str::to_string)
         .unwrap_or_else(|| format!("{:016x}", rand::random::<u64>()));
+    let route = req.extensions().get::<MatchedPath>().cloned();
     let method = req.method().clone();
-    let uri = req.uri().clone();
+    let docs = req.uri().path().starts_with("/docs");
+    let unrouted = route.is_none().then(|| req.uri().path().to_string());
     let start = Instant::now();
-    let mut res = error::REQUEST_ID.scope(id.clone(), next.run(req)).await;
-    let route = res.extensions().get::<RouteName>().map(|r| r.0.clone());
+    let mut res = error::REQUEST_ID
+        .scope(
+            id.clone(),
+            async move { as_problem(next.run(req).await).await },
+        )
+        .await;
+    security_headers(res.headers_mut(), docs, st.config.hsts);
+    let route = route.as_ref().map_or("unmatched", MatchedPath::as_str);
+    let elapsed = start.elapsed().as_secs_f64();
+    st.http_metrics
+        .record(method.as_str(), route, res.status().as_u16(), elapsed);
     tracing::info!(
         request_id = %id,
         method = %method,
-        route = %route.as_ref().map_or(uri.path(), MatchedPath::as_str),
+        route = %unrouted.as_deref().unwrap_or(route),
         status = res.status().as_u16(),
-        latency_ms = start.elapsed().as_secs_f64() * 1000.0,
+        latency_ms = elapsed * 1000.0,
         "request"
     );
     if let Ok(v) = HeaderValue::from_str(&id) {
@@ -255,15 +265,8 @@ async fn request_id(req: Request, next: Next) -> Response {
     res
 }
 
-/// The matched route of a request, carried on its response for the request log.
-#[derive(Clone)]
-struct RouteName(MatchedPath);
-
 /// Security headers on every response; pages that set their own CSP keep it.
-async fn security_headers(State(st): State<AppState>, req: Request, next: Next) -> Response {
-    let docs = req.uri().path().starts_with("/docs");
-    let mut res = next.run(req).await;
-    let h = res.headers_mut();
+fn security_headers(h: &mut axum::http::HeaderMap, docs: bool, hsts: bool) {
     h.insert(
         "x-content-type-options",
         HeaderValue::from_static("nosniff"),
@@ -283,19 +286,17 @@ async fn security_headers(State(st): State<AppState>, req: Request, next: Next) 
     };
     h.entry(header::CONTENT_SECURITY_POLICY)
         .or_insert(HeaderValue::from_static(csp));
-    if st.config.hsts {
+    if hsts {
         h.insert(
             header::STRICT_TRANSPORT_SECURITY,
             HeaderValue::from_static("max-age=31536000; includeSubDomains"),
         );
     }
-    res
 }
 
-/// Turns every error response that is not already problem+json (unknown routes, wrong
-/// methods, rejected paths or queries, timeouts) into one.
-async fn problems(req: Request, next: Next) -> Response {
-    let res = next.run(req).await;
+/// An error response that is not already problem+json, as one (inside the request id's
+/// scope, so the body names it).
+async fn as_problem(res: Response) -> Response {
     let status = res.status();
     if !(status.is_client_error() || status.is_server_error()) {
         return res;
@@ -425,19 +426,13 @@ pub fn app(state: AppState) -> Router {
             state.clone(),
             access::enforce,
         ))
-        .layer(middleware::from_fn_with_state(state.clone(), track))
-        // Inside the problem, header and request-id layers, so a timeout is problem+json
-        // with the same headers and id as every other answer.
+        // Inside the framing layer, so a timeout is problem+json with the same headers and
+        // id as every other answer, and counted in the metrics.
         .layer(TimeoutLayer::with_status_code(
             StatusCode::REQUEST_TIMEOUT,
             timeout,
         ))
-        .layer(middleware::from_fn(problems))
-        .layer(middleware::from_fn_with_state(
-            state.clone(),
-            security_headers,
-        ))
-        .layer(middleware::from_fn(request_id))
+        .layer(middleware::from_fn_with_state(state.clone(), frame))
         // Outermost: zstd/br/gzip by Accept-Encoding over the final body (not SSE, not
         // tiny answers).
         .layer(compression::compression_layer())

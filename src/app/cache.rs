@@ -260,7 +260,18 @@ impl ChangeObserver for ReadCache {
                 self.epoch.fetch_add(1, Ordering::AcqRel);
                 m.remove(&id);
             }
-            StoredChange::Snapshots(id) | StoredChange::Environment(id) => {
+            // New observations change the models, never the record: keep the entry (the
+            // ingest path reads it on every snapshot), drop its models. Under the map's
+            // write lock, as for a removal, so a model load that read before the commit
+            // cannot insert after this.
+            StoredChange::Snapshots(id) => {
+                let m = write(&self.envs);
+                self.epoch.fetch_add(1, Ordering::AcqRel);
+                if let Some(e) = m.get(&id) {
+                    write(&e.models).clear();
+                }
+            }
+            StoredChange::Environment(id) => {
                 let mut m = write(&self.envs);
                 self.epoch.fetch_add(1, Ordering::AcqRel);
                 m.remove(&id);

@@ -429,7 +429,7 @@ impl App {
                     if attempts >= super::sweeps::LIST_ATTEMPTS {
                         return Err(super::sweeps::lists_kept_changing());
                     }
-                    env = self.writable_environment(token, id).await?;
+                    env = self.fresh_writable_environment(token, id).await?;
                 }
             }
         };

@@ -168,12 +168,40 @@ impl App {
         token: Option<&str>,
         id: i64,
     ) -> AppResult<EnvironmentRecord> {
-        let (resource, action) = (Resource::Environment(id), Action::Write);
+        // Through the read cache: the lists are compared again under the environment's
+        // lock when the observations are stored (`lists_are`), and a change of the row
+        // drops the entry (`app::cache`), so a cached record is never trusted for more
+        // than the check.
+        let env = match self.cache.environment(&self.store, id).await {
+            Ok(e) => Some(e.env.clone()),
+            Err(StoreError::NotFound(_)) => None,
+            Err(e) => return Err(e.into()),
+        };
+        self.writable(token, id, env).await
+    }
+
+    /// [`App::writable_environment`] read from the database: after the lists were found
+    /// changed under the lock, the cache may not have heard of the change yet.
+    pub(super) async fn fresh_writable_environment(
+        &self,
+        token: Option<&str>,
+        id: i64,
+    ) -> AppResult<EnvironmentRecord> {
         let env = match self.store.get_environment(id).await {
             Ok(e) => Some(e),
             Err(StoreError::NotFound(_)) => None,
             Err(e) => return Err(e.into()),
         };
+        self.writable(token, id, env).await
+    }
+
+    async fn writable(
+        &self,
+        token: Option<&str>,
+        id: i64,
+        env: Option<EnvironmentRecord>,
+    ) -> AppResult<EnvironmentRecord> {
+        let (resource, action) = (Resource::Environment(id), Action::Write);
         // The environment's own robot token, decided from the row just read (the common
         // case: saves the token-table and second environment reads of `authorize`).
         if let (Some(env), Some(t)) = (&env, token)
@@ -230,7 +258,7 @@ impl App {
             if !r.lists_changed {
                 return Ok(r);
             }
-            env = self.writable_environment(token, id).await?;
+            env = self.fresh_writable_environment(token, id).await?;
         }
         Err(lists_kept_changing())
     }
@@ -347,7 +375,7 @@ impl App {
                 if attempts >= LIST_ATTEMPTS {
                     return Err(lists_kept_changing());
                 }
-                env = self.writable_environment(token, id).await?;
+                env = self.fresh_writable_environment(token, id).await?;
                 let again = check_lines(&env, start, &lines[start..])?;
                 all.truncate(start);
                 all.extend(again);

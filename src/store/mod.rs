@@ -15,11 +15,13 @@ mod events; // rosbridge + SSE change feeds
 pub use events::TemplateVersionEvent;
 pub use events::{CHANGES_CHANNEL, ChangeObserver, LocalChanges, StoredChange};
 mod error;
+mod ingest_sqlite; // the SQLite side of the ingest transaction
 mod jobs;
 mod query;
 mod records;
 mod robots;
 mod settings;
+mod sqlite_direct; // statements on a locked SQLite connection, in this thread
 mod sweeps; // sweeps and bulk snapshot upload
 mod templates;
 mod tokens;

@@ -12,7 +12,7 @@ use super::backend::Backend;
 use super::error::{conflict_on_unique, not_found};
 use super::{
     EnvironmentRecord, HistoryEvent, NewObservation, ObservationInput, ObservationModel,
-    ObservationsIngested, SnapshotRecord, Store, StoreError, StoredPair, now_ms, with_pool,
+    ObservationsIngested, Pool, SnapshotRecord, Store, StoreError, StoredPair, now_ms,
 };
 use std::collections::{BTreeSet, HashMap};
 
@@ -40,7 +40,7 @@ impl LockedEnvironment {
 }
 
 /// Rows per multi-row statement (well under both backends' bind-parameter limits).
-const CHUNK: usize = 400;
+pub(super) const CHUNK: usize = 400;
 
 /// The columns of [`KeyedSnapshot`].
 pub(super) const KEYED_COLUMNS: &str = "id, surface, observed_at, items, kind, out_of_order, \
@@ -101,64 +101,65 @@ where
 }
 
 #[derive(sqlx::FromRow)]
-struct HistoryRow {
-    id: i64,
-    surface: String,
-    observed_at: i64,
-    items: String,
-    kind: String,
-    learn: i64,
-    out_of_order: i64,
+pub(super) struct HistoryRow {
+    pub surface: String,
+    pub observed_at: i64,
+    pub items: String,
+    pub kind: String,
+    pub learn: i64,
+    pub out_of_order: i64,
 }
 
 /// Largest batch (records, changed pairs) written by one statement ([`small_write_sql`]).
 const SMALL_ROWS: usize = 64;
 const SMALL_PAIRS: usize = 256;
 
-/// The writes of a small batch as one statement: `rows` snapshot records (10 values each,
-/// ids returned), `pairs` pair upserts (5 values each), then the environment's stats and
-/// id. SQLite: three statements with anonymous parameters in one call; PostgreSQL: one
-/// statement whose data-modifying CTEs all run.
-fn small_write_sql(rows: usize, pairs: usize, anonymous: bool) -> String {
-    let insert = format!(
+/// The multi-row insert of `rows` snapshot records (10 values each), ids returned.
+pub(super) fn records_insert_sql(rows: usize, anonymous: bool) -> String {
+    format!(
         "INSERT INTO snapshots (environment_id, surface, observed_at, items, kind, \
          out_of_order, idempotency_key, created_at, learn, fingerprint) VALUES {} RETURNING id",
         placeholders(rows, 10, 1, anonymous)
-    );
-    let upsert = (pairs > 0).then(|| {
-        format!(
+    )
+}
+
+/// The multi-row upsert of `pairs` pair states (5 values each).
+pub(super) fn pairs_upsert_sql(pairs: usize, anonymous: bool) -> String {
+    format!(
+        "INSERT INTO persistence_pairs (environment_id, item, surface, state, updated_at) \
+         VALUES {} ON CONFLICT (environment_id, item, surface) \
+         DO UPDATE SET state = excluded.state, updated_at = excluded.updated_at",
+        placeholders(pairs, 5, 1, anonymous)
+    )
+}
+
+/// PostgreSQL: the writes of a small batch as one statement whose data-modifying CTEs
+/// all run: `rows` snapshot records (10 values each, ids returned), `pairs` pair upserts
+/// (5 values each), then the environment's stats and id.
+fn small_write_sql(rows: usize, pairs: usize) -> String {
+    let insert = records_insert_sql(rows, false);
+    let mut sql = format!("WITH s AS ({insert})");
+    if pairs > 0 {
+        let upsert = format!(
             "INSERT INTO persistence_pairs (environment_id, item, surface, state, updated_at) \
              VALUES {} ON CONFLICT (environment_id, item, surface) \
              DO UPDATE SET state = excluded.state, updated_at = excluded.updated_at",
-            placeholders(pairs, 5, 1 + rows * 10, anonymous)
-        )
-    });
-    let n = 1 + rows * 10 + pairs * 5;
-    if anonymous {
-        let mut sql = insert;
-        if let Some(u) = upsert {
-            sql.push_str("; ");
-            sql.push_str(&u);
-        }
-        sql.push_str("; UPDATE environments SET stats = ? WHERE id = ?");
-        sql
-    } else {
-        let mut sql = format!("WITH s AS ({insert})");
-        if let Some(u) = upsert {
-            sql.push_str(&format!(", p AS ({u})"));
-        }
-        sql.push_str(&format!(
-            ", e AS (UPDATE environments SET stats = ${n} WHERE id = ${}) SELECT id FROM s",
-            n + 1
-        ));
-        sql
+            placeholders(pairs, 5, 1 + rows * 10, false)
+        );
+        sql.push_str(&format!(", p AS ({upsert})"));
     }
+    let n = 1 + rows * 10 + pairs * 5;
+    sql.push_str(&format!(
+        ", e AS (UPDATE environments SET stats = ${n} WHERE id = ${}) SELECT id FROM s",
+        n + 1
+    ));
+    sql
 }
 
 /// Bind placeholders for `rows` rows of `width` values, numbered from `from`
 /// (`($from, $from+1, …), …`), or anonymous (`(?, ?, …)`) for SQLite, whose lookup of
 /// numbered parameters by name costs time quadratic in their count.
-fn placeholders(rows: usize, width: usize, from: usize, anonymous: bool) -> String {
+pub(super) fn placeholders(rows: usize, width: usize, from: usize, anonymous: bool) -> String {
     let mut s = String::with_capacity(rows * width * 6);
     for r in 0..rows {
         if r > 0 {
@@ -182,10 +183,123 @@ fn placeholders(rows: usize, width: usize, from: usize, anonymous: bool) -> Stri
 }
 
 /// `environment_id = P AND column IN (P, …)` for `n` values, placeholders as above.
-fn env_and_in(column: &str, n: usize, anonymous: bool) -> String {
+pub(super) fn env_and_in(column: &str, n: usize, anonymous: bool) -> String {
     let env = if anonymous { "?" } else { "$1" };
     let list = placeholders(1, n, 2, anonymous);
     format!("environment_id = {env} AND {column} IN {list}")
+}
+
+/// What the stored idempotency keys make of a batch.
+pub(super) struct KeyPlan {
+    /// Per observation: the stored record when it is an idempotent replay.
+    pub replays: Vec<Option<SnapshotRecord>>,
+    /// Records whose keys are older than the key memory: their keys are cleared.
+    pub forgotten: Vec<i64>,
+}
+
+/// Decides, from the records `prior` found by the batch's keys, which observations are
+/// replays and which old keys are forgotten. `Err(i)`: observation `i`'s key names
+/// another request (or is used twice in the batch); nothing may be written.
+pub(super) fn plan_keys(
+    environment_id: i64,
+    batch: &[NewObservation],
+    prior: &HashMap<String, KeyedSnapshot>,
+    now: i64,
+    key_ttl_ms: i64,
+) -> Result<Result<KeyPlan, usize>, StoreError> {
+    let mut replays: Vec<Option<SnapshotRecord>> = vec![None; batch.len()];
+    let mut forgotten = Vec::new();
+    let mut in_batch: HashMap<&str, usize> = HashMap::new();
+    for (i, o) in batch.iter().enumerate() {
+        let Some(k) = o.snapshot.idempotency_key.as_deref() else {
+            continue;
+        };
+        if in_batch.insert(k, i).is_some() {
+            // The same key twice in one request names two different observations.
+            return Ok(Err(i));
+        }
+        let Some(row) = prior.get(k) else { continue };
+        if now.saturating_sub(row.created_at) >= key_ttl_ms {
+            forgotten.push(row.id);
+            continue;
+        }
+        if row.fingerprint != o.fingerprint {
+            return Ok(Err(i));
+        }
+        replays[i] = Some(row.record(environment_id)?);
+    }
+    Ok(Ok(KeyPlan { replays, forgotten }))
+}
+
+/// The answer for a batch: the stored records of the replays, the new records (ids in
+/// insert order) of the rest.
+pub(super) fn ingested(
+    environment_id: i64,
+    batch: &[NewObservation],
+    replays: Vec<Option<SnapshotRecord>>,
+    ids: &[i64],
+    out_of_order: &[bool],
+    now: i64,
+) -> ObservationsIngested {
+    let mut records = Vec::with_capacity(batch.len());
+    let mut created = Vec::with_capacity(batch.len());
+    let mut next = 0;
+    for (i, replay) in replays.into_iter().enumerate() {
+        match replay {
+            Some(r) => {
+                records.push(r);
+                created.push(false);
+            }
+            None => {
+                let s = &batch[i].snapshot;
+                records.push(SnapshotRecord {
+                    id: ids[next],
+                    environment_id,
+                    surface: s.surface.clone(),
+                    observed_at: s.observed_at,
+                    items: s.items.clone(),
+                    kind: s.kind.clone(),
+                    out_of_order: out_of_order[next],
+                    created_at: now,
+                });
+                created.push(true);
+                next += 1;
+            }
+        }
+    }
+    ObservationsIngested {
+        records,
+        created,
+        ..Default::default()
+    }
+}
+
+/// The late surfaces' observations and every robot move (few; the model keeps those from
+/// or to a late surface), with the environment's id as the first parameter and the
+/// surfaces after it; `?` placeholders when `anonymous`.
+pub(super) fn history_sql(surfaces: usize, anonymous: bool) -> String {
+    format!(
+        "SELECT id, surface, observed_at, items, kind, learn, out_of_order \
+         FROM snapshots WHERE {} AND kind = '{OBSERVATION_KIND}' \
+         UNION ALL SELECT id, surface, observed_at, items, kind, learn, \
+         out_of_order FROM snapshots WHERE environment_id = {} \
+         AND kind = '{ROBOT_MOVE_KIND}' ORDER BY id",
+        env_and_in("surface", surfaces, anonymous),
+        if anonymous { "?" } else { "$1" },
+    )
+}
+
+impl HistoryRow {
+    pub(super) fn event(self) -> Result<HistoryEvent, StoreError> {
+        Ok(HistoryEvent {
+            surface: self.surface,
+            observed_at: self.observed_at,
+            items: serde_json::from_str(&self.items)?,
+            kind: self.kind,
+            learn: self.learn != 0,
+            out_of_order: self.out_of_order != 0,
+        })
+    }
 }
 
 impl Store {
@@ -196,6 +310,9 @@ impl Store {
     /// stored record is returned, nothing applied); with another fingerprint the whole
     /// batch is refused (`reused`, nothing written); a key older than the TTL is cleared
     /// from the old record and the observation is stored as new.
+    ///
+    /// SQLite runs the transaction on a locked pooled connection in this thread
+    /// ([`super::ingest_sqlite`]); PostgreSQL through sqlx.
     #[tracing::instrument(skip_all)]
     pub async fn ingest_observations(
         &self,
@@ -205,305 +322,239 @@ impl Store {
         key_ttl_ms: i64,
     ) -> Result<ObservationsIngested, StoreError> {
         let now = now_ms();
-        let environment_id = env.id;
-        let anon = self.backend() == "sqlite";
-        with_pool!(&self.pool, |p| {
-            let mut tx = p.begin_write().await?;
-            // The environment row (locked), and on SQLite, whose `BEGIN IMMEDIATE` already
-            // holds the database's write lock, the pairs of every surface of the batch in
-            // the same statement (one trip to the connection's thread instead of two).
-            let batch_surfaces: BTreeSet<&str> =
-                batch.iter().map(|o| o.snapshot.surface.as_str()).collect();
-            let preload = anon && batch_surfaces.len() <= CHUNK;
-            let (locked, mut preloaded) = if preload {
-                let sql = format!(
-                    "SELECT stats, surfaces, items, (SELECT json_group_array(\
-                     json_array(item, surface, state)) FROM persistence_pairs WHERE {}) \
-                     AS pairs FROM environments WHERE id = ?",
-                    env_and_in("surface", batch_surfaces.len(), true)
-                );
-                let mut q = sqlx::query_as::<_, (String, String, String, Option<String>)>(
-                    sqlx::AssertSqlSafe(sql),
-                )
-                .bind(environment_id);
-                for s in &batch_surfaces {
-                    q = q.bind(*s);
-                }
-                match q.bind(environment_id).fetch_optional(&mut *tx).await? {
-                    Some((stats, surfaces, items, pairs)) => {
-                        let rows: Vec<(String, String, String)> =
-                            serde_json::from_str(pairs.as_deref().unwrap_or("[]"))?;
-                        let mut pairs: Vec<StoredPair> = rows
-                            .into_iter()
-                            .map(|(item, surface, state)| StoredPair {
-                                item,
-                                surface,
-                                state,
-                            })
-                            .collect();
-                        pairs.sort_by(|a, b| (&a.surface, &a.item).cmp(&(&b.surface, &b.item)));
-                        let locked = LockedEnvironment {
-                            stats,
-                            surfaces,
-                            items,
-                        };
-                        (Some(locked), Some(pairs))
-                    }
-                    None => (None, None),
-                }
-            } else {
-                let locked: Option<LockedEnvironment> = sqlx::query_as(p.lock_environment_sql())
-                    .bind(environment_id)
-                    .fetch_optional(&mut *tx)
-                    .await?;
-                (locked, None)
-            };
-            let locked = locked.ok_or_else(|| not_found("environment", environment_id))?;
-            if !locked.lists_are(env)? {
-                // A change of the environment committed after the batch was checked.
-                tx.rollback().await?;
-                return Ok(ObservationsIngested {
-                    lists_changed: true,
-                    ..Default::default()
-                });
+        let r = match &self.pool {
+            Pool::Sqlite(p) => {
+                let mut conn = p.acquire().await?;
+                let mut handle = conn.lock_handle().await?;
+                super::ingest_sqlite::run_blocking(|| {
+                    let mut db = super::sqlite_direct::Db::of(&mut handle);
+                    super::ingest_sqlite::ingest(&mut db, env, batch, model, key_ttl_ms, now)
+                })?
             }
-            let stats = locked.stats;
-
-            // Idempotency keys, in chunks.
-            let keyed: Vec<&str> = batch
-                .iter()
-                .filter_map(|o| o.snapshot.idempotency_key.as_deref())
-                .collect();
-            let mut prior: HashMap<String, KeyedSnapshot> = HashMap::new();
-            for chunk in keyed.chunks(CHUNK) {
-                let sql = format!(
-                    "SELECT {KEYED_COLUMNS} FROM snapshots WHERE {}",
-                    env_and_in("idempotency_key", chunk.len(), anon)
-                );
-                let mut q = sqlx::query_as::<_, KeyedSnapshot>(sqlx::AssertSqlSafe(sql))
-                    .bind(environment_id);
-                for k in chunk {
-                    q = q.bind(*k);
-                }
-                for row in q.fetch_all(&mut *tx).await? {
-                    if let Some(k) = row.idempotency_key.clone() {
-                        prior.insert(k, row);
-                    }
-                }
-            }
-            let mut replays: Vec<Option<SnapshotRecord>> = vec![None; batch.len()];
-            let mut forgotten = Vec::new();
-            let mut in_batch: HashMap<&str, usize> = HashMap::new();
-            for (i, o) in batch.iter().enumerate() {
-                let Some(k) = o.snapshot.idempotency_key.as_deref() else {
-                    continue;
-                };
-                if in_batch.insert(k, i).is_some() {
-                    // The same key twice in one request names two different observations.
-                    tx.rollback().await?;
-                    return Ok(ObservationsIngested {
-                        reused: Some(i),
-                        ..Default::default()
-                    });
-                }
-                let Some(row) = prior.get(k) else { continue };
-                if now.saturating_sub(row.created_at) >= key_ttl_ms {
-                    forgotten.push(row.id);
-                    continue;
-                }
-                if row.fingerprint != o.fingerprint {
-                    tx.rollback().await?;
-                    return Ok(ObservationsIngested {
-                        reused: Some(i),
-                        ..Default::default()
-                    });
-                }
-                replays[i] = Some(row.record(environment_id)?);
-            }
-            forget_keys(&mut tx, &forgotten).await?;
-            let fresh: Vec<&NewObservation> = batch
-                .iter()
-                .zip(&replays)
-                .filter(|(_, r)| r.is_none())
-                .map(|(o, _)| o)
-                .collect();
-            if fresh.is_empty() {
-                tx.commit().await?;
-                let n = batch.len();
-                return Ok(ObservationsIngested {
-                    records: replays.into_iter().flatten().collect(),
-                    created: vec![false; n],
-                    ..Default::default()
-                });
-            }
-
-            // The pairs of every surface observed, and the history if the model needs it.
-            let surfaces: BTreeSet<&str> =
-                fresh.iter().map(|o| o.snapshot.surface.as_str()).collect();
-            let mut pairs: Vec<StoredPair> = Vec::new();
-            if let Some(all) = preloaded.take() {
-                pairs = all
-                    .into_iter()
-                    .filter(|p| surfaces.contains(p.surface.as_str()))
-                    .collect();
-            }
-            let to_read: Vec<&&str> = if preload {
-                Vec::new()
-            } else {
-                surfaces.iter().collect()
-            };
-            for chunk in to_read.chunks(CHUNK) {
-                let sql = format!(
-                    "SELECT item, surface, state FROM persistence_pairs WHERE {} \
-                     ORDER BY surface, item",
-                    env_and_in("surface", chunk.len(), anon)
-                );
-                let mut q =
-                    sqlx::query_as::<_, StoredPair>(sqlx::AssertSqlSafe(sql)).bind(environment_id);
-                for s in chunk {
-                    q = q.bind(**s);
-                }
-                pairs.extend(q.fetch_all(&mut *tx).await?);
-            }
-            let need = model
-                .needs_history(&stats, &fresh)
-                .map_err(StoreError::Invalid)?;
-            let history = if need.surfaces.is_empty() {
-                None
-            } else {
-                // The late surfaces' observations, and every robot move (few; the model
-                // keeps those from or to a late surface), merged in arrival order.
-                let union = format!(
-                    "SELECT id, surface, observed_at, items, kind, learn, out_of_order \
-                     FROM snapshots WHERE {} AND kind = '{OBSERVATION_KIND}' \
-                     UNION ALL SELECT id, surface, observed_at, items, kind, learn, \
-                     out_of_order FROM snapshots WHERE environment_id = {} \
-                     AND kind = '{ROBOT_MOVE_KIND}'",
-                    env_and_in("surface", need.surfaces.len(), anon),
-                    if anon { "?" } else { "$1" },
-                );
-                let mut rows: Vec<HistoryRow> = if anon {
-                    // SQLite hands rows one by one from its connection's thread; one
-                    // aggregated row is one hand-over instead of thousands.
-                    let sql = format!(
-                        "SELECT json_group_array(json_array(id, surface, observed_at, items, \
-                         kind, learn, out_of_order)) FROM ({union})"
-                    );
-                    let mut q = sqlx::query_scalar::<_, Option<String>>(sqlx::AssertSqlSafe(sql))
-                        .bind(environment_id);
-                    for s in &need.surfaces {
-                        q = q.bind(s.as_str());
-                    }
-                    let json = q.bind(environment_id).fetch_one(&mut *tx).await?;
-                    type Row = (i64, String, i64, String, String, i64, i64);
-                    let rows: Vec<Row> = serde_json::from_str(json.as_deref().unwrap_or("[]"))?;
-                    rows.into_iter()
-                        .map(
-                            |(id, surface, observed_at, items, kind, learn, out_of_order)| {
-                                HistoryRow {
-                                    id,
-                                    surface,
-                                    observed_at,
-                                    items,
-                                    kind,
-                                    learn,
-                                    out_of_order,
-                                }
-                            },
-                        )
-                        .collect()
-                } else {
-                    let sql = format!("{union} ORDER BY id");
-                    let mut q = sqlx::query_as::<_, HistoryRow>(sqlx::AssertSqlSafe(sql))
-                        .bind(environment_id);
-                    for s in &need.surfaces {
-                        q = q.bind(s.as_str());
-                    }
-                    q.fetch_all(&mut *tx).await?
-                };
-                rows.sort_by_key(|r| r.id);
-                let mut events = Vec::with_capacity(rows.len());
-                for r in rows {
-                    events.push(HistoryEvent {
-                        surface: r.surface,
-                        observed_at: r.observed_at,
-                        items: serde_json::from_str(&r.items)?,
-                        kind: r.kind,
-                        learn: r.learn != 0,
-                        out_of_order: r.out_of_order != 0,
-                    });
-                }
-                Some(events)
-            };
-            let times = if need.times {
-                let t: Vec<i64> = if anon {
-                    let json: Option<String> = sqlx::query_scalar(
-                        "SELECT json_group_array(observed_at) FROM snapshots \
-                         WHERE environment_id = $1 AND kind = 'observation'",
-                    )
-                    .bind(environment_id)
-                    .fetch_one(&mut *tx)
-                    .await?;
-                    serde_json::from_str(json.as_deref().unwrap_or("[]"))?
-                } else {
-                    sqlx::query_scalar(
-                        "SELECT observed_at FROM snapshots \
-                         WHERE environment_id = $1 AND kind = 'observation'",
-                    )
-                    .bind(environment_id)
-                    .fetch_all(&mut *tx)
+            Pool::Postgres(p) => {
+                self.ingest_postgres(p, env, batch, model, key_ttl_ms, now)
                     .await?
-                };
-                Some(t)
-            } else {
-                None
-            };
-            let n_fresh = fresh.len();
-            let out = model
-                .apply(ObservationInput {
-                    stats,
-                    pairs,
-                    fresh,
-                    history,
-                    times,
-                })
-                .map_err(StoreError::Invalid)?;
-            if out.out_of_order.len() != n_fresh {
-                return Err(StoreError::Invalid(format!(
-                    "the model flagged {} of {n_fresh} observations",
-                    out.out_of_order.len()
-                )));
             }
+        };
+        if r.created.iter().any(|&c| c) {
+            self.changed(super::StoredChange::Snapshots(env.id));
+        }
+        Ok(r)
+    }
 
-            // Records, in order, many rows per statement; ids come back in insert order.
-            let fresh_idx: Vec<usize> =
-                (0..batch.len()).filter(|&i| replays[i].is_none()).collect();
-            let mut ids: Vec<i64> = Vec::with_capacity(n_fresh);
-            let mut encoded_items = Vec::with_capacity(n_fresh);
-            for &i in &fresh_idx {
-                encoded_items.push(serde_json::to_string(&batch[i].snapshot.items)?);
+    async fn ingest_postgres(
+        &self,
+        p: &sqlx::PgPool,
+        env: &EnvironmentRecord,
+        batch: &[NewObservation],
+        model: &dyn ObservationModel,
+        key_ttl_ms: i64,
+        now: i64,
+    ) -> Result<ObservationsIngested, StoreError> {
+        let environment_id = env.id;
+        let mut tx = p.begin_write().await?;
+        // The lock must precede the pairs read: a read in the locking statement would use
+        // the snapshot taken before the lock wait.
+        let locked: Option<LockedEnvironment> = sqlx::query_as(p.lock_environment_sql())
+            .bind(environment_id)
+            .fetch_optional(&mut *tx)
+            .await?;
+        let locked = locked.ok_or_else(|| not_found("environment", environment_id))?;
+        if !locked.lists_are(env)? {
+            // A change of the environment committed after the batch was checked.
+            tx.rollback().await?;
+            return Ok(ObservationsIngested {
+                lists_changed: true,
+                ..Default::default()
+            });
+        }
+        let stats = locked.stats;
+
+        // Idempotency keys, in chunks.
+        let keyed: Vec<&str> = batch
+            .iter()
+            .filter_map(|o| o.snapshot.idempotency_key.as_deref())
+            .collect();
+        let mut prior: HashMap<String, KeyedSnapshot> = HashMap::new();
+        for chunk in keyed.chunks(CHUNK) {
+            let sql = format!(
+                "SELECT {KEYED_COLUMNS} FROM snapshots WHERE {}",
+                env_and_in("idempotency_key", chunk.len(), false)
+            );
+            let mut q =
+                sqlx::query_as::<_, KeyedSnapshot>(sqlx::AssertSqlSafe(sql)).bind(environment_id);
+            for k in chunk {
+                q = q.bind(*k);
             }
-            if n_fresh <= SMALL_ROWS && out.pairs.len() <= SMALL_PAIRS {
-                // A single snapshot or a sweep: records, pairs and statistics in one
-                // statement (SQLite: three statements in one call; PostgreSQL: one
-                // statement with data-modifying CTEs), one trip instead of three.
-                let sql = small_write_sql(n_fresh, out.pairs.len(), anon);
+            for row in q.fetch_all(&mut *tx).await? {
+                if let Some(k) = row.idempotency_key.clone() {
+                    prior.insert(k, row);
+                }
+            }
+        }
+        let KeyPlan { replays, forgotten } =
+            match plan_keys(environment_id, batch, &prior, now, key_ttl_ms)? {
+                Ok(plan) => plan,
+                Err(i) => {
+                    tx.rollback().await?;
+                    return Ok(ObservationsIngested {
+                        reused: Some(i),
+                        ..Default::default()
+                    });
+                }
+            };
+        forget_keys(&mut tx, &forgotten).await?;
+        let fresh: Vec<&NewObservation> = batch
+            .iter()
+            .zip(&replays)
+            .filter(|(_, r)| r.is_none())
+            .map(|(o, _)| o)
+            .collect();
+        if fresh.is_empty() {
+            tx.commit().await?;
+            return Ok(ingested(environment_id, batch, replays, &[], &[], now));
+        }
+
+        // The pairs of every surface observed, and the history if the model needs it.
+        let surfaces: Vec<&str> = fresh
+            .iter()
+            .map(|o| o.snapshot.surface.as_str())
+            .collect::<BTreeSet<_>>()
+            .into_iter()
+            .collect();
+        let mut pairs: Vec<StoredPair> = Vec::new();
+        for chunk in surfaces.chunks(CHUNK) {
+            let sql = format!(
+                "SELECT item, surface, state FROM persistence_pairs WHERE {} \
+                 ORDER BY surface, item",
+                env_and_in("surface", chunk.len(), false)
+            );
+            let mut q =
+                sqlx::query_as::<_, StoredPair>(sqlx::AssertSqlSafe(sql)).bind(environment_id);
+            for s in chunk {
+                q = q.bind(*s);
+            }
+            pairs.extend(q.fetch_all(&mut *tx).await?);
+        }
+        let need = model
+            .needs_history(&stats, &fresh)
+            .map_err(StoreError::Invalid)?;
+        let history = if need.surfaces.is_empty() {
+            None
+        } else {
+            let sql = history_sql(need.surfaces.len(), false);
+            let mut q =
+                sqlx::query_as::<_, HistoryRow>(sqlx::AssertSqlSafe(sql)).bind(environment_id);
+            for s in &need.surfaces {
+                q = q.bind(s.as_str());
+            }
+            let rows = q.fetch_all(&mut *tx).await?;
+            Some(
+                rows.into_iter()
+                    .map(HistoryRow::event)
+                    .collect::<Result<Vec<_>, _>>()?,
+            )
+        };
+        let times = if need.times {
+            let t: Vec<i64> = sqlx::query_scalar(
+                "SELECT observed_at FROM snapshots \
+                 WHERE environment_id = $1 AND kind = 'observation'",
+            )
+            .bind(environment_id)
+            .fetch_all(&mut *tx)
+            .await?;
+            Some(t)
+        } else {
+            None
+        };
+        let n_fresh = fresh.len();
+        let out = model
+            .apply(ObservationInput {
+                stats,
+                pairs,
+                fresh,
+                history,
+                times,
+            })
+            .map_err(StoreError::Invalid)?;
+        if out.out_of_order.len() != n_fresh {
+            return Err(StoreError::Invalid(format!(
+                "the model flagged {} of {n_fresh} observations",
+                out.out_of_order.len()
+            )));
+        }
+
+        // Records, in order, many rows per statement; ids come back in insert order.
+        let fresh_idx: Vec<usize> = (0..batch.len()).filter(|&i| replays[i].is_none()).collect();
+        let mut ids: Vec<i64> = Vec::with_capacity(n_fresh);
+        let mut encoded_items = Vec::with_capacity(n_fresh);
+        for &i in &fresh_idx {
+            encoded_items.push(serde_json::to_string(&batch[i].snapshot.items)?);
+        }
+        if n_fresh <= SMALL_ROWS && out.pairs.len() <= SMALL_PAIRS {
+            // A single snapshot or a sweep: records, pairs and statistics in one statement
+            // with data-modifying CTEs, one trip instead of three.
+            let sql = small_write_sql(n_fresh, out.pairs.len());
+            let mut q = sqlx::query_scalar::<_, i64>(sqlx::AssertSqlSafe(sql));
+            for (k, &i) in fresh_idx.iter().enumerate() {
+                let o = &batch[i];
+                q = q
+                    .bind(environment_id)
+                    .bind(&o.snapshot.surface)
+                    .bind(o.snapshot.observed_at)
+                    .bind(&encoded_items[k])
+                    .bind(&o.snapshot.kind)
+                    .bind(out.out_of_order[k] as i64)
+                    .bind(&o.snapshot.idempotency_key)
+                    .bind(now)
+                    .bind(o.learn as i64)
+                    .bind(&o.fingerprint);
+            }
+            for pair in &out.pairs {
+                q = q
+                    .bind(environment_id)
+                    .bind(&pair.item)
+                    .bind(&pair.surface)
+                    .bind(&pair.state)
+                    .bind(now);
+            }
+            let mut got = q
+                .bind(&out.stats)
+                .bind(environment_id)
+                .fetch_all(&mut *tx)
+                .await
+                .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
+            got.sort_unstable();
+            ids.extend(got);
+        } else {
+            for (c, chunk) in fresh_idx.chunks(CHUNK).enumerate() {
+                let sql = records_insert_sql(chunk.len(), false);
                 let mut q = sqlx::query_scalar::<_, i64>(sqlx::AssertSqlSafe(sql));
-                for (k, &i) in fresh_idx.iter().enumerate() {
+                for (k, &i) in chunk.iter().enumerate() {
                     let o = &batch[i];
                     q = q
                         .bind(environment_id)
                         .bind(&o.snapshot.surface)
                         .bind(o.snapshot.observed_at)
-                        .bind(&encoded_items[k])
+                        .bind(&encoded_items[c * CHUNK + k])
                         .bind(&o.snapshot.kind)
-                        .bind(out.out_of_order[k] as i64)
+                        .bind(out.out_of_order[c * CHUNK + k] as i64)
                         .bind(&o.snapshot.idempotency_key)
                         .bind(now)
                         .bind(o.learn as i64)
                         .bind(&o.fingerprint);
                 }
-                for pair in &out.pairs {
+                let mut got = q
+                    .fetch_all(&mut *tx)
+                    .await
+                    .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
+                got.sort_unstable();
+                ids.extend(got);
+            }
+            for chunk in out.pairs.chunks(CHUNK) {
+                let sql = pairs_upsert_sql(chunk.len(), false);
+                let mut q = sqlx::query(sqlx::AssertSqlSafe(sql));
+                for pair in chunk {
                     q = q
                         .bind(environment_id)
                         .bind(&pair.item)
@@ -511,101 +562,22 @@ impl Store {
                         .bind(&pair.state)
                         .bind(now);
                 }
-                let mut got = q
-                    .bind(&out.stats)
-                    .bind(environment_id)
-                    .fetch_all(&mut *tx)
-                    .await
-                    .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
-                got.sort_unstable();
-                ids.extend(got);
-            } else {
-                for (c, chunk) in fresh_idx.chunks(CHUNK).enumerate() {
-                    let sql = format!(
-                        "INSERT INTO snapshots (environment_id, surface, observed_at, items, kind, \
-                         out_of_order, idempotency_key, created_at, learn, fingerprint) \
-                         VALUES {} RETURNING id",
-                        placeholders(chunk.len(), 10, 1, anon)
-                    );
-                    let mut q = sqlx::query_scalar::<_, i64>(sqlx::AssertSqlSafe(sql));
-                    for (k, &i) in chunk.iter().enumerate() {
-                        let o = &batch[i];
-                        q = q
-                            .bind(environment_id)
-                            .bind(&o.snapshot.surface)
-                            .bind(o.snapshot.observed_at)
-                            .bind(&encoded_items[c * CHUNK + k])
-                            .bind(&o.snapshot.kind)
-                            .bind(out.out_of_order[c * CHUNK + k] as i64)
-                            .bind(&o.snapshot.idempotency_key)
-                            .bind(now)
-                            .bind(o.learn as i64)
-                            .bind(&o.fingerprint);
-                    }
-                    let mut got = q.fetch_all(&mut *tx).await.map_err(|e| {
-                        conflict_on_unique(e, || "idempotency key already used".into())
-                    })?;
-                    got.sort_unstable();
-                    ids.extend(got);
-                }
-                for chunk in out.pairs.chunks(CHUNK) {
-                    let sql = format!(
-                        "INSERT INTO persistence_pairs (environment_id, item, surface, state, \
-                         updated_at) VALUES {} ON CONFLICT (environment_id, item, surface) \
-                         DO UPDATE SET state = excluded.state, updated_at = excluded.updated_at",
-                        placeholders(chunk.len(), 5, 1, anon)
-                    );
-                    let mut q = sqlx::query(sqlx::AssertSqlSafe(sql));
-                    for pair in chunk {
-                        q = q
-                            .bind(environment_id)
-                            .bind(&pair.item)
-                            .bind(&pair.surface)
-                            .bind(&pair.state)
-                            .bind(now);
-                    }
-                    q.execute(&mut *tx).await?;
-                }
-                sqlx::query("UPDATE environments SET stats = $2 WHERE id = $1")
-                    .bind(environment_id)
-                    .bind(&out.stats)
-                    .execute(&mut *tx)
-                    .await?;
+                q.execute(&mut *tx).await?;
             }
-            tx.commit().await?;
-            self.changed(super::StoredChange::Snapshots(environment_id));
-
-            let mut records = Vec::with_capacity(batch.len());
-            let mut created = Vec::with_capacity(batch.len());
-            let mut next = 0;
-            for (i, replay) in replays.into_iter().enumerate() {
-                match replay {
-                    Some(r) => {
-                        records.push(r);
-                        created.push(false);
-                    }
-                    None => {
-                        let s = &batch[i].snapshot;
-                        records.push(SnapshotRecord {
-                            id: ids[next],
-                            environment_id,
-                            surface: s.surface.clone(),
-                            observed_at: s.observed_at,
-                            items: s.items.clone(),
-                            kind: s.kind.clone(),
-                            out_of_order: out.out_of_order[next],
-                            created_at: now,
-                        });
-                        created.push(true);
-                        next += 1;
-                    }
-                }
-            }
-            Ok(ObservationsIngested {
-                records,
-                created,
-                ..Default::default()
-            })
-        })
+            sqlx::query("UPDATE environments SET stats = $2 WHERE id = $1")
+                .bind(environment_id)
+                .bind(&out.stats)
+                .execute(&mut *tx)
+                .await?;
+        }
+        tx.commit().await?;
+        Ok(ingested(
+            environment_id,
+            batch,
+            replays,
+            &ids,
+            &out.out_of_order,
+            now,
+        ))
     }
 }

@@ -79,8 +79,8 @@ mod tests;
 pub use env::Environment;
 pub use late::{SurfaceEvent, rebuild_surface};
 pub use model::{
-    FixedSampler, Millis, PairState, RemovalSampler, SeededSampler, mu_opt_serde, mu_serde,
-    probability, removal_sample, weighted_mu,
+    FixedSampler, MU_HISTORY_KEPT, Millis, PairState, RemovalSampler, SeededSampler, mu_opt_serde,
+    mu_serde, probability, removal_sample, weighted_mu, weighted_mu_of_sum,
 };
 pub use query::{
     Curve, CurvePoint, QueryContext, RankedSurface, SearchOptions, Strategy, Suggestion,

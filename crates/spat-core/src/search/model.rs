@@ -77,8 +77,19 @@ pub struct PairState {
     pub observations: u64,
     /// Number of removals (sampled or exact) folded into μ.
     pub removals: u64,
-    /// Every μ estimate so far, oldest first (ms). The last one is `mu`.
+    /// The most recent μ estimates, oldest first (ms), at most [`MU_HISTORY_KEPT`]; the
+    /// last one is `mu`. (Alg. 5 weighs every earlier estimate; what it needs of them is
+    /// kept in `mu_weighted_sum_us`.)
     pub mu_history: Vec<f64>,
+    /// Σ_j j·μ̄_j over every estimate so far (j = 1 oldest; μ̄ in whole microseconds, as
+    /// [`quantize_mu`] keeps them, so the sum is exact): the part of Alg. 5's weighted
+    /// update that depends on the whole history ([`PairState::fold_removal`]), so the
+    /// stored history can be capped and an update costs the same after any number of
+    /// removals. Absent in state stored before the cap, whose `mu_history` is complete:
+    /// then it is computed from that.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<u64>)]
+    pub mu_weighted_sum_us: Option<u128>,
     /// Current μ in ms; `null` in JSON means ∞ (never seen to leave, P = 1).
     #[serde(with = "mu_serde")]
     #[schema(value_type = Option<f64>)]
@@ -106,6 +117,7 @@ impl PairState {
             observations: 0,
             removals: 0,
             mu_history: Vec::new(),
+            mu_weighted_sum_us: None,
             mu: f64::INFINITY,
             tod: Vec::new(),
             left_tod: Vec::new(),
@@ -146,9 +158,15 @@ impl PairState {
     /// The weighted update of Alg. 5 with a removal duration `t_f` (ms):
     /// μ = (Σ_{j=1..n} (j/n) μ̄_j + t_f) / (Σ_{j=1..n} (j/n) + 1), μ̄ oldest first.
     pub fn fold_removal(&mut self, t_f: f64) {
-        self.mu = weighted_mu(&self.mu_history, t_f);
+        let (n, sum_us) = self.weighted_sum();
+        self.mu = weighted_mu_of_sum(n, sum_us, t_f);
+        self.mu_weighted_sum_us = Some(sum_us + u128::from(n + 1) * micros(self.mu));
         self.mu_history.push(self.mu);
-        self.removals += 1;
+        if self.mu_history.len() > MU_HISTORY_KEPT {
+            let extra = self.mu_history.len() - MU_HISTORY_KEPT;
+            self.mu_history.drain(..extra);
+        }
+        self.removals = n + 1;
         // The removal instant: t_s + t_f (= t_l + g for a sampled removal).
         let instant = self.first_seen.saturating_add(t_f.round() as Millis);
         if self.left_tod.len() != TOD_BINS {
@@ -156,6 +174,51 @@ impl PairState {
         }
         self.left_tod[tod_bin(instant)] += 1;
     }
+}
+
+impl PairState {
+    /// The number of μ estimates so far and Σ_j j·μ̄_j (µs) of Alg. 5's weighted update.
+    fn weighted_sum(&self) -> (u64, u128) {
+        match self.mu_weighted_sum_us {
+            Some(s) => (self.removals, s),
+            // Stored before the cap: the history is complete.
+            None => {
+                let s = self
+                    .mu_history
+                    .iter()
+                    .enumerate()
+                    .map(|(j, &mu)| (j as u128 + 1) * micros(mu))
+                    .sum();
+                (self.mu_history.len() as u64, s)
+            }
+        }
+    }
+}
+
+/// μ estimates kept in [`PairState::mu_history`] (for display).
+pub const MU_HISTORY_KEPT: usize = 32;
+
+/// A μ (ms, whole microseconds by [`quantize_mu`]) in microseconds.
+fn micros(mu_ms: f64) -> u128 {
+    let us = (mu_ms * 1000.0).round();
+    if us.is_finite() && us > 0.0 {
+        us as u128
+    } else {
+        0
+    }
+}
+
+/// [`weighted_mu`] from the number `n` of previous estimates and `sum_us` = Σ_j j·μ̄_j
+/// (µs): Σ_j (j/n)·μ̄_j = sum/n and Σ_j j/n = (n + 1)/2, so
+/// μ = (sum/n + t_f) / ((n + 1)/2 + 1).
+pub fn weighted_mu_of_sum(n: u64, sum_us: u128, t_f: f64) -> f64 {
+    if n == 0 {
+        return quantize_mu(t_f);
+    }
+    let n = n as f64;
+    let num = t_f + (sum_us as f64 / 1000.0) / n;
+    let den = 1.0 + (n + 1.0) / 2.0;
+    quantize_mu(num / den)
 }
 
 /// Eq. 7.3 on its own.
@@ -183,7 +246,9 @@ pub fn log_probability(mu: f64, last_seen: Millis, t: Millis) -> f64 {
 }
 
 /// The Alg. 5 weighted average of the previous estimates `history` (oldest first) and a
-/// new removal duration `t_f`, rounded to whole microseconds (see [`quantize_mu`]).
+/// new removal duration `t_f`, rounded to whole microseconds (see [`quantize_mu`]). The
+/// definition; the model updates with [`weighted_mu_of_sum`], the same average from a
+/// running sum.
 pub fn weighted_mu(history: &[f64], t_f: f64) -> f64 {
     let n = history.len() as f64;
     let mut num = t_f;
@@ -241,4 +306,60 @@ pub fn removal_sample(t_s: Millis, t_l: Millis, t_c: Millis, z: f64) -> f64 {
     let delta = (t_c - t_l).max(0) as f64;
     let g = (delta / 2.0 + z * delta / 3.0).clamp(0.0, delta);
     (t_l - t_s) as f64 + g
+}
+
+#[cfg(test)]
+mod running_sum_tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Alg. 5 from the running sum is the weighted average over the whole history
+        /// (the definition), to the microsecond it is rounded to, however long the history.
+        #[test]
+        fn running_sum_update_is_the_weighted_average(
+            t_fs in prop::collection::vec(1.0f64..1e9, 1..200),
+        ) {
+            let mut p = PairState::new("i", "s", 0);
+            let mut full: Vec<f64> = Vec::new();
+            for &t in &t_fs {
+                let reference = weighted_mu(&full, t);
+                p.fold_removal(t);
+                prop_assert!((p.mu - reference).abs() <= 1e-3 + 1e-12 * reference,
+                    "{} vs {}", p.mu, reference);
+                // Continue the reference from the model's own estimate, as the model does.
+                full.push(p.mu);
+            }
+            prop_assert_eq!(p.removals as usize, t_fs.len());
+            prop_assert_eq!(p.mu_history.len(), t_fs.len().min(MU_HISTORY_KEPT));
+            prop_assert_eq!(&p.mu_history[..], &full[full.len() - p.mu_history.len()..]);
+        }
+
+        /// State stored before the cap (complete history, no sum) continues exactly like
+        /// state that kept the sum, and both survive a JSON round trip bit for bit.
+        #[test]
+        fn old_state_continues_like_new(
+            t_fs in prop::collection::vec(1.0f64..1e9, 2..60),
+        ) {
+            let (head, tail) = t_fs.split_at(t_fs.len() / 2);
+            let mut new = PairState::new("i", "s", 0);
+            for &t in head { new.fold_removal(t); }
+            let mut old = new.clone();
+            old.mu_weighted_sum_us = None;
+            // The old writer kept every estimate.
+            let mut hist = Vec::new();
+            let mut probe = PairState::new("i", "s", 0);
+            for &t in head { probe.fold_removal(t); hist.push(probe.mu); }
+            old.mu_history = hist;
+            for &t in tail {
+                new.fold_removal(t);
+                old.fold_removal(t);
+                let json = serde_json::to_string(&new).unwrap();
+                let back: PairState = serde_json::from_str(&json).unwrap();
+                prop_assert_eq!(&back, &new);
+            }
+            prop_assert_eq!(new.mu.to_bits(), old.mu.to_bits());
+            prop_assert_eq!(new.mu_weighted_sum_us, old.mu_weighted_sum_us);
+        }
+    }
 }

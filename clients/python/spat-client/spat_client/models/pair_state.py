@@ -28,7 +28,9 @@ class PairState:
             first_seen (int):
             item (str):
             last_seen (int):
-            mu_history (list[float]): Every μ estimate so far, oldest first (ms). The last one is `mu`.
+            mu_history (list[float]): The most recent μ estimates, oldest first (ms), at most [`MU_HISTORY_KEPT`]; the
+                last one is `mu`. (Alg. 5 weighs every earlier estimate; what it needs of them is
+                kept in `mu_weighted_sum_us`.)
             observations (int): Number of observations in which the item was seen on the surface.
             present (bool): Marked present (seen at the latest applied observation of the surface).
             removals (int): Number of removals (sampled or exact) folded into μ.
@@ -37,6 +39,13 @@ class PairState:
                 instant t_l + g (Alg. 5's draw; the exact time for a robot move), for the routine
                 model's time-of-day hazard ([`super::routine`]); empty until the first removal.
             mu (float | None | Unset): Current μ in ms; `null` in JSON means ∞ (never seen to leave, P = 1).
+            mu_weighted_sum_us (int | None | Unset): Σ_j j·μ̄_j over every estimate so far (j = 1 oldest; μ̄ in whole
+                microseconds, as
+                [`quantize_mu`] keeps them, so the sum is exact): the part of Alg. 5's weighted
+                update that depends on the whole history ([`PairState::fold_removal`]), so the
+                stored history can be capped and an update costs the same after any number of
+                removals. Absent in state stored before the cap, whose `mu_history` is complete:
+                then it is computed from that.
             tod (list[int] | Unset): Sightings per 15-minute time-of-day bin (UTC), for the context model; empty until
                 the first sighting.
      """
@@ -51,6 +60,7 @@ class PairState:
     surface: str
     left_tod: list[int] | Unset = UNSET
     mu: float | None | Unset = UNSET
+    mu_weighted_sum_us: int | None | Unset = UNSET
     tod: list[int] | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -89,6 +99,12 @@ class PairState:
         else:
             mu = self.mu
 
+        mu_weighted_sum_us: int | None | Unset
+        if isinstance(self.mu_weighted_sum_us, Unset):
+            mu_weighted_sum_us = UNSET
+        else:
+            mu_weighted_sum_us = self.mu_weighted_sum_us
+
         tod: list[int] | Unset = UNSET
         if not isinstance(self.tod, Unset):
             tod = self.tod
@@ -112,6 +128,8 @@ class PairState:
             field_dict["left_tod"] = left_tod
         if mu is not UNSET:
             field_dict["mu"] = mu
+        if mu_weighted_sum_us is not UNSET:
+            field_dict["mu_weighted_sum_us"] = mu_weighted_sum_us
         if tod is not UNSET:
             field_dict["tod"] = tod
 
@@ -152,6 +170,16 @@ class PairState:
         mu = _parse_mu(d.pop("mu", UNSET))
 
 
+        def _parse_mu_weighted_sum_us(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        mu_weighted_sum_us = _parse_mu_weighted_sum_us(d.pop("mu_weighted_sum_us", UNSET))
+
+
         tod = cast(list[int], d.pop("tod", UNSET))
 
 
@@ -166,6 +194,7 @@ class PairState:
             surface=surface,
             left_tod=left_tod,
             mu=mu,
+            mu_weighted_sum_us=mu_weighted_sum_us,
             tod=tod,
         )
 
