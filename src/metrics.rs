@@ -95,8 +95,15 @@ impl Default for HttpMetrics {
 impl HttpMetrics {
     /// One answered request (`route` is the matched route template, never the raw path).
     pub fn record(&self, method: &str, route: &str, status: u16, seconds: f64) {
+        let code = [
+            b'0' + (status / 100 % 10) as u8,
+            b'0' + (status / 10 % 10) as u8,
+            b'0' + (status % 10) as u8,
+        ];
+        // An HTTP status is three ASCII digits.
+        let code = std::str::from_utf8(&code).unwrap_or("000");
         self.requests
-            .with_label_values(&[method, route, &status.to_string()])
+            .with_label_values(&[method, route, code])
             .inc();
         self.latency.with_label_values(&[route]).observe(seconds);
     }

@@ -146,14 +146,11 @@ pub struct Authorized {
 /// Applies [`RULES`] to a routed request (a layer of the router, so the matched route and
 /// its path parameters are known). Also takes one token of the per-token rate limit.
 pub async fn enforce(State(st): State<AppState>, req: Request, next: Next) -> Response {
-    let Some(route) = req
-        .extensions()
-        .get::<MatchedPath>()
-        .map(|m| m.as_str().to_string())
-    else {
+    let Some(matched) = req.extensions().get::<MatchedPath>().cloned() else {
         return next.run(req).await;
     };
-    let policy = match policy_for(req.method(), &route) {
+    let route = matched.as_str();
+    let policy = match policy_for(req.method(), route) {
         Some(p) => p,
         // A method the route does not have: answer 405 from the table, so no handler
         // runs without a rule.

@@ -46,7 +46,13 @@ impl RateLimiter {
                 *tokens + now.duration_since(*at).as_secs_f64() * rate < burst
             });
         }
-        let entry = b.entry(key.to_string()).or_insert((self.burst, now));
+        // Looked up before inserting: a known key (the common case) allocates nothing.
+        if !b.contains_key(key) {
+            b.insert(key.to_string(), (self.burst, now));
+        }
+        let Some(entry) = b.get_mut(key) else {
+            return false;
+        };
         let refill = now.duration_since(entry.1).as_secs_f64() * self.per_second;
         entry.0 = (entry.0 + refill).min(self.burst);
         entry.1 = now;
