@@ -290,7 +290,7 @@ pub(super) fn ingest(
                 Arg::Int(now),
             ]);
         }
-        db.query(&pairs_upsert_sql(chunk.len(), true), &args)
+        db.query(&pairs_upsert_sql(chunk.len(), 1, true), &args)
             .map_err(db_err)?;
     }
     db.query(

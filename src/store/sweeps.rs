@@ -123,13 +123,14 @@ pub(super) fn records_insert_sql(rows: usize, anonymous: bool) -> String {
     )
 }
 
-/// The multi-row upsert of `pairs` pair states (5 values each).
-pub(super) fn pairs_upsert_sql(pairs: usize, anonymous: bool) -> String {
+/// The multi-row upsert of `pairs` pair states (5 values each, parameters numbered from
+/// `from` unless `anonymous`).
+pub(super) fn pairs_upsert_sql(pairs: usize, from: usize, anonymous: bool) -> String {
     format!(
         "INSERT INTO persistence_pairs (environment_id, item, surface, state, updated_at) \
          VALUES {} ON CONFLICT (environment_id, item, surface) \
          DO UPDATE SET state = excluded.state, updated_at = excluded.updated_at",
-        placeholders(pairs, 5, 1, anonymous)
+        placeholders(pairs, 5, from, anonymous)
     )
 }
 
@@ -140,12 +141,7 @@ fn small_write_sql(rows: usize, pairs: usize) -> String {
     let insert = records_insert_sql(rows, false);
     let mut sql = format!("WITH s AS ({insert})");
     if pairs > 0 {
-        let upsert = format!(
-            "INSERT INTO persistence_pairs (environment_id, item, surface, state, updated_at) \
-             VALUES {} ON CONFLICT (environment_id, item, surface) \
-             DO UPDATE SET state = excluded.state, updated_at = excluded.updated_at",
-            placeholders(pairs, 5, 1 + rows * 10, false)
-        );
+        let upsert = pairs_upsert_sql(pairs, 1 + rows * 10, false);
         sql.push_str(&format!(", p AS ({upsert})"));
     }
     let n = 1 + rows * 10 + pairs * 5;
@@ -552,7 +548,7 @@ impl Store {
                 ids.extend(got);
             }
             for chunk in out.pairs.chunks(CHUNK) {
-                let sql = pairs_upsert_sql(chunk.len(), false);
+                let sql = pairs_upsert_sql(chunk.len(), 1, false);
                 let mut q = sqlx::query(sqlx::AssertSqlSafe(sql));
                 for pair in chunk {
                     q = q
