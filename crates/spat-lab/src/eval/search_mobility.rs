@@ -505,3 +505,304 @@ pub(crate) mod explore {
         }
     }
 }
+
+/// Paired comparison of the served routine model with Last Seen and TPM over every
+/// user × trial pair, with deterministic bootstrap intervals, and the headroom of Last
+/// Seen's errors by how often the true cell was seen while learning. Not part of the
+/// report (`bench/RESULTS-search.md`, issue 14's "clearly").
+#[cfg(test)]
+pub(crate) mod paired {
+    use super::*;
+    use spat_core::search::Strategy;
+
+    /// How often the true cell of a test fix was seen before it: no pair at all (never
+    /// seen), seen only in track-only mode (0 learned sightings), 1–4 learned, ≥ 5 learned.
+    pub(crate) const CLASSES: [&str; 4] =
+        ["never seen", "only tracked", "1-4 learned", ">=5 learned"];
+
+    /// One trial (the sampling of [`mobility_trial`]): `on_test(env, t, truth)` is called
+    /// before each test fix is applied track-only.
+    pub(crate) fn replay(
+        cells: &[(Millis, usize)],
+        trial_seed: u64,
+        mut on_test: impl FnMut(&Environment, Millis, &str),
+    ) {
+        let mut rng = spat_core::rng::SplitMix64::derive(trial_seed, b"mobility-sample");
+        let mut idx: Vec<usize> = (0..cells.len()).collect();
+        rng.shuffle(&mut idx);
+        let n_train = cells.len() / 10;
+        let n_test = (cells.len() - n_train) / 10;
+        let mut events: Vec<(usize, bool)> = idx[..n_train]
+            .iter()
+            .map(|&i| (i, true))
+            .chain(idx[n_train..n_train + n_test].iter().map(|&i| (i, false)))
+            .collect();
+        events.sort_unstable();
+        let names: Vec<String> = (0..100).map(|c| format!("cell {c:02}")).collect();
+        let mut visited: Vec<usize> = cells.iter().map(|c| c.1).collect();
+        visited.sort_unstable();
+        visited.dedup();
+        let refs: Vec<&str> = visited.iter().map(|&c| names[c].as_str()).collect();
+        let mut env = Environment::new(trial_seed, &refs, Some(&["person"])).expect("grid");
+        let sampler = spat_core::search::SeededSampler { seed: trial_seed };
+        for (i, is_train) in events {
+            let (t, cell) = cells[i];
+            let mode = if is_train {
+                UpdateMode::Learn
+            } else {
+                on_test(&env, t, &names[cell]);
+                UpdateMode::TrackOnly
+            };
+            let gone: Vec<String> = env
+                .item_pairs("person")
+                .filter(|p| p.present && p.surface != names[cell])
+                .map(|p| p.surface.clone())
+                .collect();
+            let seen = Snapshot {
+                surface: names[cell].clone(),
+                time: t,
+                items: vec!["person".into()],
+            };
+            env.ingest_with(&seen, &sampler, mode).expect("valid");
+            for g in gone {
+                let empty = Snapshot {
+                    surface: g,
+                    time: t,
+                    items: vec![],
+                };
+                env.ingest_with(&empty, &sampler, mode).expect("valid");
+            }
+        }
+    }
+
+    /// Per trial: test fixes, hits of [Last Seen, TPM, routine], errors per method and
+    /// class of the true cell ([`CLASSES`]), and fixes where routine alone is right /
+    /// alone wrong against [Last Seen, TPM].
+    #[derive(Debug, Default, Clone)]
+    pub(crate) struct Trial {
+        pub tests: u64,
+        pub hits: [u64; 3],
+        pub errors: [[u64; 4]; 3],
+        pub only_r: [u64; 2],
+        pub only_base: [u64; 2],
+    }
+
+    /// `routine`: `None` is the served strategy (`Environment::best`), `Some` a variant.
+    pub(crate) fn trial(
+        cells: &[(Millis, usize)],
+        trial_seed: u64,
+        routine: Option<&spat_core::search::routine::RoutineParams>,
+    ) -> Trial {
+        let mut r = Trial::default();
+        replay(cells, trial_seed, |env, t, truth| {
+            let class = match env.pair("person", truth) {
+                None => 0,
+                Some(p) if p.observations == 0 => 1,
+                Some(p) if p.observations < 5 => 2,
+                Some(_) => 3,
+            };
+            let ok = |s: Option<String>| s.as_deref() == Some(truth);
+            let ls = ok(env.best("person", t, Strategy::LastSeen, trial_seed));
+            let tpm = ok(env.best("person", t, Strategy::Tpm, trial_seed));
+            let rt = ok(match routine {
+                None => env.best("person", t, Strategy::Routine, trial_seed),
+                Some(prm) => super::explore::argmax(env, "person", t, prm),
+            });
+            r.tests += 1;
+            for (m, hit) in [ls, tpm, rt].into_iter().enumerate() {
+                if hit {
+                    r.hits[m] += 1;
+                } else {
+                    r.errors[m][class] += 1;
+                }
+            }
+            for (b, base) in [ls, tpm].into_iter().enumerate() {
+                r.only_r[b] += (rt && !base) as u64;
+                r.only_base[b] += (!rt && base) as u64;
+            }
+        });
+        r
+    }
+
+    /// 2.5 % and 97.5 % percentiles of the mean of `groups` (one vector per user, every
+    /// element a paired difference) over `reps` bootstrap resamples drawn within each
+    /// group (stratified; one group = an ordinary bootstrap), seed `seed`.
+    pub(crate) fn bootstrap_ci(groups: &[Vec<f64>], reps: usize, seed: u64) -> (f64, f64) {
+        let mut rng = spat_core::rng::SplitMix64::derive(seed, b"paired-bootstrap");
+        let total: usize = groups.iter().map(Vec::len).sum();
+        let mut means: Vec<f64> = (0..reps)
+            .map(|_| {
+                let mut s = 0.0;
+                for g in groups {
+                    for _ in 0..g.len() {
+                        s += g[rng.below(g.len() as u64) as usize];
+                    }
+                }
+                s / total as f64
+            })
+            .collect();
+        means.sort_unstable_by(f64::total_cmp);
+        let lo = ((reps as f64) * 0.025).floor() as usize;
+        let hi = (((reps as f64) * 0.975).ceil() as usize).saturating_sub(1);
+        (means[lo], means[hi.min(reps - 1)])
+    }
+
+    #[test]
+    fn bootstrap_ci_brackets_the_mean_and_is_deterministic() {
+        let g = vec![vec![1.0, 2.0, 3.0, 4.0], vec![0.0, 0.5, 1.0, 1.5]];
+        let (lo, hi) = bootstrap_ci(&g, 2000, 7);
+        assert!(lo < 1.625 && 1.625 < hi, "{lo} {hi}");
+        assert_eq!(bootstrap_ci(&g, 2000, 7), (lo, hi));
+        let c = vec![vec![2.0; 5]];
+        assert_eq!(bootstrap_ci(&c, 100, 1), (2.0, 2.0));
+    }
+
+    /// `SPAT_SEEDS` trials per user (default 20), `SPAT_BOOT` resamples (default 10 000),
+    /// `SPAT_VARIANT=k` compares variant k of `explore::variants` instead of the served
+    /// strategy.
+    #[test]
+    #[ignore]
+    fn explore_paired_mobility() {
+        let var = |k: &str, d: u64| {
+            std::env::var(k)
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(d)
+        };
+        let n = var("SPAT_SEEDS", 20);
+        let reps = var("SPAT_BOOT", 10_000) as usize;
+        let variant = std::env::var("SPAT_VARIANT")
+            .ok()
+            .and_then(|s| s.parse::<usize>().ok())
+            .map(|k| super::explore::variants()[k].clone());
+        println!(
+            "routine: {}; {n} trials per user (sampling seeds 1..={n}), trajectory seed 1; \
+             bootstrap {reps} resamples, seed 1",
+            variant
+                .as_ref()
+                .map_or("served (Strategy::Routine)", |v| v.0.as_str())
+        );
+        let users = mobility_users();
+        let mut per_user: Vec<Vec<Trial>> = Vec::new();
+        for p in &users {
+            let cells = discretise(&trajectory(p, 1), 10);
+            per_user.push(
+                (1..=n)
+                    .map(|s| trial(&cells, s, variant.as_ref().map(|v| &v.1)))
+                    .collect(),
+            );
+        }
+        let acc = |t: &Trial, m: usize| 100.0 * t.hits[m] as f64 / t.tests.max(1) as f64;
+        let pct = |x: u64, t: &Trial| 100.0 * x as f64 / t.tests.max(1) as f64;
+        let mean_acc = |m: usize| {
+            per_user
+                .iter()
+                .map(|ts| ts.iter().map(|t| acc(t, m)).sum::<f64>() / ts.len() as f64)
+                .sum::<f64>()
+                / per_user.len() as f64
+        };
+        println!(
+            "mean accuracy over users: Last Seen {:.3}, TPM {:.3}, routine {:.3}",
+            mean_acc(0),
+            mean_acc(1),
+            mean_acc(2)
+        );
+        for (b, base) in ["Last Seen", "TPM"].iter().enumerate() {
+            let diffs: Vec<Vec<f64>> = per_user
+                .iter()
+                .map(|ts| ts.iter().map(|t| acc(t, 2) - acc(t, b)).collect())
+                .collect();
+            let all: Vec<f64> = diffs.iter().flatten().copied().collect();
+            let mean = all.iter().sum::<f64>() / all.len() as f64;
+            let (slo, shi) = bootstrap_ci(&diffs, reps, 1);
+            let (plo, phi) = bootstrap_ci(std::slice::from_ref(&all), reps, 1);
+            let cnt = |f: &dyn Fn(u64, u64) -> bool| {
+                per_user
+                    .iter()
+                    .flatten()
+                    .filter(|t| f(t.hits[2], t.hits[b]))
+                    .count()
+            };
+            let (better, equal, worse) =
+                (cnt(&|r, x| r > x), cnt(&|r, x| r == x), cnt(&|r, x| r < x));
+            let only_r: u64 = per_user.iter().flatten().map(|t| t.only_r[b]).sum();
+            let only_b: u64 = per_user.iter().flatten().map(|t| t.only_base[b]).sum();
+            println!(
+                "\nroutine − {base}: mean paired difference {mean:+.3} points over {} pairs; \
+                 95 % CI (trials resampled within users) [{slo:+.3}, {shi:+.3}], \
+                 (200 pairs resampled) [{plo:+.3}, {phi:+.3}]; trials better / equal / worse \
+                 {better} / {equal} / {worse}; test fixes where only routine is right {only_r}, \
+                 only {base} {only_b}",
+                all.len()
+            );
+            for (ui, d) in diffs.iter().enumerate() {
+                let m = d.iter().sum::<f64>() / d.len() as f64;
+                let (lo, hi) = bootstrap_ci(std::slice::from_ref(d), reps, 1 + ui as u64);
+                let bw = |f: &dyn Fn(u64, u64) -> bool| {
+                    per_user[ui]
+                        .iter()
+                        .filter(|t| f(t.hits[2], t.hits[b]))
+                        .count()
+                };
+                println!(
+                    "  {:<8} {m:+6.3} [{lo:+6.3}, {hi:+6.3}]  better/equal/worse {:2}/{:2}/{:2}",
+                    users[ui].name,
+                    bw(&|r, x| r > x),
+                    bw(&|r, x| r == x),
+                    bw(&|r, x| r < x)
+                );
+            }
+        }
+        // Headroom: errors per method in points of accuracy (mean over users of the
+        // per-user mean over trials), split by the class of the true cell.
+        println!(
+            "\nErrors in points (mean over users), by how often the true cell was seen before the fix:"
+        );
+        println!(
+            "  {:<10} {:>7} {:>11} {:>13} {:>12} {:>12}",
+            "method", "errors", CLASSES[0], CLASSES[1], CLASSES[2], CLASSES[3]
+        );
+        for (m, label) in ["Last Seen", "TPM", "routine"].iter().enumerate() {
+            let u = per_user.len() as f64;
+            let pts = |f: &dyn Fn(&Trial) -> u64| {
+                per_user
+                    .iter()
+                    .map(|ts| ts.iter().map(|t| pct(f(t), t)).sum::<f64>() / ts.len() as f64)
+                    .sum::<f64>()
+                    / u
+            };
+            let tot = pts(&|t| t.errors[m].iter().sum());
+            let c: Vec<f64> = (0..4).map(|k| pts(&|t| t.errors[m][k])).collect();
+            println!(
+                "  {label:<10} {tot:7.3} {:6.3} ({:4.1}%) {:6.3} ({:4.1}%) {:6.3} ({:4.1}%) {:6.3} ({:4.1}%)",
+                c[0],
+                100.0 * c[0] / tot,
+                c[1],
+                100.0 * c[1] / tot,
+                c[2],
+                100.0 * c[2] / tot,
+                c[3],
+                100.0 * c[3] / tot
+            );
+        }
+        println!(
+            "\nPer user, Last Seen's errors (points): total | never seen + only tracked | 1-4 learned | >=5 learned"
+        );
+        for (ui, ts) in per_user.iter().enumerate() {
+            let pts = |k: &[usize]| {
+                ts.iter()
+                    .map(|t| pct(k.iter().map(|&k| t.errors[0][k]).sum(), t))
+                    .sum::<f64>()
+                    / ts.len() as f64
+            };
+            println!(
+                "  {:<8} {:6.3} | {:6.3} | {:6.3} | {:6.3}",
+                users[ui].name,
+                pts(&[0, 1, 2, 3]),
+                pts(&[0, 1]),
+                pts(&[2]),
+                pts(&[3])
+            );
+        }
+    }
+}
