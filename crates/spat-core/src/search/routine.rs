@@ -155,6 +155,26 @@ pub struct RoutineParams {
     /// Exponent α of the leaving factor (1 − k / (n + 1))^α on the "still there" of a pair
     /// with learned removals (k removals, n learned sightings; 0: off).
     pub leave_exponent: f64,
+    /// Shape κ of the dwell of a pair with learned removals: 1 is Eq. 7.3's exponential
+    /// (memoryless); κ > 1 a Weibull dwell with mean μ whose hazard grows with the time
+    /// already spent in the current run (t_l − t_s), conditioned on that run so far.
+    pub dwell_shape: f64,
+    /// Whether a pair seen only in track-only mode also gets the item's dwell prior
+    /// (false: only its own exposure counts).
+    pub tracked_prior: bool,
+    /// Weight of the two neighbouring bins (±15 min) in Q's time-of-day histogram (the
+    /// hazard keeps [`KERNEL`]).
+    pub q_neighbour_weight: f64,
+    /// Adaptive width of Q's histogram: while it holds fewer than this many (weighted)
+    /// sightings at the query's bin, bins 2, 3, … away (up to ±2 h) are added with the
+    /// neighbours' weight (0: off). A bin without any sighting keeps the walk back.
+    pub q_min_mass: f64,
+    /// Recency boost of Q: a surface other than s_l last seen with the item at t_s' gets
+    /// Q(s)·(1 + β·exp(−(t_l − t_s') / τ)), renormalised (β = this, 0: off): the cells
+    /// the item was on shortly before s_l (the way it came).
+    pub recency_boost: f64,
+    /// τ of [`RoutineParams::recency_boost`] in ms.
+    pub recency_tau_ms: f64,
 }
 
 impl RoutineParams {
@@ -165,6 +185,12 @@ impl RoutineParams {
         posterior_unlearned: true,
         prior_quantile: PRIOR_QUANTILE,
         leave_exponent: LEAVE_EXPONENT,
+        dwell_shape: 1.0,
+        tracked_prior: false,
+        q_neighbour_weight: 0.25,
+        q_min_mass: 0.0,
+        recency_boost: 0.0,
+        recency_tau_ms: 7_200_000.0,
     };
 }
 
@@ -246,7 +272,11 @@ pub fn scores_with(
             } else {
                 1.0
             };
-            (-g / pl.mu).exp() * f
+            if prm.dwell_shape != 1.0 && prm.dwell_shape > 0.0 {
+                weibull_stay(pl.mu, prm.dwell_shape, exposure, g) * f
+            } else {
+                (-g / pl.mu).exp() * f
+            }
         } else if learned {
             stay_probability(pl.removals, pl.mu, item_mu.unwrap_or(0.0), exposure, g)
         } else if prm.posterior_unlearned {
@@ -261,7 +291,11 @@ pub fn scores_with(
                 None if pl.observations > 0 => 1.0,
                 None => stay_probability(0, 0.0, 0.0, exposure, g),
                 Some(m) => {
-                    let prior = if pl.observations > 0 { m } else { 0.0 };
+                    let prior = if pl.observations > 0 || prm.tracked_prior {
+                        m
+                    } else {
+                        0.0
+                    };
                     stay_probability(0, 0.0, prior, exposure, g)
                 }
             }
@@ -290,10 +324,39 @@ pub fn scores_with(
         .collect();
     let all_total: f64 = all.iter().sum();
     let b = tod_bin(at);
+    let raw = |p: &PairState, bin: isize| -> f64 {
+        if p.tod.len() != TOD_BINS {
+            return 0.0;
+        }
+        p.tod[bin.rem_euclid(TOD_BINS as isize) as usize] as f64
+    };
+    let nw = prm.q_neighbour_weight;
     let mut h: Vec<f64> = slots
         .iter()
-        .map(|s| s.map_or(0.0, |p| smoothed(&p.tod, b)))
+        .map(|s| {
+            s.map_or(0.0, |p| {
+                if nw == KERNEL[0] {
+                    smoothed(&p.tod, b)
+                } else {
+                    raw(p, b as isize) + nw * (raw(p, b as isize - 1) + raw(p, b as isize + 1))
+                }
+            })
+        })
         .collect();
+    if prm.q_min_mass > 0.0 && nw > 0.0 {
+        let mut mass: f64 = h.iter().sum();
+        let mut r: isize = 2;
+        while mass > 0.0 && mass < prm.q_min_mass && r <= 8 {
+            for (k, slot) in slots.iter().enumerate() {
+                if let Some(p) = slot {
+                    let add = nw * (raw(p, b as isize - r) + raw(p, b as isize + r));
+                    h[k] += add;
+                    mass += add;
+                }
+            }
+            r += 1;
+        }
+    }
     if h.iter().sum::<f64>() == 0.0 {
         // No sighting near this time of day: walk back through the day, collecting raw
         // sightings until FALLBACK_MASS of them (the item is where it was last seen in the
@@ -316,9 +379,23 @@ pub fn scores_with(
     }
     let h_total: f64 = h.iter().sum();
     let pw = prm.prior_weight;
-    let q: Vec<f64> = (0..n)
+    let mut q: Vec<f64> = (0..n)
         .map(|k| (h[k] + pw * all[k] / all_total) / (h_total + pw))
         .collect();
+    if prm.recency_boost > 0.0 {
+        for (k, qk) in q.iter_mut().enumerate() {
+            if let Some(s) = slots[k]
+                && k != kl
+            {
+                let age = (t_l - s.last_seen).max(0) as f64;
+                *qk *= 1.0 + prm.recency_boost * (-age / prm.recency_tau_ms).exp();
+            }
+        }
+        let total: f64 = q.iter().sum();
+        if total > 0.0 {
+            q.iter_mut().for_each(|x| *x /= total);
+        }
+    }
 
     // 3. Negative evidence.
     let span = (at - t_l) as f64;
@@ -341,6 +418,39 @@ pub fn scores_with(
         p.iter_mut().for_each(|x| *x /= total);
     }
     p
+}
+
+/// P(a Weibull dwell of shape `shape` and mean `mu` lasts a further `g` | it has lasted
+/// `exposure`), all in ms.
+fn weibull_stay(mu: f64, shape: f64, exposure: f64, g: f64) -> f64 {
+    let scale = mu / gamma(1.0 + 1.0 / shape);
+    let h = |x: f64| (x.max(0.0) / scale).powf(shape);
+    (-(h(exposure + g) - h(exposure))).exp()
+}
+
+/// Γ(x) for x > 0 (Lanczos, g = 7; relative error ~1e-13).
+fn gamma(x: f64) -> f64 {
+    const C: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if x < 0.5 {
+        return std::f64::consts::PI / ((std::f64::consts::PI * x).sin() * gamma(1.0 - x));
+    }
+    let x = x - 1.0;
+    let mut a = C[0];
+    let t = x + 7.5;
+    for (i, c) in C.iter().enumerate().skip(1) {
+        a += c / (x + i as f64);
+    }
+    (2.0 * std::f64::consts::PI).sqrt() * t.powf(x + 0.5) * (-t).exp() * a
 }
 
 /// The `q` quantile (the lower one at a tie) of the item's finite μ; `None` if it has
@@ -522,6 +632,20 @@ mod tests {
         let a = scores(at, &surfaces, &[Some(&c2), Some(&h2)], &[]);
         let b = scores_with(&off, at, &surfaces, &[Some(&c2), Some(&h2)], &[]);
         assert!((a[1] - b[1]).abs() < 0.01, "{a:?} vs {b:?}");
+    }
+
+    #[test]
+    fn weibull_dwell_of_shape_one_is_eq_7_3() {
+        assert!((gamma(1.0) - 1.0).abs() < 1e-12);
+        assert!((gamma(0.5) - std::f64::consts::PI.sqrt()).abs() < 1e-12);
+        assert!((gamma(5.0) - 24.0).abs() < 1e-9);
+        let (mu, g) = (600_000.0, 250_000.0);
+        // Shape 1: memoryless, the exposure does not matter.
+        for e in [0.0, 1e6] {
+            assert!((weibull_stay(mu, 1.0, e, g) - (-g / mu).exp()).abs() < 1e-12);
+        }
+        // Shape 2: the longer the run so far, the likelier it ends now.
+        assert!(weibull_stay(mu, 2.0, 1e6, g) < weibull_stay(mu, 2.0, 0.0, g));
     }
 
     #[test]

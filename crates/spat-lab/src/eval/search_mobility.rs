@@ -328,6 +328,33 @@ pub(crate) mod explore {
             with("no leaving factor (alpha 0)", &|p| p.leave_exponent = 0.0),
             with("leaving factor alpha 1", &|p| p.leave_exponent = 1.0),
             with("leaving factor alpha 2", &|p| p.leave_exponent = 2.0),
+            with("Weibull dwell shape 1.5", &|p| p.dwell_shape = 1.5),
+            with("Weibull dwell shape 2", &|p| p.dwell_shape = 2.0),
+            with("Weibull dwell shape 3", &|p| p.dwell_shape = 3.0),
+            with("Weibull dwell shape 0.7", &|p| p.dwell_shape = 0.7),
+            with("track-only pairs get the prior", &|p| {
+                p.tracked_prior = true
+            }),
+            with("Q kernel: bin only", &|p| p.q_neighbour_weight = 0.0),
+            with("Q kernel: neighbours 0.5", &|p| p.q_neighbour_weight = 0.5),
+            with("Q kernel: neighbours 1", &|p| p.q_neighbour_weight = 1.0),
+            with("Q adaptive width, mass 4", &|p| p.q_min_mass = 4.0),
+            with("Q adaptive width, mass 8", &|p| p.q_min_mass = 8.0),
+            with("Q adaptive width, mass 16", &|p| p.q_min_mass = 16.0),
+            with("recency boost 1, tau 2 h", &|p| p.recency_boost = 1.0),
+            with("recency boost 3, tau 2 h", &|p| p.recency_boost = 3.0),
+            with("recency boost 1, tau 30 min", &|p| {
+                p.recency_boost = 1.0;
+                p.recency_tau_ms = 1_800_000.0;
+            }),
+            with("recency boost 3, tau 30 min", &|p| {
+                p.recency_boost = 3.0;
+                p.recency_tau_ms = 1_800_000.0;
+            }),
+            with("recency boost 1, tau 8 h", &|p| {
+                p.recency_boost = 1.0;
+                p.recency_tau_ms = 28_800_000.0;
+            }),
         ];
         let only = std::env::var("SPAT_VARIANTS").unwrap_or_default();
         let mut v: Vec<(String, RoutineParams)> = vec![("routine (served)".into(), d)];
@@ -802,6 +829,188 @@ pub(crate) mod paired {
                 pts(&[0, 1]),
                 pts(&[2]),
                 pts(&[3])
+            );
+        }
+    }
+}
+
+/// Where routine's remaining mobility errors are: stay-or-leave decision or destination.
+#[cfg(test)]
+mod decisions {
+    use super::paired::replay;
+    use super::*;
+    use spat_core::search::PairState;
+    use spat_core::search::routine::{RoutineParams, scores_with};
+
+    /// Per user (`SPAT_SEEDS` trials, served constants), in points of accuracy: test fixes
+    /// where the person is still on the last-seen cell s_l ("stayed") or not ("moved"),
+    /// and routine's errors among them: moved away although the person stayed, stayed
+    /// although the person moved, moved to the wrong cell; and for the moved fixes the
+    /// accuracy of routine's best cell other than s_l (a destination oracle that knows the
+    /// person left).
+    #[test]
+    #[ignore]
+    fn explore_mobility_decisions() {
+        let n: u64 = std::env::var("SPAT_SEEDS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(20);
+        let prm = RoutineParams::DEFAULT;
+        let mut tot = [0.0f64; 6];
+        let users = mobility_users();
+        println!(
+            "points: stayed | moved | R left though stayed | R stayed though moved | R wrong destination | destination oracle right (of moved)"
+        );
+        for p in &users {
+            let cells = discretise(&trajectory(p, 1), 10);
+            let mut u = [0.0f64; 6];
+            for s in 1..=n {
+                let mut c = [0u64; 7];
+                replay(&cells, s, |env, t, truth| {
+                    let pairs: Vec<&PairState> = env.item_pairs("person").collect();
+                    let slots: Vec<Option<&PairState>> = env
+                        .surfaces
+                        .iter()
+                        .map(|x| pairs.iter().find(|p| &p.surface == x).copied())
+                        .collect();
+                    let Some(kl) =
+                        (0..slots.len())
+                            .filter(|&k| slots[k].is_some())
+                            .max_by(|&a, &b| {
+                                slots[a]
+                                    .map(|p| p.last_seen)
+                                    .cmp(&slots[b].map(|p| p.last_seen))
+                                    .then(b.cmp(&a))
+                            })
+                    else {
+                        return;
+                    };
+                    let sc = scores_with(&prm, t, &env.surfaces, &slots, &env.clocks);
+                    let r = super::explore::argmax(env, "person", t, &prm);
+                    let stayed = env.surfaces[kl] == truth;
+                    let r_stay = r.as_deref() == Some(env.surfaces[kl].as_str());
+                    let r_ok = r.as_deref() == Some(truth);
+                    let dest = (0..sc.len())
+                        .filter(|&k| k != kl)
+                        .max_by(|&a, &b| sc[a].total_cmp(&sc[b]).then(b.cmp(&a)));
+                    c[6] += 1;
+                    if stayed {
+                        c[0] += 1;
+                        c[2] += !r_ok as u64;
+                    } else {
+                        c[1] += 1;
+                        c[3] += r_stay as u64;
+                        c[4] += (!r_ok && !r_stay) as u64;
+                        c[5] += dest.is_some_and(|k| env.surfaces[k] == truth) as u64;
+                    }
+                });
+                for k in 0..6 {
+                    u[k] += 100.0 * c[k] as f64 / c[6].max(1) as f64 / n as f64;
+                }
+            }
+            println!(
+                "{:<8} {:6.2} | {:6.2} | {:5.2} | {:5.2} | {:5.2} | {:5.2}",
+                p.name, u[0], u[1], u[2], u[3], u[4], u[5]
+            );
+            for k in 0..6 {
+                tot[k] += u[k] / users.len() as f64;
+            }
+        }
+        println!(
+            "mean     {:6.2} | {:6.2} | {:5.2} | {:5.2} | {:5.2} | {:5.2}",
+            tot[0], tot[1], tot[2], tot[3], tot[4], tot[5]
+        );
+    }
+
+    /// Calibration of routine's probabilities (`SPAT_SEEDS` trials, all users pooled):
+    /// per decile of P(s_l), the share of test fixes where the person is still on s_l;
+    /// per decile of the best other cell's probability, the share where it is the truth.
+    #[test]
+    #[ignore]
+    fn explore_mobility_calibration() {
+        let n: u64 = std::env::var("SPAT_SEEDS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(20);
+        let prm = RoutineParams::DEFAULT;
+        let mut stay = [[0.0f64; 3]; 10]; // fixes, sum p, stayed
+        let mut other = [[0.0f64; 3]; 10];
+        // (bin P(s_l), bin P(other)) -> [routine right, s_l right, other right]
+        let mut grid: std::collections::BTreeMap<(usize, usize), [f64; 3]> = Default::default();
+        for p in &mobility_users() {
+            let cells = discretise(&trajectory(p, 1), 10);
+            for s in 1..=n {
+                replay(&cells, s, |env, t, truth| {
+                    let pairs: Vec<&PairState> = env.item_pairs("person").collect();
+                    let slots: Vec<Option<&PairState>> = env
+                        .surfaces
+                        .iter()
+                        .map(|x| pairs.iter().find(|p| &p.surface == x).copied())
+                        .collect();
+                    let Some(kl) =
+                        (0..slots.len())
+                            .filter(|&k| slots[k].is_some())
+                            .max_by(|&a, &b| {
+                                slots[a]
+                                    .map(|p| p.last_seen)
+                                    .cmp(&slots[b].map(|p| p.last_seen))
+                                    .then(b.cmp(&a))
+                            })
+                    else {
+                        return;
+                    };
+                    let sc = scores_with(&prm, t, &env.surfaces, &slots, &env.clocks);
+                    let b = ((sc[kl] * 10.0) as usize).min(9);
+                    stay[b][0] += 1.0;
+                    stay[b][1] += sc[kl];
+                    stay[b][2] += (env.surfaces[kl] == truth) as u64 as f64;
+                    let r = super::explore::argmax(env, "person", t, &prm);
+                    if let Some(k) = (0..sc.len())
+                        .filter(|&k| k != kl)
+                        .max_by(|&a, &b| sc[a].total_cmp(&sc[b]).then(b.cmp(&a)))
+                    {
+                        let key = (
+                            ((sc[kl] * 20.0) as usize).min(19),
+                            ((sc[k] * 20.0) as usize).min(19),
+                        );
+                        let g = grid.entry(key).or_default();
+                        g[0] += (r.as_deref() == Some(truth)) as u64 as f64;
+                        g[1] += (env.surfaces[kl] == truth) as u64 as f64;
+                        g[2] += (env.surfaces[k] == truth) as u64 as f64;
+                        let b = ((sc[k] * 10.0) as usize).min(9);
+                        other[b][0] += 1.0;
+                        other[b][1] += sc[k];
+                        other[b][2] += (env.surfaces[k] == truth) as u64 as f64;
+                    }
+                });
+            }
+        }
+        // In-sample bound of any re-ranking of s_l against the best other cell by a
+        // function of the two probabilities: per 20 × 20 cell of (P(s_l), P(best other)),
+        // the better of the two choices against routine's.
+        let total: f64 = stay.iter().map(|x| x[0]).sum();
+        let (mut routine_hits, mut best_hits) = (0.0, 0.0);
+        for c in grid.values() {
+            routine_hits += c[0];
+            best_hits += c[1].max(c[2]);
+        }
+        println!(
+            "2-D rule bound: routine {:.3} %, best per cell {:.3} % ({:+.3} points, in-sample, all users pooled)",
+            100.0 * routine_hits / total,
+            100.0 * best_hits / total,
+            100.0 * (best_hits - routine_hits) / total
+        );
+        println!(
+            "decile | fixes  mean P(s_l)  stayed | fixes  mean P(best other)  it is the truth"
+        );
+        for d in 0..10 {
+            let f = |x: &[f64; 3]| (x[0], x[1] / x[0].max(1.0), x[2] / x[0].max(1.0));
+            let (a, b, c) = f(&stay[d]);
+            let (e, g, h) = f(&other[d]);
+            println!(
+                "{:.1}-{:.1} | {a:7} {b:6.3} {c:6.3} | {e:7} {g:6.3} {h:6.3}",
+                d as f64 / 10.0,
+                (d + 1) as f64 / 10.0
             );
         }
     }
