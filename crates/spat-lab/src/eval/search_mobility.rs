@@ -867,6 +867,8 @@ mod decisions {
             for s in 1..=n {
                 let mut c = [0u64; 7];
                 replay(&cells, s, |env, t, truth| {
+                    // Every test fix counts; one before any sighting is an error of all.
+                    c[6] += 1;
                     let pairs: Vec<&PairState> = env.item_pairs("person").collect();
                     let slots: Vec<Option<&PairState>> = env
                         .surfaces
@@ -893,7 +895,6 @@ mod decisions {
                     let dest = (0..sc.len())
                         .filter(|&k| k != kl)
                         .max_by(|&a, &b| sc[a].total_cmp(&sc[b]).then(b.cmp(&a)));
-                    c[6] += 1;
                     if stayed {
                         c[0] += 1;
                         c[2] += !r_ok as u64;
