@@ -857,15 +857,18 @@ mod decisions {
             .unwrap_or(20);
         let prm = RoutineParams::DEFAULT;
         let mut tot = [0.0f64; 6];
+        let mut totm = [0.0f64; 4];
         let users = mobility_users();
         println!(
-            "points: stayed | moved | R left though stayed | R stayed though moved | R wrong destination | destination oracle right (of moved)"
+            "points: stayed | moved | R left though stayed | R stayed though moved | R wrong destination | destination oracle right (of moved) | moved, by class of the true cell: never seen, only tracked, 1-4 learned, >=5 learned"
         );
         for p in &users {
             let cells = discretise(&trajectory(p, 1), 10);
             let mut u = [0.0f64; 6];
+            let mut um = [0.0f64; 4];
             for s in 1..=n {
                 let mut c = [0u64; 7];
+                let mut mc = [0u64; 4];
                 replay(&cells, s, |env, t, truth| {
                     // Every test fix counts; one before any sighting is an error of all.
                     c[6] += 1;
@@ -903,23 +906,35 @@ mod decisions {
                         c[3] += r_stay as u64;
                         c[4] += (!r_ok && !r_stay) as u64;
                         c[5] += dest.is_some_and(|k| env.surfaces[k] == truth) as u64;
+                        mc[match env.pair("person", truth) {
+                            None => 0,
+                            Some(p) if p.observations == 0 => 1,
+                            Some(p) if p.observations < 5 => 2,
+                            Some(_) => 3,
+                        }] += 1;
                     }
                 });
                 for k in 0..6 {
                     u[k] += 100.0 * c[k] as f64 / c[6].max(1) as f64 / n as f64;
                 }
+                for k in 0..4 {
+                    um[k] += 100.0 * mc[k] as f64 / c[6].max(1) as f64 / n as f64;
+                }
             }
             println!(
-                "{:<8} {:6.2} | {:6.2} | {:5.2} | {:5.2} | {:5.2} | {:5.2}",
-                p.name, u[0], u[1], u[2], u[3], u[4], u[5]
+                "{:<8} {:6.2} | {:6.2} | {:5.2} | {:5.2} | {:5.2} | {:5.2} | {:5.2} {:5.2} {:5.2} {:5.2}",
+                p.name, u[0], u[1], u[2], u[3], u[4], u[5], um[0], um[1], um[2], um[3]
             );
             for k in 0..6 {
                 tot[k] += u[k] / users.len() as f64;
             }
+            for k in 0..4 {
+                totm[k] += um[k] / users.len() as f64;
+            }
         }
         println!(
-            "mean     {:6.2} | {:6.2} | {:5.2} | {:5.2} | {:5.2} | {:5.2}",
-            tot[0], tot[1], tot[2], tot[3], tot[4], tot[5]
+            "mean     {:6.2} | {:6.2} | {:5.2} | {:5.2} | {:5.2} | {:5.2} | {:5.2} {:5.2} {:5.2} {:5.2}",
+            tot[0], tot[1], tot[2], tot[3], tot[4], tot[5], totm[0], totm[1], totm[2], totm[3]
         );
     }
 
