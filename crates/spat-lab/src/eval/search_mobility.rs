@@ -328,6 +328,33 @@ pub(crate) mod explore {
             with("no leaving factor (alpha 0)", &|p| p.leave_exponent = 0.0),
             with("leaving factor alpha 1", &|p| p.leave_exponent = 1.0),
             with("leaving factor alpha 2", &|p| p.leave_exponent = 2.0),
+            with("Weibull dwell shape 1.5", &|p| p.dwell_shape = 1.5),
+            with("Weibull dwell shape 2", &|p| p.dwell_shape = 2.0),
+            with("Weibull dwell shape 3", &|p| p.dwell_shape = 3.0),
+            with("Weibull dwell shape 0.7", &|p| p.dwell_shape = 0.7),
+            with("track-only pairs get the prior", &|p| {
+                p.tracked_prior = true
+            }),
+            with("Q kernel: bin only", &|p| p.q_neighbour_weight = 0.0),
+            with("Q kernel: neighbours 0.5", &|p| p.q_neighbour_weight = 0.5),
+            with("Q kernel: neighbours 1", &|p| p.q_neighbour_weight = 1.0),
+            with("Q adaptive width, mass 4", &|p| p.q_min_mass = 4.0),
+            with("Q adaptive width, mass 8", &|p| p.q_min_mass = 8.0),
+            with("Q adaptive width, mass 16", &|p| p.q_min_mass = 16.0),
+            with("recency boost 1, tau 2 h", &|p| p.recency_boost = 1.0),
+            with("recency boost 3, tau 2 h", &|p| p.recency_boost = 3.0),
+            with("recency boost 1, tau 30 min", &|p| {
+                p.recency_boost = 1.0;
+                p.recency_tau_ms = 1_800_000.0;
+            }),
+            with("recency boost 3, tau 30 min", &|p| {
+                p.recency_boost = 3.0;
+                p.recency_tau_ms = 1_800_000.0;
+            }),
+            with("recency boost 1, tau 8 h", &|p| {
+                p.recency_boost = 1.0;
+                p.recency_tau_ms = 28_800_000.0;
+            }),
         ];
         let only = std::env::var("SPAT_VARIANTS").unwrap_or_default();
         let mut v: Vec<(String, RoutineParams)> = vec![("routine (served)".into(), d)];
@@ -501,6 +528,505 @@ pub(crate) mod explore {
                 f(c[7]),
                 f(c[4]),
                 f(c[8])
+            );
+        }
+    }
+}
+
+/// Paired comparison of the served routine model with Last Seen and TPM over every
+/// user × trial pair, with deterministic bootstrap intervals, and the headroom of Last
+/// Seen's errors by how often the true cell was seen while learning. Not part of the
+/// report (`bench/RESULTS-search.md`, issue 14's "clearly").
+#[cfg(test)]
+pub(crate) mod paired {
+    use super::*;
+    use spat_core::search::Strategy;
+
+    /// How often the true cell of a test fix was seen before it: no pair at all (never
+    /// seen), seen only in track-only mode (0 learned sightings), 1–4 learned, ≥ 5 learned.
+    pub(crate) const CLASSES: [&str; 4] =
+        ["never seen", "only tracked", "1-4 learned", ">=5 learned"];
+
+    /// One trial (the sampling of [`mobility_trial`]): `on_test(env, t, truth)` is called
+    /// before each test fix is applied track-only.
+    pub(crate) fn replay(
+        cells: &[(Millis, usize)],
+        trial_seed: u64,
+        mut on_test: impl FnMut(&Environment, Millis, &str),
+    ) {
+        let mut rng = spat_core::rng::SplitMix64::derive(trial_seed, b"mobility-sample");
+        let mut idx: Vec<usize> = (0..cells.len()).collect();
+        rng.shuffle(&mut idx);
+        let n_train = cells.len() / 10;
+        let n_test = (cells.len() - n_train) / 10;
+        let mut events: Vec<(usize, bool)> = idx[..n_train]
+            .iter()
+            .map(|&i| (i, true))
+            .chain(idx[n_train..n_train + n_test].iter().map(|&i| (i, false)))
+            .collect();
+        events.sort_unstable();
+        let names: Vec<String> = (0..100).map(|c| format!("cell {c:02}")).collect();
+        let mut visited: Vec<usize> = cells.iter().map(|c| c.1).collect();
+        visited.sort_unstable();
+        visited.dedup();
+        let refs: Vec<&str> = visited.iter().map(|&c| names[c].as_str()).collect();
+        let mut env = Environment::new(trial_seed, &refs, Some(&["person"])).expect("grid");
+        let sampler = spat_core::search::SeededSampler { seed: trial_seed };
+        for (i, is_train) in events {
+            let (t, cell) = cells[i];
+            let mode = if is_train {
+                UpdateMode::Learn
+            } else {
+                on_test(&env, t, &names[cell]);
+                UpdateMode::TrackOnly
+            };
+            let gone: Vec<String> = env
+                .item_pairs("person")
+                .filter(|p| p.present && p.surface != names[cell])
+                .map(|p| p.surface.clone())
+                .collect();
+            let seen = Snapshot {
+                surface: names[cell].clone(),
+                time: t,
+                items: vec!["person".into()],
+            };
+            env.ingest_with(&seen, &sampler, mode).expect("valid");
+            for g in gone {
+                let empty = Snapshot {
+                    surface: g,
+                    time: t,
+                    items: vec![],
+                };
+                env.ingest_with(&empty, &sampler, mode).expect("valid");
+            }
+        }
+    }
+
+    /// Per trial: test fixes, hits of [Last Seen, TPM, routine], errors per method and
+    /// class of the true cell ([`CLASSES`]), and fixes where routine alone is right /
+    /// alone wrong against [Last Seen, TPM].
+    #[derive(Debug, Default, Clone)]
+    pub(crate) struct Trial {
+        pub tests: u64,
+        pub hits: [u64; 3],
+        pub errors: [[u64; 4]; 3],
+        pub only_r: [u64; 2],
+        pub only_base: [u64; 2],
+    }
+
+    /// `routine`: `None` is the served strategy (`Environment::best`), `Some` a variant.
+    pub(crate) fn trial(
+        cells: &[(Millis, usize)],
+        trial_seed: u64,
+        routine: Option<&spat_core::search::routine::RoutineParams>,
+    ) -> Trial {
+        let mut r = Trial::default();
+        replay(cells, trial_seed, |env, t, truth| {
+            let class = match env.pair("person", truth) {
+                None => 0,
+                Some(p) if p.observations == 0 => 1,
+                Some(p) if p.observations < 5 => 2,
+                Some(_) => 3,
+            };
+            let ok = |s: Option<String>| s.as_deref() == Some(truth);
+            let ls = ok(env.best("person", t, Strategy::LastSeen, trial_seed));
+            let tpm = ok(env.best("person", t, Strategy::Tpm, trial_seed));
+            let rt = ok(match routine {
+                None => env.best("person", t, Strategy::Routine, trial_seed),
+                Some(prm) => super::explore::argmax(env, "person", t, prm),
+            });
+            r.tests += 1;
+            for (m, hit) in [ls, tpm, rt].into_iter().enumerate() {
+                if hit {
+                    r.hits[m] += 1;
+                } else {
+                    r.errors[m][class] += 1;
+                }
+            }
+            for (b, base) in [ls, tpm].into_iter().enumerate() {
+                r.only_r[b] += (rt && !base) as u64;
+                r.only_base[b] += (!rt && base) as u64;
+            }
+        });
+        r
+    }
+
+    /// 2.5 % and 97.5 % percentiles of the mean of `groups` (one vector per user, every
+    /// element a paired difference) over `reps` bootstrap resamples drawn within each
+    /// group (stratified; one group = an ordinary bootstrap), seed `seed`.
+    pub(crate) fn bootstrap_ci(groups: &[Vec<f64>], reps: usize, seed: u64) -> (f64, f64) {
+        let mut rng = spat_core::rng::SplitMix64::derive(seed, b"paired-bootstrap");
+        let total: usize = groups.iter().map(Vec::len).sum();
+        let mut means: Vec<f64> = (0..reps)
+            .map(|_| {
+                let mut s = 0.0;
+                for g in groups {
+                    for _ in 0..g.len() {
+                        s += g[rng.below(g.len() as u64) as usize];
+                    }
+                }
+                s / total as f64
+            })
+            .collect();
+        means.sort_unstable_by(f64::total_cmp);
+        let lo = ((reps as f64) * 0.025).floor() as usize;
+        let hi = (((reps as f64) * 0.975).ceil() as usize).saturating_sub(1);
+        (means[lo], means[hi.min(reps - 1)])
+    }
+
+    #[test]
+    fn bootstrap_ci_brackets_the_mean_and_is_deterministic() {
+        let g = vec![vec![1.0, 2.0, 3.0, 4.0], vec![0.0, 0.5, 1.0, 1.5]];
+        let (lo, hi) = bootstrap_ci(&g, 2000, 7);
+        assert!(lo < 1.625 && 1.625 < hi, "{lo} {hi}");
+        assert_eq!(bootstrap_ci(&g, 2000, 7), (lo, hi));
+        let c = vec![vec![2.0; 5]];
+        assert_eq!(bootstrap_ci(&c, 100, 1), (2.0, 2.0));
+    }
+
+    /// `SPAT_SEEDS` trials per user (default 20), `SPAT_BOOT` resamples (default 10 000),
+    /// `SPAT_VARIANT=k` compares variant k of `explore::variants` instead of the served
+    /// strategy.
+    #[test]
+    #[ignore]
+    fn explore_paired_mobility() {
+        let var = |k: &str, d: u64| {
+            std::env::var(k)
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(d)
+        };
+        let n = var("SPAT_SEEDS", 20);
+        let reps = var("SPAT_BOOT", 10_000) as usize;
+        let variant = std::env::var("SPAT_VARIANT")
+            .ok()
+            .and_then(|s| s.parse::<usize>().ok())
+            .map(|k| super::explore::variants()[k].clone());
+        println!(
+            "routine: {}; {n} trials per user (sampling seeds 1..={n}), trajectory seed 1; \
+             bootstrap {reps} resamples, seed 1",
+            variant
+                .as_ref()
+                .map_or("served (Strategy::Routine)", |v| v.0.as_str())
+        );
+        let users = mobility_users();
+        let mut per_user: Vec<Vec<Trial>> = Vec::new();
+        for p in &users {
+            let cells = discretise(&trajectory(p, 1), 10);
+            per_user.push(
+                (1..=n)
+                    .map(|s| trial(&cells, s, variant.as_ref().map(|v| &v.1)))
+                    .collect(),
+            );
+        }
+        let acc = |t: &Trial, m: usize| 100.0 * t.hits[m] as f64 / t.tests.max(1) as f64;
+        let pct = |x: u64, t: &Trial| 100.0 * x as f64 / t.tests.max(1) as f64;
+        let mean_acc = |m: usize| {
+            per_user
+                .iter()
+                .map(|ts| ts.iter().map(|t| acc(t, m)).sum::<f64>() / ts.len() as f64)
+                .sum::<f64>()
+                / per_user.len() as f64
+        };
+        println!(
+            "mean accuracy over users: Last Seen {:.3}, TPM {:.3}, routine {:.3}",
+            mean_acc(0),
+            mean_acc(1),
+            mean_acc(2)
+        );
+        for (b, base) in ["Last Seen", "TPM"].iter().enumerate() {
+            let diffs: Vec<Vec<f64>> = per_user
+                .iter()
+                .map(|ts| ts.iter().map(|t| acc(t, 2) - acc(t, b)).collect())
+                .collect();
+            let all: Vec<f64> = diffs.iter().flatten().copied().collect();
+            let mean = all.iter().sum::<f64>() / all.len() as f64;
+            let (slo, shi) = bootstrap_ci(&diffs, reps, 1);
+            let (plo, phi) = bootstrap_ci(std::slice::from_ref(&all), reps, 1);
+            let cnt = |f: &dyn Fn(u64, u64) -> bool| {
+                per_user
+                    .iter()
+                    .flatten()
+                    .filter(|t| f(t.hits[2], t.hits[b]))
+                    .count()
+            };
+            let (better, equal, worse) =
+                (cnt(&|r, x| r > x), cnt(&|r, x| r == x), cnt(&|r, x| r < x));
+            let only_r: u64 = per_user.iter().flatten().map(|t| t.only_r[b]).sum();
+            let only_b: u64 = per_user.iter().flatten().map(|t| t.only_base[b]).sum();
+            println!(
+                "\nroutine − {base}: mean paired difference {mean:+.3} points over {} pairs; \
+                 95 % CI (trials resampled within users) [{slo:+.3}, {shi:+.3}], \
+                 (200 pairs resampled) [{plo:+.3}, {phi:+.3}]; trials better / equal / worse \
+                 {better} / {equal} / {worse}; test fixes where only routine is right {only_r}, \
+                 only {base} {only_b}",
+                all.len()
+            );
+            for (ui, d) in diffs.iter().enumerate() {
+                let m = d.iter().sum::<f64>() / d.len() as f64;
+                let (lo, hi) = bootstrap_ci(std::slice::from_ref(d), reps, 1 + ui as u64);
+                let bw = |f: &dyn Fn(u64, u64) -> bool| {
+                    per_user[ui]
+                        .iter()
+                        .filter(|t| f(t.hits[2], t.hits[b]))
+                        .count()
+                };
+                println!(
+                    "  {:<8} {m:+6.3} [{lo:+6.3}, {hi:+6.3}]  better/equal/worse {:2}/{:2}/{:2}",
+                    users[ui].name,
+                    bw(&|r, x| r > x),
+                    bw(&|r, x| r == x),
+                    bw(&|r, x| r < x)
+                );
+            }
+        }
+        // Headroom: errors per method in points of accuracy (mean over users of the
+        // per-user mean over trials), split by the class of the true cell.
+        println!(
+            "\nErrors in points (mean over users), by how often the true cell was seen before the fix:"
+        );
+        println!(
+            "  {:<10} {:>7} {:>11} {:>13} {:>12} {:>12}",
+            "method", "errors", CLASSES[0], CLASSES[1], CLASSES[2], CLASSES[3]
+        );
+        for (m, label) in ["Last Seen", "TPM", "routine"].iter().enumerate() {
+            let u = per_user.len() as f64;
+            let pts = |f: &dyn Fn(&Trial) -> u64| {
+                per_user
+                    .iter()
+                    .map(|ts| ts.iter().map(|t| pct(f(t), t)).sum::<f64>() / ts.len() as f64)
+                    .sum::<f64>()
+                    / u
+            };
+            let tot = pts(&|t| t.errors[m].iter().sum());
+            let c: Vec<f64> = (0..4).map(|k| pts(&|t| t.errors[m][k])).collect();
+            println!(
+                "  {label:<10} {tot:7.3} {:6.3} ({:4.1}%) {:6.3} ({:4.1}%) {:6.3} ({:4.1}%) {:6.3} ({:4.1}%)",
+                c[0],
+                100.0 * c[0] / tot,
+                c[1],
+                100.0 * c[1] / tot,
+                c[2],
+                100.0 * c[2] / tot,
+                c[3],
+                100.0 * c[3] / tot
+            );
+        }
+        println!(
+            "\nPer user, Last Seen's errors (points): total | never seen + only tracked | 1-4 learned | >=5 learned"
+        );
+        for (ui, ts) in per_user.iter().enumerate() {
+            let pts = |k: &[usize]| {
+                ts.iter()
+                    .map(|t| pct(k.iter().map(|&k| t.errors[0][k]).sum(), t))
+                    .sum::<f64>()
+                    / ts.len() as f64
+            };
+            println!(
+                "  {:<8} {:6.3} | {:6.3} | {:6.3} | {:6.3}",
+                users[ui].name,
+                pts(&[0, 1, 2, 3]),
+                pts(&[0, 1]),
+                pts(&[2]),
+                pts(&[3])
+            );
+        }
+    }
+}
+
+/// Where routine's remaining mobility errors are: stay-or-leave decision or destination.
+#[cfg(test)]
+mod decisions {
+    use super::paired::replay;
+    use super::*;
+    use spat_core::search::PairState;
+    use spat_core::search::routine::{RoutineParams, scores_with};
+
+    /// Per user (`SPAT_SEEDS` trials, served constants), in points of accuracy: test fixes
+    /// where the person is still on the last-seen cell s_l ("stayed") or not ("moved"),
+    /// and routine's errors among them: moved away although the person stayed, stayed
+    /// although the person moved, moved to the wrong cell; and for the moved fixes the
+    /// accuracy of routine's best cell other than s_l (a destination oracle that knows the
+    /// person left).
+    #[test]
+    #[ignore]
+    fn explore_mobility_decisions() {
+        let n: u64 = std::env::var("SPAT_SEEDS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(20);
+        let prm = RoutineParams::DEFAULT;
+        let mut tot = [0.0f64; 6];
+        let mut totm = [0.0f64; 4];
+        let users = mobility_users();
+        println!(
+            "points: stayed | moved | R left though stayed | R stayed though moved | R wrong destination | destination oracle right (of moved) | moved, by class of the true cell: never seen, only tracked, 1-4 learned, >=5 learned"
+        );
+        for p in &users {
+            let cells = discretise(&trajectory(p, 1), 10);
+            let mut u = [0.0f64; 6];
+            let mut um = [0.0f64; 4];
+            for s in 1..=n {
+                let mut c = [0u64; 7];
+                let mut mc = [0u64; 4];
+                replay(&cells, s, |env, t, truth| {
+                    // Every test fix counts; one before any sighting is an error of all.
+                    c[6] += 1;
+                    let pairs: Vec<&PairState> = env.item_pairs("person").collect();
+                    let slots: Vec<Option<&PairState>> = env
+                        .surfaces
+                        .iter()
+                        .map(|x| pairs.iter().find(|p| &p.surface == x).copied())
+                        .collect();
+                    let Some(kl) =
+                        (0..slots.len())
+                            .filter(|&k| slots[k].is_some())
+                            .max_by(|&a, &b| {
+                                slots[a]
+                                    .map(|p| p.last_seen)
+                                    .cmp(&slots[b].map(|p| p.last_seen))
+                                    .then(b.cmp(&a))
+                            })
+                    else {
+                        return;
+                    };
+                    let sc = scores_with(&prm, t, &env.surfaces, &slots, &env.clocks);
+                    let r = super::explore::argmax(env, "person", t, &prm);
+                    let stayed = env.surfaces[kl] == truth;
+                    let r_stay = r.as_deref() == Some(env.surfaces[kl].as_str());
+                    let r_ok = r.as_deref() == Some(truth);
+                    let dest = (0..sc.len())
+                        .filter(|&k| k != kl)
+                        .max_by(|&a, &b| sc[a].total_cmp(&sc[b]).then(b.cmp(&a)));
+                    if stayed {
+                        c[0] += 1;
+                        c[2] += !r_ok as u64;
+                    } else {
+                        c[1] += 1;
+                        c[3] += r_stay as u64;
+                        c[4] += (!r_ok && !r_stay) as u64;
+                        c[5] += dest.is_some_and(|k| env.surfaces[k] == truth) as u64;
+                        mc[match env.pair("person", truth) {
+                            None => 0,
+                            Some(p) if p.observations == 0 => 1,
+                            Some(p) if p.observations < 5 => 2,
+                            Some(_) => 3,
+                        }] += 1;
+                    }
+                });
+                for k in 0..6 {
+                    u[k] += 100.0 * c[k] as f64 / c[6].max(1) as f64 / n as f64;
+                }
+                for k in 0..4 {
+                    um[k] += 100.0 * mc[k] as f64 / c[6].max(1) as f64 / n as f64;
+                }
+            }
+            println!(
+                "{:<8} {:6.2} | {:6.2} | {:5.2} | {:5.2} | {:5.2} | {:5.2} | {:5.2} {:5.2} {:5.2} {:5.2}",
+                p.name, u[0], u[1], u[2], u[3], u[4], u[5], um[0], um[1], um[2], um[3]
+            );
+            for k in 0..6 {
+                tot[k] += u[k] / users.len() as f64;
+            }
+            for k in 0..4 {
+                totm[k] += um[k] / users.len() as f64;
+            }
+        }
+        println!(
+            "mean     {:6.2} | {:6.2} | {:5.2} | {:5.2} | {:5.2} | {:5.2} | {:5.2} {:5.2} {:5.2} {:5.2}",
+            tot[0], tot[1], tot[2], tot[3], tot[4], tot[5], totm[0], totm[1], totm[2], totm[3]
+        );
+    }
+
+    /// Calibration of routine's probabilities (`SPAT_SEEDS` trials, all users pooled):
+    /// per decile of P(s_l), the share of test fixes where the person is still on s_l;
+    /// per decile of the best other cell's probability, the share where it is the truth.
+    #[test]
+    #[ignore]
+    fn explore_mobility_calibration() {
+        let n: u64 = std::env::var("SPAT_SEEDS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(20);
+        let prm = RoutineParams::DEFAULT;
+        let mut stay = [[0.0f64; 3]; 10]; // fixes, sum p, stayed
+        let mut other = [[0.0f64; 3]; 10];
+        // (bin P(s_l), bin P(other)) -> [routine right, s_l right, other right]
+        let mut grid: std::collections::BTreeMap<(usize, usize), [f64; 3]> = Default::default();
+        for p in &mobility_users() {
+            let cells = discretise(&trajectory(p, 1), 10);
+            for s in 1..=n {
+                replay(&cells, s, |env, t, truth| {
+                    let pairs: Vec<&PairState> = env.item_pairs("person").collect();
+                    let slots: Vec<Option<&PairState>> = env
+                        .surfaces
+                        .iter()
+                        .map(|x| pairs.iter().find(|p| &p.surface == x).copied())
+                        .collect();
+                    let Some(kl) =
+                        (0..slots.len())
+                            .filter(|&k| slots[k].is_some())
+                            .max_by(|&a, &b| {
+                                slots[a]
+                                    .map(|p| p.last_seen)
+                                    .cmp(&slots[b].map(|p| p.last_seen))
+                                    .then(b.cmp(&a))
+                            })
+                    else {
+                        return;
+                    };
+                    let sc = scores_with(&prm, t, &env.surfaces, &slots, &env.clocks);
+                    let b = ((sc[kl] * 10.0) as usize).min(9);
+                    stay[b][0] += 1.0;
+                    stay[b][1] += sc[kl];
+                    stay[b][2] += (env.surfaces[kl] == truth) as u64 as f64;
+                    let r = super::explore::argmax(env, "person", t, &prm);
+                    if let Some(k) = (0..sc.len())
+                        .filter(|&k| k != kl)
+                        .max_by(|&a, &b| sc[a].total_cmp(&sc[b]).then(b.cmp(&a)))
+                    {
+                        let key = (
+                            ((sc[kl] * 20.0) as usize).min(19),
+                            ((sc[k] * 20.0) as usize).min(19),
+                        );
+                        let g = grid.entry(key).or_default();
+                        g[0] += (r.as_deref() == Some(truth)) as u64 as f64;
+                        g[1] += (env.surfaces[kl] == truth) as u64 as f64;
+                        g[2] += (env.surfaces[k] == truth) as u64 as f64;
+                        let b = ((sc[k] * 10.0) as usize).min(9);
+                        other[b][0] += 1.0;
+                        other[b][1] += sc[k];
+                        other[b][2] += (env.surfaces[k] == truth) as u64 as f64;
+                    }
+                });
+            }
+        }
+        // In-sample bound of any re-ranking of s_l against the best other cell by a
+        // function of the two probabilities: per 20 × 20 cell of (P(s_l), P(best other)),
+        // the better of the two choices against routine's.
+        let total: f64 = stay.iter().map(|x| x[0]).sum();
+        let (mut routine_hits, mut best_hits) = (0.0, 0.0);
+        for c in grid.values() {
+            routine_hits += c[0];
+            best_hits += c[1].max(c[2]);
+        }
+        println!(
+            "2-D rule bound: routine {:.3} %, best per cell {:.3} % ({:+.3} points, in-sample, all users pooled)",
+            100.0 * routine_hits / total,
+            100.0 * best_hits / total,
+            100.0 * (best_hits - routine_hits) / total
+        );
+        println!(
+            "decile | fixes  mean P(s_l)  stayed | fixes  mean P(best other)  it is the truth"
+        );
+        for d in 0..10 {
+            let f = |x: &[f64; 3]| (x[0], x[1] / x[0].max(1.0), x[2] / x[0].max(1.0));
+            let (a, b, c) = f(&stay[d]);
+            let (e, g, h) = f(&other[d]);
+            println!(
+                "{:.1}-{:.1} | {a:7} {b:6.3} {c:6.3} | {e:7} {g:6.3} {h:6.3}",
+                d as f64 / 10.0,
+                (d + 1) as f64 / 10.0
             );
         }
     }
