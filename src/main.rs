@@ -33,6 +33,10 @@ struct DbArgs {
     /// Pool size (default: 8 for a SQLite file, 16 for PostgreSQL).
     #[arg(long, env = "SPAT_DB_MAX_CONNECTIONS")]
     db_max_connections: Option<u32>,
+    /// SQLite: `full` waits for the disk at every commit (survives a power loss);
+    /// `normal` only at checkpoints (survives the process being killed, not a power loss).
+    #[arg(long, env = "SPAT_SQLITE_SYNCHRONOUS", value_enum, default_value_t = spat::store::SqliteSync::Full)]
+    sqlite_synchronous: spat::store::SqliteSync,
 }
 
 impl DbArgs {
@@ -41,6 +45,7 @@ impl DbArgs {
             acquire_timeout: Duration::from_millis(self.db_acquire_timeout_ms),
             statement_timeout: Duration::from_millis(self.db_statement_timeout_ms),
             max_connections: self.db_max_connections.filter(|&n| n > 0),
+            sqlite_synchronous: self.sqlite_synchronous,
         }
     }
 

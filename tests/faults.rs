@@ -334,32 +334,45 @@ fn docker_compose_file_is_a_valid_deployment() {
     assert!(nginx.contains("spat-a") && nginx.contains("spat-b"));
 }
 
-/// `kill -9` while 8 writers post crowd placements: every acknowledged (2xx) placement is
-/// stored after a restart.
-async fn kill9_under_writers(url: &str) {
+/// `kill -9` while 8 writers post: 4 crowd placements (through the pool), 4 observation
+/// snapshots (the ingest transaction; on a SQLite file, its own writer connection). Every
+/// acknowledged (2xx) write is stored after a restart. `extra`: more server arguments.
+async fn kill9_under_writers(url: &str, extra: &[&str]) {
     let store = spat::store::connect(url).await.unwrap();
     let demo = spat::demo_load::load_with(store.as_ref(), 7, false)
         .await
         .unwrap();
     drop(store);
     let task = demo.tasks["table"];
-    let server = Arc::new(
-        Server::start(
-            url,
-            &[
-                "--workers",
-                "0",
-                "--session-rate",
-                "100000",
-                "--placement-rate",
-                "100000",
-            ],
+    let mut args = vec![
+        "--workers",
+        "0",
+        "--session-rate",
+        "100000",
+        "--placement-rate",
+        "100000",
+        "--token-rate",
+        "100000",
+    ];
+    args.extend_from_slice(extra);
+    let server = Arc::new(Server::start(url, &args).await);
+    let (s, env) = server
+        .call(
+            "POST",
+            "/api/v1/environments",
+            Some(common::ADMIN),
+            Some(
+                &serde_json::json!({"name": "kill -9", "surfaces": ["shelf", "table"],
+                "items": ["cup", "book"]}),
+            ),
         )
-        .await,
-    );
+        .await;
+    assert_eq!(s, 201, "{env}");
+    let env_id = env["environment"]["id"].as_i64().unwrap();
+    let robot = env["robot_token"].as_str().unwrap().to_string();
     let stop = Arc::new(AtomicBool::new(false));
     let mut writers = Vec::new();
-    for _ in 0..8 {
+    for _ in 0..4 {
         let server = server.clone();
         let stop = stop.clone();
         writers.push(tokio::spawn(async move {
@@ -404,6 +417,38 @@ async fn kill9_under_writers(url: &str) {
             acked
         }));
     }
+    let mut robots = Vec::new();
+    for w in 0..4i64 {
+        let server = server.clone();
+        let stop = stop.clone();
+        let robot = robot.clone();
+        robots.push(tokio::spawn(async move {
+            let mut acked = Vec::new();
+            let mut k = 0i64;
+            while !stop.load(Ordering::Relaxed) {
+                let items = if k % 2 == 0 { vec!["cup"] } else { vec![] };
+                let body = serde_json::json!({"surface": if w % 2 == 0 { "shelf" } else { "table" },
+                    "observed_at": 1_700_000_000_000i64 + w * 1_000_000_000 + k * 60_000,
+                    "items": items});
+                match server
+                    .try_call(
+                        "POST",
+                        &format!("/api/v1/environments/{env_id}/snapshots"),
+                        Some(&robot),
+                        Some(&body),
+                    )
+                    .await
+                {
+                    Ok((201, b)) => acked.push(b["id"].as_i64().unwrap()),
+                    Ok((0, _)) => break,
+                    Ok((status, b)) => panic!("snapshot got {status}: {b}"),
+                    Err(_) => break,
+                }
+                k += 1;
+            }
+            acked
+        }));
+    }
     tokio::time::sleep(Duration::from_millis(700)).await;
     let pid = server.child.id();
     assert!(
@@ -416,6 +461,10 @@ async fn kill9_under_writers(url: &str) {
     let mut results = Vec::new();
     for w in writers {
         results.push(w.await.unwrap());
+    }
+    let mut snapshots = Vec::new();
+    for r in robots {
+        snapshots.extend(r.await.unwrap());
     }
     stop.store(true, Ordering::Relaxed);
     drop(
@@ -453,26 +502,84 @@ async fn kill9_under_writers(url: &str) {
             total += 1;
         }
     }
+    let mut stored = std::collections::HashSet::new();
+    loop {
+        let (s, page) = again
+            .call(
+                "GET",
+                &format!(
+                    "/api/v1/environments/{env_id}/snapshots?limit=500&offset={}",
+                    stored.len()
+                ),
+                Some(common::ADMIN),
+                None,
+            )
+            .await;
+        assert_eq!(s, 200, "{page}");
+        let items = page["items"].as_array().unwrap();
+        stored.extend(items.iter().map(|r| r["id"].as_i64().unwrap()));
+        if items.is_empty() || stored.len() as i64 >= page["total"].as_i64().unwrap() {
+            break;
+        }
+    }
+    for id in &snapshots {
+        assert!(
+            stored.contains(id),
+            "acknowledged snapshot {id} lost after kill -9"
+        );
+    }
+    // The models were written in the snapshots' transactions: the pair the acknowledged
+    // sightings of the cup created is there.
+    let (s, models) = again
+        .call(
+            "GET",
+            &format!("/api/v1/environments/{env_id}/models"),
+            Some(common::ADMIN),
+            None,
+        )
+        .await;
+    assert_eq!(s, 200, "{models}");
+    if !snapshots.is_empty() {
+        assert!(models.to_string().contains("cup"), "{models}");
+    }
+    total += snapshots.len();
     assert!(total > 0, "nothing was acknowledged before the kill");
+    assert!(
+        !snapshots.is_empty(),
+        "no snapshot was acknowledged before the kill"
+    );
     eprintln!(
-        "kill -9 under 8 writers ({url}): {total} acknowledged writes (sessions, placements) all stored"
+        "kill -9 under 8 writers ({url} {extra:?}): {total} acknowledged writes (sessions, placements, {} snapshots) all stored",
+        snapshots.len()
     );
 }
 
 #[tokio::test]
 async fn kill9_under_8_writers_sqlite() {
     let dir = tempfile::tempdir().unwrap();
-    kill9_under_writers(&format!(
-        "sqlite://{}",
-        dir.path().join("spat.db").display()
-    ))
+    kill9_under_writers(
+        &format!("sqlite://{}", dir.path().join("spat.db").display()),
+        &[],
+    )
+    .await;
+}
+
+/// `synchronous = NORMAL` keeps every acknowledged write across `kill -9` too (the WAL is
+/// in the operating system's hands; only a power loss could roll its newest commits back).
+#[tokio::test]
+async fn kill9_under_8_writers_sqlite_synchronous_normal() {
+    let dir = tempfile::tempdir().unwrap();
+    kill9_under_writers(
+        &format!("sqlite://{}", dir.path().join("spat.db").display()),
+        &["--sqlite-synchronous", "normal"],
+    )
     .await;
 }
 
 #[tokio::test]
 async fn kill9_under_8_writers_postgres() {
     if let Some(db) = common::fresh_pg().await {
-        kill9_under_writers(&db.url).await;
+        kill9_under_writers(&db.url, &[]).await;
     }
 }
 

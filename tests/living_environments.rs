@@ -8,7 +8,9 @@ use axum::http::Method;
 use common::{ADMIN, Reply, TestApp, assert_problem};
 use serde_json::{Value, json};
 use spat::app::auth::hash_token;
-use spat::app::persistence::{BatchModel, EnvStats, OBSERVATION, decode_pairs, initial_stats};
+use spat::app::persistence::{
+    BatchModel, EnvStats, OBSERVATION, PairMemo, decode_pairs, initial_stats,
+};
 use spat::store::{NewObservation, NewSnapshot, PersistenceState};
 use spat_core::search::PairState;
 
@@ -629,8 +631,11 @@ async fn idempotent_writes(t: &TestApp) {
         learn: true,
         fingerprint: Some("another request".into()),
     };
+    let memo = PairMemo::default();
     let model = BatchModel {
         seed: env.seed as u64,
+        environment_id: env.id,
+        memo: &memo,
     };
     let r = t
         .store
@@ -815,8 +820,11 @@ async fn patch_races_ingest(t: &TestApp) {
         learn: true,
         fingerprint: None,
     };
+    let memo = PairMemo::default();
     let model = BatchModel {
         seed: stale.seed as u64,
+        environment_id: stale.id,
+        memo: &memo,
     };
     let before = t.counts().await.snapshots;
     let r = t

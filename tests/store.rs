@@ -261,3 +261,30 @@ async fn the_postgres_test_database_goes_with_its_guard() {
     drop(db);
     assert!(!exists(&mut admin).await);
 }
+
+#[tokio::test]
+async fn the_sqlite_synchronous_setting_reaches_the_pool() {
+    for (sync, level) in [
+        (spat::store::SqliteSync::Full, 2i64),
+        (spat::store::SqliteSync::Normal, 1),
+    ] {
+        let (_dir, path) = sqlite_file();
+        let store = Store::connect(
+            &path,
+            StoreConfig {
+                sqlite_synchronous: sync,
+                ..StoreConfig::default()
+            },
+        )
+        .await
+        .unwrap();
+        let spat::store::Pool::Sqlite(p) = store.pool() else {
+            panic!("a SQLite store")
+        };
+        let got: i64 = sqlx::query_scalar("PRAGMA synchronous")
+            .fetch_one(p)
+            .await
+            .unwrap();
+        assert_eq!(got, level, "{sync:?}");
+    }
+}

@@ -18,7 +18,7 @@
 //! since it started reading (an epoch counter), so an entry read before a commit can never
 //! outlive the invalidation of that commit.
 
-use super::persistence::{EnvStats, decode_pairs};
+use super::persistence::{EnvStats, PairMemo};
 use super::{AppError, AppResult};
 use crate::store::{
     ChangeObserver, EnvironmentRecord, Pin, Store, StoreError, StoredChange, TokenRecord,
@@ -72,6 +72,8 @@ pub struct ReadCache {
     tasks: RwLock<HashMap<i64, Arc<TaskHead>>>,
     envs: RwLock<HashMap<i64, Arc<EnvEntry>>>,
     tokens: RwLock<HashMap<String, Option<TokenRecord>>>,
+    /// Decoded pair states by their stored text, for ingest and for parsing models.
+    pub(crate) pairs: PairMemo,
 }
 
 type Caches = Mutex<Vec<(Weak<Store>, Arc<ReadCache>)>>;
@@ -218,7 +220,10 @@ impl ReadCache {
         };
         let models = Arc::new(Models {
             stats: EnvStats::parse(&state.stats).map_err(AppError::Internal)?,
-            pairs: decode_pairs(&state.pairs).map_err(AppError::Internal)?,
+            pairs: self
+                .pairs
+                .decode(id, &state.pairs)
+                .map_err(AppError::Internal)?,
         });
         // Only into the entry the map still holds: a dropped entry is not revived.
         if self.trusted.load(Ordering::Acquire) {

@@ -114,6 +114,110 @@ pub fn decode_pairs(rows: &[StoredPair]) -> Result<Vec<PairState>, String> {
         .collect()
 }
 
+/// Decoded pair states by the stored JSON they were decoded from (or encoded to), so an
+/// unchanged row is not parsed again: a sweep reads every pair of the surfaces it covers,
+/// and parsing their JSON (two 96-bin time-of-day arrays and the μ estimates each) was
+/// the largest part of its CPU after SQLite's own (docs/design.md, "Ingest path").
+///
+/// A hit needs the same environment, item and surface *and* byte-identical stored text,
+/// and decoding is a pure function of the text, so the memo can never give a state the
+/// row does not hold; an entry written for a transaction that then rolled back only stops
+/// matching. Entries written from [`encode`] rely on the JSON round trip being exact
+/// (`spat_core`'s `PairState` property tests). Bounded by [`PairMemo::KEPT`] entries.
+#[derive(Default)]
+pub struct PairMemo {
+    entries: Mutex<HashMap<u64, MemoEntry>>,
+}
+
+struct MemoEntry {
+    environment_id: i64,
+    text: Box<str>,
+    state: PairState,
+}
+
+impl PairMemo {
+    /// At most this many states are kept (a state with its text is a few KB).
+    pub const KEPT: usize = 2048;
+
+    fn slot(environment_id: i64, item: &str, surface: &str) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        (environment_id, item, surface).hash(&mut h);
+        h.finish()
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<u64, MemoEntry>> {
+        self.entries.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// [`decode_pairs`] of environment `environment_id`'s rows, through the memo.
+    pub fn decode(
+        &self,
+        environment_id: i64,
+        rows: &[StoredPair],
+    ) -> Result<Vec<PairState>, String> {
+        let mut out: Vec<Option<PairState>> = Vec::with_capacity(rows.len());
+        {
+            let memo = self.lock();
+            for r in rows {
+                let hit = memo
+                    .get(&Self::slot(environment_id, &r.item, &r.surface))
+                    .filter(|e| {
+                        e.environment_id == environment_id
+                            && *e.text == *r.state
+                            && e.state.item == r.item
+                            && e.state.surface == r.surface
+                    })
+                    .map(|e| e.state.clone());
+                out.push(hit);
+            }
+        }
+        let mut decoded = Vec::with_capacity(rows.len());
+        for (r, hit) in rows.iter().zip(out) {
+            match hit {
+                Some(p) => decoded.push(p),
+                None => {
+                    let p = decode_pairs(std::slice::from_ref(r))?
+                        .pop()
+                        .ok_or("a stored state decoded to nothing")?;
+                    self.remember(environment_id, &r.state, &p);
+                    decoded.push(p);
+                }
+            }
+        }
+        Ok(decoded)
+    }
+
+    /// Notes that `text` is the stored JSON of `state` in environment `environment_id`.
+    pub fn remember(&self, environment_id: i64, text: &str, state: &PairState) {
+        let slot = Self::slot(environment_id, &state.item, &state.surface);
+        let mut memo = self.lock();
+        if memo.len() >= Self::KEPT && !memo.contains_key(&slot) {
+            // Any entry: which one goes matters little, and this stays O(1) amortised.
+            if let Some(&k) = memo.keys().next() {
+                memo.remove(&k);
+            }
+        }
+        memo.insert(
+            slot,
+            MemoEntry {
+                environment_id,
+                text: text.into(),
+                state: state.clone(),
+            },
+        );
+    }
+
+    /// States kept now.
+    pub fn len(&self) -> usize {
+        self.lock().len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
 fn encode(p: &PairState) -> Result<StoredPair, String> {
     let state = serde_json::to_string(p).map_err(|e| e.to_string())?;
     Ok(StoredPair {
@@ -309,8 +413,11 @@ pub fn move_update(
 /// from every observation time ([`GapStats::from_times`]; the store loads only the
 /// times). Either way the stored state is what in-order ingestion would have given. The stored `out_of_order` flag of an
 /// observation then only says that it arrived late.
-pub struct BatchModel {
+pub struct BatchModel<'m> {
     pub seed: u64,
+    pub environment_id: i64,
+    /// Where decoded states are looked up and the new ones noted.
+    pub memo: &'m PairMemo,
 }
 
 /// For each fresh observation, whether it is older than the newest applied record of its
@@ -389,7 +496,7 @@ fn surface_events(surface: &str, history: &[HistoryEvent]) -> Vec<SurfaceEvent> 
     events
 }
 
-impl ObservationModel for BatchModel {
+impl ObservationModel for BatchModel<'_> {
     fn needs_history(&self, stats: &str, fresh: &[&NewObservation]) -> Result<HistoryNeed, String> {
         let stats = EnvStats::parse(stats)?;
         let (late, gaps_late) = lateness(&stats, fresh);
@@ -416,7 +523,7 @@ impl ObservationModel for BatchModel {
             .map(|(o, _)| o.snapshot.surface.as_str())
             .collect();
         let mut by_surface: BTreeMap<String, Vec<PairState>> = BTreeMap::new();
-        for p in decode_pairs(&input.pairs)? {
+        for p in self.memo.decode(self.environment_id, &input.pairs)? {
             by_surface.entry(p.surface.clone()).or_default().push(p);
         }
         let sampler = SeededSampler { seed: self.seed };
@@ -487,12 +594,88 @@ impl ObservationModel for BatchModel {
         }
         let pairs = dirty
             .iter()
-            .map(|(s, k)| encode(&by_surface[s][*k]))
-            .collect::<Result<Vec<_>, _>>()?;
+            .map(|(s, k)| {
+                let p = &by_surface[s][*k];
+                let stored = encode(p)?;
+                self.memo.remember(self.environment_id, &stored.state, p);
+                Ok(stored)
+            })
+            .collect::<Result<Vec<_>, String>>()?;
         Ok(ObservationOutput {
             stats: stats_json(&stats)?,
             pairs,
             out_of_order: late,
         })
+    }
+}
+
+#[cfg(test)]
+mod memo_tests {
+    use super::*;
+
+    fn stored(p: &PairState) -> StoredPair {
+        encode(p).unwrap()
+    }
+
+    fn pair(item: &str, surface: &str, t: Millis) -> PairState {
+        let mut p = PairState::new(item, surface, t);
+        p.observations = 3;
+        p.mu = 1234.5;
+        p.mu_history = vec![1000.25, 1234.5];
+        p.tod = vec![1; 96];
+        p
+    }
+
+    #[test]
+    fn the_memo_gives_what_decoding_gives_and_follows_the_stored_text() {
+        let memo = PairMemo::default();
+        let a = pair("cup", "shelf", 10);
+        let rows = vec![stored(&a), stored(&pair("book", "shelf", 20))];
+        let plain = decode_pairs(&rows).unwrap();
+        assert_eq!(memo.decode(1, &rows).unwrap(), plain);
+        assert_eq!(memo.len(), 2);
+        // Hits give the same states.
+        assert_eq!(memo.decode(1, &rows).unwrap(), plain);
+        // A new text for the pair (another write) is decoded, not served from the memo.
+        let mut a2 = a.clone();
+        a2.last_seen = 99;
+        let rows2 = vec![stored(&a2)];
+        assert_eq!(memo.decode(1, &rows2).unwrap(), vec![a2.clone()]);
+        // Another environment with the same names shares nothing.
+        assert_eq!(memo.decode(2, &rows).unwrap(), plain);
+        // What an update remembers is what its text decodes to.
+        let mut a3 = a2.clone();
+        a3.observations += 1;
+        let text = stored(&a3).state;
+        memo.remember(1, &text, &a3);
+        let row = StoredPair {
+            item: "cup".into(),
+            surface: "shelf".into(),
+            state: text,
+        };
+        assert_eq!(
+            memo.decode(1, std::slice::from_ref(&row)).unwrap(),
+            vec![a3]
+        );
+    }
+
+    #[test]
+    fn the_memo_keeps_the_name_check_and_its_bound() {
+        let memo = PairMemo::default();
+        let a = pair("cup", "shelf", 10);
+        let text = stored(&a).state;
+        memo.remember(1, &text, &a);
+        // The same text in another pair's row is refused, as without the memo.
+        let wrong = StoredPair {
+            item: "book".into(),
+            surface: "shelf".into(),
+            state: text,
+        };
+        assert!(memo.decode(1, &[wrong]).is_err());
+        for k in 0..(PairMemo::KEPT + 10) {
+            let p = pair(&format!("item {k}"), "shelf", k as Millis);
+            memo.remember(1, &stored(&p).state, &p);
+        }
+        assert_eq!(memo.len(), PairMemo::KEPT);
     }
 }

@@ -223,6 +223,8 @@ impl App {
     ) -> AppResult<ObservationsIngested> {
         let model = persistence::BatchModel {
             seed: env.seed as u64,
+            environment_id: env.id,
+            memo: &self.cache.pairs,
         };
         let r = self
             .store

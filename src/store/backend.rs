@@ -27,6 +27,33 @@ pub struct StoreConfig {
     pub statement_timeout: Duration,
     /// Pool size; `None` picks 8 (SQLite file), 1 (SQLite in memory) or 16 (PostgreSQL).
     pub max_connections: Option<u32>,
+    /// When a SQLite commit reaches the disk.
+    pub sqlite_synchronous: SqliteSync,
+}
+
+/// SQLite's `synchronous` setting in WAL mode, the one durability choice of the SQLite
+/// store. Either way an acknowledged write survives the process being killed (`kill -9`):
+/// a committed transaction is in the WAL file, in the operating system's hands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum SqliteSync {
+    /// `FULL` (the default): every commit waits for the WAL's fsync, so it also survives
+    /// a power loss or an operating-system crash.
+    #[default]
+    Full,
+    /// `NORMAL`: the WAL is fsynced at checkpoints only, so the last commits before a
+    /// power loss or an operating-system crash may be rolled back (never corrupted); a
+    /// commit costs one fsync less.
+    Normal,
+}
+
+impl SqliteSync {
+    /// The `PRAGMA synchronous` value.
+    pub fn pragma(self) -> &'static str {
+        match self {
+            SqliteSync::Full => "FULL",
+            SqliteSync::Normal => "NORMAL",
+        }
+    }
 }
 
 impl Default for StoreConfig {
@@ -35,13 +62,15 @@ impl Default for StoreConfig {
             acquire_timeout: Duration::from_millis(1500),
             statement_timeout: Duration::from_secs(5),
             max_connections: None,
+            sqlite_synchronous: SqliteSync::Full,
         }
     }
 }
 
 impl StoreConfig {
     /// The defaults, overridden by `SPAT_DB_ACQUIRE_TIMEOUT_MS`,
-    /// `SPAT_DB_STATEMENT_TIMEOUT_MS` and `SPAT_DB_MAX_CONNECTIONS` where set to a number.
+    /// `SPAT_DB_STATEMENT_TIMEOUT_MS` and `SPAT_DB_MAX_CONNECTIONS` where set to a number
+    /// and by `SPAT_SQLITE_SYNCHRONOUS` (`full` or `normal`).
     pub fn from_env() -> StoreConfig {
         let num = |key: &str| std::env::var(key).ok().and_then(|v| v.parse::<u64>().ok());
         let mut c = StoreConfig::default();
@@ -54,14 +83,30 @@ impl StoreConfig {
         if let Some(n) = num("SPAT_DB_MAX_CONNECTIONS") {
             c.max_connections = u32::try_from(n).ok().filter(|&n| n > 0);
         }
+        if let Ok(v) = std::env::var("SPAT_SQLITE_SYNCHRONOUS") {
+            use clap::ValueEnum;
+            if let Ok(sync) = SqliteSync::from_str(&v, true) {
+                c.sqlite_synchronous = sync;
+            }
+        }
         c
     }
 }
 
 /// Opens (creating if missing) and migrates the SQLite database at `url` (`sqlite://path`,
 /// `sqlite::memory:` or a plain path; `?mode=ro` opens it read-only and skips migrations).
-/// WAL mode with `synchronous = FULL`: an acknowledged write survives a crash.
+/// WAL mode with `synchronous` as configured ([`SqliteSync`]; `FULL` by default: an
+/// acknowledged write survives a crash of the process or of the machine).
 pub async fn open_sqlite(url: &str, config: &StoreConfig) -> anyhow::Result<SqlitePool> {
+    Ok(open_sqlite_file(url, config).await?.0)
+}
+
+/// [`open_sqlite`], and the path of the database file when it is one opened for writing
+/// (not in memory, not read-only).
+pub async fn open_sqlite_file(
+    url: &str,
+    config: &StoreConfig,
+) -> anyhow::Result<(SqlitePool, Option<std::path::PathBuf>)> {
     let url = if url.starts_with("sqlite:") {
         url.to_string()
     } else {
@@ -70,7 +115,10 @@ pub async fn open_sqlite(url: &str, config: &StoreConfig) -> anyhow::Result<Sqli
     let memory = url.contains(":memory:");
     let read_only = url.contains("mode=ro");
     let mut opts = SqliteConnectOptions::from_str(&url)?
-        .synchronous(SqliteSynchronous::Full)
+        .synchronous(match config.sqlite_synchronous {
+            SqliteSync::Full => SqliteSynchronous::Full,
+            SqliteSync::Normal => SqliteSynchronous::Normal,
+        })
         .busy_timeout(config.statement_timeout)
         .foreign_keys(true);
     if !read_only {
@@ -92,7 +140,8 @@ pub async fn open_sqlite(url: &str, config: &StoreConfig) -> anyhow::Result<Sqli
     if !read_only {
         sqlx::migrate!("./migrations/sqlite").run(&pool).await?;
     }
-    Ok(pool)
+    let file = (!memory && !read_only).then(|| pool.connect_options().get_filename().to_owned());
+    Ok((pool, file))
 }
 
 /// Connects to the PostgreSQL database at `url` and migrates it. Every connection carries

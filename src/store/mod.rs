@@ -21,13 +21,13 @@ mod query;
 mod records;
 mod robots;
 mod settings;
-mod sqlite_direct; // statements on a locked SQLite connection, in this thread
+mod sqlite_direct; // statements run on a SQLite connection in this thread
 mod sweeps; // sweeps and bulk snapshot upload
 mod templates;
 mod tokens;
 mod worlds;
 
-pub use backend::StoreConfig;
+pub use backend::{SqliteSync, StoreConfig};
 pub use error::{StoreError, StoreErrorKind};
 pub use records::*;
 pub use tokens::{NewTokenRecord, TokenRecord};
@@ -62,6 +62,10 @@ pub struct Store {
     config: StoreConfig,
     /// Who hears of this process's writes (`events::ChangeObserver`).
     local: Arc<LocalChanges>,
+    /// A SQLite file's own writer connection for the ingest transaction
+    /// ([`sqlite_direct::Connection`]); `None` on PostgreSQL, in memory, read-only, or
+    /// over a pool opened elsewhere, where ingest locks a pooled connection instead.
+    writer: Option<Arc<std::sync::Mutex<sqlite_direct::Connection>>>,
 }
 
 /// Whether the store can serve reads and writes now.
@@ -91,12 +95,24 @@ pub async fn connect(url: &str) -> anyhow::Result<Arc<Store>> {
 impl Store {
     /// Opens the store `url` names with `config`; see [`connect`].
     pub async fn connect(url: &str, config: StoreConfig) -> anyhow::Result<Store> {
-        let pool = if url.starts_with("postgres://") || url.starts_with("postgresql://") {
-            Pool::Postgres(backend::open_postgres(url, &config).await?)
-        } else {
-            Pool::Sqlite(backend::open_sqlite(url, &config).await?)
+        if url.starts_with("postgres://") || url.starts_with("postgresql://") {
+            let pool = Pool::Postgres(backend::open_postgres(url, &config).await?);
+            return Ok(Store::from_pool(pool, config));
+        }
+        let (pool, file) = backend::open_sqlite_file(url, &config).await?;
+        let writer = match file {
+            Some(path) => Some(Arc::new(std::sync::Mutex::new(
+                sqlite_direct::Connection::open(
+                    &path,
+                    config.statement_timeout,
+                    config.sqlite_synchronous.pragma(),
+                )?,
+            ))),
+            None => None,
         };
-        Ok(Store::from_pool(pool, config))
+        let mut store = Store::from_pool(Pool::Sqlite(pool), config);
+        store.writer = writer;
+        Ok(store)
     }
 
     /// A store over a pool opened elsewhere; the schema must already be migrated.
@@ -105,6 +121,7 @@ impl Store {
             pool,
             config,
             local: Arc::default(),
+            writer: None,
         }
     }
 

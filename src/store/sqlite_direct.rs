@@ -7,7 +7,7 @@
 //! ([`sqlx::sqlite::SqliteConnection::lock_handle`], one hand-off) and runs `BEGIN
 //! IMMEDIATE` … `COMMIT` here, synchronously, through this small safe layer over the C
 //! API of the same SQLite library sqlx links (`libsqlite3-sys`). The connection keeps the
-//! pool's settings (WAL, `synchronous = FULL`, `busy_timeout`, foreign keys).
+//! pool's settings (WAL, `synchronous`, `busy_timeout`, foreign keys).
 //!
 //! Everything `unsafe` in the store is in this module.
 
@@ -109,37 +109,24 @@ impl SqliteFailure {
     }
 }
 
-/// An open SQLite connection borrowed for the duration of a lock on it.
+/// An open SQLite connection borrowed for the duration of a lock on it: a locked sqlx
+/// handle ([`Db::of`]) or this process's own writer ([`Connection::db`]), which keeps its
+/// prepared statements.
 pub struct Db<'a> {
     raw: NonNull<ffi::sqlite3>,
+    cache: Option<&'a mut StatementCache>,
     _lock: PhantomData<&'a mut ()>,
 }
 
 impl<'a> Db<'a> {
     /// The connection behind a locked sqlx handle: while the handle lives, sqlx's own
-    /// thread makes no call on it.
+    /// thread makes no call on it. Statements are prepared per call and finalized after
+    /// it (the connection is sqlx's, and outlives nothing of ours).
     pub fn of(handle: &'a mut sqlx::sqlite::LockedSqliteHandle<'_>) -> Db<'a> {
         Db {
             raw: handle.as_raw_handle().cast(),
+            cache: None,
             _lock: PhantomData,
-        }
-    }
-
-    fn failure(&self, code: c_int) -> SqliteFailure {
-        // SAFETY: `raw` is an open connection (see `Db::of`); errmsg returns a
-        // NUL-terminated string owned by SQLite, valid until the next call on it.
-        let message = unsafe {
-            let m = ffi::sqlite3_errmsg(self.raw.as_ptr());
-            if m.is_null() {
-                String::new()
-            } else {
-                CStr::from_ptr(m).to_string_lossy().into_owned()
-            }
-        };
-        let extended = unsafe { ffi::sqlite3_extended_errcode(self.raw.as_ptr()) };
-        SqliteFailure {
-            code: if extended != 0 { extended } else { code },
-            message,
         }
     }
 
@@ -147,44 +134,22 @@ impl<'a> Db<'a> {
     /// parameters in order (anonymous `?` placeholders), and returns the rows of all of
     /// them, in order.
     pub fn query(&mut self, sql: &str, args: &[Arg<'_>]) -> Result<Vec<Vec<Value>>, SqliteFailure> {
+        let raw = self.raw;
         let mut rows = Vec::new();
         let mut args = args.iter();
-        let bytes = sql.as_bytes();
-        let mut offset = 0usize;
-        while offset < bytes.len() {
-            let rest = &bytes[offset..];
-            let mut stmt: *mut ffi::sqlite3_stmt = ptr::null_mut();
-            let mut tail: *const c_char = ptr::null();
-            let len = c_int::try_from(rest.len()).map_err(|_| SqliteFailure {
-                code: ffi::SQLITE_TOOBIG,
-                message: "statement text too long".into(),
-            })?;
-            // SAFETY: `rest` is valid for `len` bytes; SQLite reads at most that many and
-            // sets `tail` within them.
-            let rc = unsafe {
-                ffi::sqlite3_prepare_v2(
-                    self.raw.as_ptr(),
-                    rest.as_ptr().cast(),
-                    len,
-                    &mut stmt,
-                    &mut tail,
-                )
-            };
-            if rc != ffi::SQLITE_OK {
-                return Err(self.failure(rc));
+        let prepared;
+        let statements: &[Statement] = match self.cache.as_deref_mut() {
+            Some(cache) => cache.get_or_prepare(raw, sql)?,
+            None => {
+                prepared = prepare_all(raw, sql, 0)?;
+                &prepared
             }
-            offset += if tail.is_null() {
-                rest.len()
-            } else {
-                (tail as usize) - (rest.as_ptr() as usize)
-            };
-            let Some(stmt) = NonNull::new(stmt) else {
-                // Only whitespace or a comment was left.
-                continue;
-            };
-            let stmt = Statement { raw: stmt };
-            stmt.bind_from(&mut args).map_err(|rc| self.failure(rc))?;
-            stmt.run(&mut rows).map_err(|rc| self.failure(rc))?;
+        };
+        for stmt in statements {
+            let r = stmt.bind_from(&mut args).and_then(|()| stmt.run(&mut rows));
+            // A kept statement must not hold its read snapshot or its place past the call.
+            stmt.reset();
+            r.map_err(|rc| failure(raw, rc))?;
         }
         if args.next().is_some() {
             return Err(SqliteFailure {
@@ -207,6 +172,204 @@ impl<'a> Db<'a> {
     }
 }
 
+/// The failure SQLite reports for the last call on `raw` that returned `code`.
+fn failure(raw: NonNull<ffi::sqlite3>, code: c_int) -> SqliteFailure {
+    // SAFETY: `raw` is an open connection; errmsg returns a NUL-terminated string owned by
+    // SQLite, valid until the next call on it.
+    let message = unsafe {
+        let m = ffi::sqlite3_errmsg(raw.as_ptr());
+        if m.is_null() {
+            String::new()
+        } else {
+            CStr::from_ptr(m).to_string_lossy().into_owned()
+        }
+    };
+    let extended = unsafe { ffi::sqlite3_extended_errcode(raw.as_ptr()) };
+    SqliteFailure {
+        code: if extended != 0 { extended } else { code },
+        message,
+    }
+}
+
+/// Prepares every statement of `sql`, in order (`flags`: `sqlite3_prepare_v3`'s).
+fn prepare_all(
+    raw: NonNull<ffi::sqlite3>,
+    sql: &str,
+    flags: std::ffi::c_uint,
+) -> Result<Vec<Statement>, SqliteFailure> {
+    let mut statements = Vec::new();
+    let bytes = sql.as_bytes();
+    let mut offset = 0usize;
+    while offset < bytes.len() {
+        let rest = &bytes[offset..];
+        let mut stmt: *mut ffi::sqlite3_stmt = ptr::null_mut();
+        let mut tail: *const c_char = ptr::null();
+        let len = c_int::try_from(rest.len()).map_err(|_| SqliteFailure {
+            code: ffi::SQLITE_TOOBIG,
+            message: "statement text too long".into(),
+        })?;
+        // SAFETY: `rest` is valid for `len` bytes; SQLite reads at most that many and sets
+        // `tail` within them.
+        let rc = unsafe {
+            ffi::sqlite3_prepare_v3(
+                raw.as_ptr(),
+                rest.as_ptr().cast(),
+                len,
+                flags,
+                &mut stmt,
+                &mut tail,
+            )
+        };
+        if rc != ffi::SQLITE_OK {
+            return Err(failure(raw, rc));
+        }
+        offset += if tail.is_null() {
+            rest.len()
+        } else {
+            (tail as usize) - (rest.as_ptr() as usize)
+        };
+        // A null statement: only whitespace or a comment was left.
+        if let Some(stmt) = NonNull::new(stmt) {
+            statements.push(Statement { raw: stmt });
+        }
+    }
+    Ok(statements)
+}
+
+/// The prepared statements of a [`Connection`], by their SQL text. The ingest
+/// transaction's statements are few (their texts vary only with the number of rows per
+/// statement), so parsing each once saves SQLite's prepare on every call; the cache is
+/// emptied when it reaches [`StatementCache::KEPT`] texts.
+#[derive(Default)]
+pub struct StatementCache {
+    map: std::collections::HashMap<String, Vec<Statement>>,
+}
+
+impl StatementCache {
+    const KEPT: usize = 64;
+
+    fn get_or_prepare(
+        &mut self,
+        raw: NonNull<ffi::sqlite3>,
+        sql: &str,
+    ) -> Result<&[Statement], SqliteFailure> {
+        if !self.map.contains_key(sql) {
+            let statements = prepare_all(raw, sql, ffi::SQLITE_PREPARE_PERSISTENT)?;
+            if self.map.len() >= Self::KEPT {
+                self.map.clear();
+            }
+            self.map.insert(sql.to_owned(), statements);
+        }
+        Ok(self.map.get(sql).map(Vec::as_slice).unwrap_or_default())
+    }
+}
+
+/// A connection this module opened and owns, with its prepared statements: the SQLite
+/// store's writer for the ingest transaction, so a snapshot needs neither a pooled
+/// connection nor a hand-off to sqlx's connection thread. It is used under a mutex, from
+/// whichever thread holds it.
+pub struct Connection {
+    raw: NonNull<ffi::sqlite3>,
+    cache: StatementCache,
+}
+
+// SAFETY: opened with SQLITE_OPEN_NOMUTEX (SQLite's multi-thread mode): a connection may
+// be used from any thread as long as no two use it at once, which `&mut self` on every
+// use guarantees. Its statements are only reached through it.
+unsafe impl Send for Connection {}
+
+impl std::fmt::Debug for Connection {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Connection")
+            .field("statements", &self.cache.map.len())
+            .finish()
+    }
+}
+
+impl Connection {
+    /// Opens the existing database file at `path` for reading and writing with the
+    /// pool's settings: extended result codes, foreign keys, `synchronous` (`FULL` or
+    /// `NORMAL`; the file is already in WAL mode, which persists), `busy_timeout`.
+    pub fn open(
+        path: &std::path::Path,
+        busy_timeout: std::time::Duration,
+        synchronous: &'static str,
+    ) -> Result<Connection, SqliteFailure> {
+        use std::os::unix::ffi::OsStrExt;
+        let c_path =
+            std::ffi::CString::new(path.as_os_str().as_bytes()).map_err(|_| SqliteFailure {
+                code: ffi::SQLITE_CANTOPEN,
+                message: "the database path holds a NUL byte".into(),
+            })?;
+        let mut raw: *mut ffi::sqlite3 = ptr::null_mut();
+        // SAFETY: `c_path` is NUL-terminated; a null VFS name picks the default.
+        let rc = unsafe {
+            ffi::sqlite3_open_v2(
+                c_path.as_ptr(),
+                &mut raw,
+                ffi::SQLITE_OPEN_READWRITE | ffi::SQLITE_OPEN_NOMUTEX,
+                ptr::null(),
+            )
+        };
+        let Some(raw) = NonNull::new(raw) else {
+            return Err(SqliteFailure {
+                code: ffi::SQLITE_NOMEM,
+                message: "could not allocate a connection".into(),
+            });
+        };
+        // From here `conn` closes the handle on every return, also a failed open's.
+        let conn = Connection {
+            raw,
+            cache: StatementCache::default(),
+        };
+        if rc != ffi::SQLITE_OK {
+            return Err(failure(raw, rc));
+        }
+        let ms = c_int::try_from(busy_timeout.as_millis()).unwrap_or(c_int::MAX);
+        // SAFETY: `raw` is an open connection.
+        unsafe {
+            ffi::sqlite3_extended_result_codes(raw.as_ptr(), 1);
+            ffi::sqlite3_busy_timeout(raw.as_ptr(), ms);
+        }
+        let mut db = Db {
+            raw,
+            cache: None,
+            _lock: PhantomData,
+        };
+        db.execute(&format!(
+            "PRAGMA foreign_keys = ON; PRAGMA synchronous = {synchronous}"
+        ))?;
+        let mode = db.query("PRAGMA journal_mode", &[])?;
+        if mode != vec![vec![Value::Text("wal".into())]] {
+            return Err(SqliteFailure {
+                code: ffi::SQLITE_MISUSE,
+                message: format!("the database is not in WAL mode ({mode:?})"),
+            });
+        }
+        Ok(conn)
+    }
+
+    /// The connection, with its statement cache, for the duration of the borrow.
+    pub fn db(&mut self) -> Db<'_> {
+        Db {
+            raw: self.raw,
+            cache: Some(&mut self.cache),
+            _lock: PhantomData,
+        }
+    }
+}
+
+impl Drop for Connection {
+    fn drop(&mut self) {
+        // Statements first: a connection with unfinalized statements does not close.
+        self.cache.map.clear();
+        // SAFETY: `raw` is open and nothing else refers to it any more.
+        unsafe {
+            ffi::sqlite3_close(self.raw.as_ptr());
+        }
+    }
+}
+
 /// A prepared statement, finalized when dropped.
 struct Statement {
     raw: NonNull<ffi::sqlite3_stmt>,
@@ -222,6 +385,15 @@ impl Drop for Statement {
 }
 
 impl Statement {
+    /// Back to the start, bindings kept (every call binds every parameter again).
+    fn reset(&self) {
+        // SAFETY: `raw` is a live statement. The result repeats the last step's error,
+        // which the caller already has.
+        unsafe {
+            ffi::sqlite3_reset(self.raw.as_ptr());
+        }
+    }
+
     fn bind_from<'x>(&self, args: &mut impl Iterator<Item = &'x Arg<'x>>) -> Result<(), c_int> {
         let p = self.raw.as_ptr();
         // SAFETY: `p` is a live statement; indices are 1..=count; text is copied by SQLite
@@ -328,7 +500,8 @@ impl Drop for WriteTx<'_, '_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use sqlx::Connection;
+    use sqlx::Connection as _;
+    use std::str::FromStr;
 
     async fn conn() -> sqlx::sqlite::SqliteConnection {
         sqlx::sqlite::SqliteConnection::connect("sqlite::memory:")
@@ -391,5 +564,91 @@ mod tests {
         }
         let rows = db.query("SELECT v FROM t", &[]).unwrap();
         assert_eq!(rows, vec![vec![Value::Int(2)]]);
+    }
+
+    #[tokio::test]
+    async fn an_owned_connection_keeps_its_statements_and_sees_other_writers() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("w.db");
+        let url = format!("sqlite://{}?mode=rwc", path.display());
+        let opts = sqlx::sqlite::SqliteConnectOptions::from_str(&url)
+            .unwrap()
+            .journal_mode(sqlx::sqlite::SqliteJournalMode::Wal);
+        let mut other = sqlx::sqlite::SqliteConnection::connect_with(&opts)
+            .await
+            .unwrap();
+        sqlx::query("CREATE TABLE t (v INTEGER UNIQUE)")
+            .execute(&mut other)
+            .await
+            .unwrap();
+
+        let mut w = Connection::open(&path, std::time::Duration::from_secs(1), "FULL").unwrap();
+        let count = "SELECT count(*) FROM t; SELECT ? + 1";
+        for round in 0..3 {
+            {
+                let mut db = w.db();
+                let mut tx = WriteTx::begin(&mut db).unwrap();
+                tx.db()
+                    .query("INSERT INTO t (v) VALUES (?)", &[Arg::Int(round)])
+                    .unwrap();
+                // A failed statement leaves its kept statement usable.
+                let dup = tx
+                    .db()
+                    .query("INSERT INTO t (v) VALUES (?)", &[Arg::Int(round)])
+                    .unwrap_err();
+                assert!(dup.is_unique_violation(), "{dup}");
+                tx.commit().unwrap();
+            }
+            // A write by another connection between two runs of a kept SELECT is seen:
+            // the statement holds no read snapshot between calls.
+            sqlx::query("INSERT INTO t (v) VALUES (?)")
+                .bind(100 + round)
+                .execute(&mut other)
+                .await
+                .unwrap();
+            let rows = w.db().query(count, &[Arg::Int(round)]).unwrap();
+            assert_eq!(
+                rows,
+                vec![
+                    vec![Value::Int(2 * (round + 1))],
+                    vec![Value::Int(round + 1)]
+                ]
+            );
+        }
+        // BEGIN IMMEDIATE, COMMIT, the two statements of `count`'s text, the INSERT.
+        assert_eq!(w.cache.map.len(), 4, "{:?}", w.cache.map.keys());
+        assert!(w.db().query("SELECT ?", &[]).is_err());
+        // A kept statement that failed on its binds runs again afterwards.
+        assert_eq!(
+            w.db().query("SELECT ?", &[Arg::Int(7)]).unwrap(),
+            vec![vec![Value::Int(7)]]
+        );
+        drop(w);
+        let mut normal = Connection::open(&path, std::time::Duration::ZERO, "NORMAL").unwrap();
+        assert_eq!(
+            normal.db().query("PRAGMA synchronous", &[]).unwrap(),
+            vec![vec![Value::Int(1)]]
+        );
+        drop(normal);
+        // The writers closed cleanly: the file is not locked.
+        sqlx::query("INSERT INTO t (v) VALUES (1000)")
+            .execute(&mut other)
+            .await
+            .unwrap();
+    }
+
+    #[test]
+    fn an_owned_connection_refuses_a_missing_file_and_a_non_wal_database() {
+        let dir = tempfile::tempdir().unwrap();
+        let missing = Connection::open(
+            &dir.path().join("none.db"),
+            std::time::Duration::ZERO,
+            "FULL",
+        );
+        assert!(missing.is_err());
+        let path = dir.path().join("rollback.db");
+        std::fs::write(&path, b"").unwrap();
+        let e = Connection::open(&path, std::time::Duration::ZERO, "FULL").unwrap_err();
+        assert!(e.message.contains("WAL"), "{e}");
     }
 }

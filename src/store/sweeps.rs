@@ -307,8 +307,9 @@ impl Store {
     /// batch is refused (`reused`, nothing written); a key older than the TTL is cleared
     /// from the old record and the observation is stored as new.
     ///
-    /// SQLite runs the transaction on a locked pooled connection in this thread
-    /// ([`super::ingest_sqlite`]); PostgreSQL through sqlx.
+    /// SQLite runs the transaction in this thread ([`super::ingest_sqlite`]) on the file's
+    /// own writer connection, or on a locked pooled connection where there is none;
+    /// PostgreSQL through sqlx.
     #[tracing::instrument(skip_all)]
     pub async fn ingest_observations(
         &self,
@@ -318,8 +319,15 @@ impl Store {
         key_ttl_ms: i64,
     ) -> Result<ObservationsIngested, StoreError> {
         let now = now_ms();
-        let r = match &self.pool {
-            Pool::Sqlite(p) => {
+        let r = match (&self.pool, self.writer.as_deref()) {
+            (Pool::Sqlite(_), Some(writer)) => super::ingest_sqlite::run_blocking(|| {
+                // A panic inside rolled its transaction back (`WriteTx`), so a poisoned
+                // lock still guards a connection in a clean state.
+                let mut conn = writer.lock().unwrap_or_else(|e| e.into_inner());
+                let mut db = conn.db();
+                super::ingest_sqlite::ingest(&mut db, env, batch, model, key_ttl_ms, now)
+            })?,
+            (Pool::Sqlite(p), None) => {
                 let mut conn = p.acquire().await?;
                 let mut handle = conn.lock_handle().await?;
                 super::ingest_sqlite::run_blocking(|| {
@@ -327,7 +335,7 @@ impl Store {
                     super::ingest_sqlite::ingest(&mut db, env, batch, model, key_ttl_ms, now)
                 })?
             }
-            Pool::Postgres(p) => {
+            (Pool::Postgres(p), _) => {
                 self.ingest_postgres(p, env, batch, model, key_ttl_ms, now)
                     .await?
             }
