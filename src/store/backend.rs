@@ -112,7 +112,7 @@ pub async fn open_sqlite_file(
     } else {
         format!("sqlite://{url}")
     };
-    let memory = url.contains(":memory:");
+    let memory = url.contains(":memory:") || url.contains("mode=memory");
     let read_only = url.contains("mode=ro");
     let mut opts = SqliteConnectOptions::from_str(&url)?
         .synchronous(match config.sqlite_synchronous {

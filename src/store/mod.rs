@@ -100,16 +100,22 @@ impl Store {
             return Ok(Store::from_pool(pool, config));
         }
         let (pool, file) = backend::open_sqlite_file(url, &config).await?;
-        let writer = match file {
-            Some(path) => Some(Arc::new(std::sync::Mutex::new(
-                sqlite_direct::Connection::open(
-                    &path,
-                    config.statement_timeout,
-                    config.sqlite_synchronous.pragma(),
-                )?,
-            ))),
-            None => None,
-        };
+        // Without its own writer the ingest transaction locks a pooled connection instead,
+        // which works the same, only slower; so a file the writer cannot open is no reason
+        // not to start.
+        let writer = file.and_then(|path| {
+            match sqlite_direct::Connection::open(
+                &path,
+                config.statement_timeout,
+                config.sqlite_synchronous.pragma(),
+            ) {
+                Ok(c) => Some(Arc::new(std::sync::Mutex::new(c))),
+                Err(e) => {
+                    tracing::warn!(error = %e, "SQLite writer connection not opened; ingest uses the pool");
+                    None
+                }
+            }
+        });
         let mut store = Store::from_pool(Pool::Sqlite(pool), config);
         store.writer = writer;
         Ok(store)

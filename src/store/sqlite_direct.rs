@@ -2,11 +2,12 @@
 //!
 //! sqlx runs each SQLite connection on a thread of its own and hands every statement, and
 //! every result row, across a channel; on this machine each hand-off costs about 0.1 ms of
-//! CPU in thread wake-ups, more than the statement itself (docs/design.md, "Ingest
-//! path"). The ingest transaction therefore locks a pooled connection once
-//! ([`sqlx::sqlite::SqliteConnection::lock_handle`], one hand-off) and runs `BEGIN
-//! IMMEDIATE` … `COMMIT` here, synchronously, through this small safe layer over the C
-//! API of the same SQLite library sqlx links (`libsqlite3-sys`). The connection keeps the
+//! CPU in thread wake-ups, more than the statement itself (docs/design.md, "A snapshot").
+//! The ingest transaction therefore runs `BEGIN IMMEDIATE` … `COMMIT` here, synchronously,
+//! through this small safe layer over the C API of the same SQLite library sqlx links
+//! (`libsqlite3-sys`): on a database file's own writer connection ([`Connection`], which
+//! keeps its prepared statements), or where there is none on a pooled connection locked
+//! once ([`sqlx::sqlite::SqliteConnection::lock_handle`], one hand-off). Either has the
 //! pool's settings (WAL, `synchronous`, `busy_timeout`, foreign keys).
 //!
 //! Everything `unsafe` in the store is in this module.
