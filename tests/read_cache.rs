@@ -511,3 +511,51 @@ async fn postgres_changes_reach_the_other_nodes_cache() {
     drop(store_b);
     a.finish().await;
 }
+
+/// A PostgreSQL node listens on one connection, whichever of its caches and change feeds
+/// use it: the read cache's listener also wakes the feeds' waiters.
+#[tokio::test]
+async fn a_postgres_node_listens_on_one_connection() {
+    let Some(a) = common::postgres().await else {
+        return;
+    };
+    // Cached reads and three subscribers.
+    let (env, robot) = environment(&a).await;
+    best(&a.app, env, &robot, "Cup", T0).await;
+    let feeds: Vec<_> = (0..3)
+        .map(|_| spat::app::events::ChangeFeed::of(&a.store))
+        .collect();
+    let mut waiters: Vec<_> = feeds
+        .iter()
+        .map(|f| f.subscribe(Duration::from_millis(200)))
+        .collect();
+    let start = Instant::now();
+    while !waiters.iter().all(|w| w.pushed()) {
+        assert!(
+            start.elapsed() < Duration::from_secs(10),
+            "the listener never came up"
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    let spat::store::Pool::Postgres(pool) = a.store.pool() else {
+        panic!("a PostgreSQL store")
+    };
+    let listening: i64 = sqlx::query_scalar(
+        "SELECT count(*) FROM pg_stat_activity \
+         WHERE datname = current_database() AND query ILIKE 'LISTEN%'",
+    )
+    .fetch_one(pool)
+    .await
+    .unwrap();
+    assert_eq!(listening, 1, "listening connections of one node");
+    // And a snapshot wakes every waiter through it.
+    snapshot(&a, env, &robot, "Table", T0 + M, json!(["Cup"])).await;
+    for w in &mut waiters {
+        let woke = w
+            .changed_within(Duration::from_secs(5), |c| {
+                c == spat::app::events::Change::Snapshots(env)
+            })
+            .await;
+        assert!(woke, "a waiter was not woken by the snapshot");
+    }
+}

@@ -74,6 +74,25 @@ pub struct ReadCache {
     tokens: RwLock<HashMap<String, Option<TokenRecord>>>,
     /// Decoded pair states by their stored text, for ingest and for parsing models.
     pub(crate) pairs: PairMemo,
+    /// What the listener hands on to the change feed of the store.
+    pub(crate) pushes: Pushes,
+}
+
+/// What the one PostgreSQL listener of a store hands on to its change feed
+/// (`app::events::ChangeFeed`): every notification it hears, and whether its connection is
+/// up (so waiters may rely on being woken). Stays down on SQLite, which has no channel.
+pub(crate) struct Pushes {
+    pub(crate) tx: tokio::sync::broadcast::Sender<StoredChange>,
+    pub(crate) up: Arc<AtomicBool>,
+}
+
+impl Default for Pushes {
+    fn default() -> Self {
+        Pushes {
+            tx: tokio::sync::broadcast::channel(1024).0,
+            up: Arc::default(),
+        }
+    }
 }
 
 type Caches = Mutex<Vec<(Weak<Store>, Arc<ReadCache>)>>;
@@ -114,6 +133,13 @@ impl ReadCache {
 
     /// Whether entries may be served; on PostgreSQL starts the listener on first use.
     fn usable(self: &Arc<Self>, store: &Arc<Store>) -> bool {
+        self.start_listening(store);
+        self.trusted.load(Ordering::Acquire)
+    }
+
+    /// On PostgreSQL, starts the store's one listener unless it runs (it runs as long as
+    /// the cache and the store live); needs a Tokio runtime.
+    pub(crate) fn start_listening(self: &Arc<Self>, store: &Arc<Store>) {
         if self.postgres
             && !self.listening.load(Ordering::Acquire)
             && tokio::runtime::Handle::try_current().is_ok()
@@ -124,7 +150,6 @@ impl ReadCache {
         {
             tokio::spawn(listen(Arc::downgrade(self), Arc::downgrade(store)));
         }
-        self.trusted.load(Ordering::Acquire)
     }
 
     /// The epoch a reader notes before reading the database.
@@ -294,8 +319,9 @@ impl ChangeObserver for ReadCache {
 /// How often an idle listener checks whether its cache or store is gone.
 const IDLE_CHECK: Duration = Duration::from_secs(5);
 
-/// Hears the changes other nodes store (PostgreSQL `LISTEN`) and drops what they name;
-/// distrusts and empties the cache whenever the connection is not up.
+/// Hears the changes every node stores (PostgreSQL `LISTEN`), drops what they name and
+/// hands them on to the change feed ([`Pushes`]); distrusts and empties the cache whenever
+/// the connection is not up. The one listening connection of a node.
 async fn listen(cache: Weak<ReadCache>, store: Weak<Store>) {
     loop {
         let Some(s) = store.upgrade() else { break };
@@ -315,6 +341,7 @@ async fn listen(cache: Weak<ReadCache>, store: Weak<Store>) {
             // What changed while nobody listened is unknown: start empty.
             c.clear();
             c.trusted.store(true, Ordering::Release);
+            c.pushes.up.store(true, Ordering::Release);
         }
         loop {
             tokio::select! {
@@ -323,6 +350,8 @@ async fn listen(cache: Weak<ReadCache>, store: Weak<Store>) {
                         let Some(c) = cache.upgrade() else { return };
                         if let Some(change) = StoredChange::parse(n.payload()) {
                             c.changed(change);
+                            // No subscriber is no error.
+                            let _ = c.pushes.tx.send(change);
                         }
                     }
                     Ok(None) => break,
@@ -339,6 +368,7 @@ async fn listen(cache: Weak<ReadCache>, store: Weak<Store>) {
             }
         }
         let Some(c) = cache.upgrade() else { break };
+        c.pushes.up.store(false, Ordering::Release);
         c.trusted.store(false, Ordering::Release);
         c.clear();
     }

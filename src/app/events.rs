@@ -3,12 +3,13 @@
 //! any node made (docs/design.md). Cursors are row ids, so a client that reconnects with
 //! the last id it saw misses nothing.
 
+use super::cache::ReadCache;
 use super::search::SearchQuery;
 use super::{App, AppResult};
 use crate::store::{SnapshotRecord, Store, TemplateVersionEvent};
 use spat_core::search::Suggestion;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, LazyLock, Mutex, Weak};
+use std::sync::{Arc, LazyLock};
 use std::time::Duration;
 use tokio::sync::broadcast;
 
@@ -103,59 +104,28 @@ pub use crate::store::StoredChange as Change;
 /// net for notifications lost while the listening connection was being re-established.
 pub const SAFETY_POLL: Duration = Duration::from_secs(5);
 
-/// How often a listener with no subscribers left checks whether to stop.
-const IDLE_CHECK: Duration = Duration::from_secs(5);
-
 /// The change feed of one store: wakes the SSE streams and rosbridge subscriptions of this
-/// node when any node stores a template version or snapshots. On PostgreSQL a background
-/// task `LISTEN`s on the channel the migration's triggers `NOTIFY` (docs/design.md); on
-/// SQLite there is no channel and waiters simply read the tables every poll. Either way
-/// the database stays the source of truth: a wake-up only says "read now".
+/// node when any node stores a template version or snapshots. On PostgreSQL the store's
+/// one listening connection (the read cache's, `app::cache`) hears what the migration's
+/// triggers `NOTIFY` (docs/design.md) and hands it on here; on SQLite there is no channel
+/// and waiters simply read the tables every poll. Either way the database stays the
+/// source of truth: a wake-up only says "read now".
 pub struct ChangeFeed {
     tx: broadcast::Sender<Change>,
-    /// A listener task is running for this feed.
-    listening: AtomicBool,
     /// The listener's connection is up: a waiter may rely on being woken.
     pushed: Arc<AtomicBool>,
 }
 
-type Feeds = Mutex<Vec<(Weak<Store>, Arc<ChangeFeed>)>>;
-
-/// One feed per store of the process (tests open many stores in one process).
-static FEEDS: LazyLock<Feeds> = LazyLock::new(Feeds::default);
-
 impl ChangeFeed {
     /// The feed of `store`, its listener started when the store is PostgreSQL. Needs a
     /// Tokio runtime.
-    pub fn of(store: &Arc<Store>) -> Arc<ChangeFeed> {
-        let feed = {
-            let mut feeds = FEEDS.lock().unwrap_or_else(|p| p.into_inner());
-            feeds.retain(|(s, _)| s.strong_count() > 0);
-            match feeds
-                .iter()
-                .find(|(s, _)| s.upgrade().is_some_and(|s| Arc::ptr_eq(&s, store)))
-            {
-                Some((_, f)) => f.clone(),
-                None => {
-                    let f = Arc::new(ChangeFeed {
-                        tx: broadcast::channel(1024).0,
-                        listening: AtomicBool::new(false),
-                        pushed: Arc::new(AtomicBool::new(false)),
-                    });
-                    feeds.push((Arc::downgrade(store), f.clone()));
-                    f
-                }
-            }
-        };
-        if store.backend() == "postgres"
-            && feed
-                .listening
-                .compare_exchange(false, true, Ordering::AcqRel, Ordering::Acquire)
-                .is_ok()
-        {
-            tokio::spawn(listen(Arc::downgrade(store), feed.clone()));
+    pub fn of(store: &Arc<Store>) -> ChangeFeed {
+        let cache = ReadCache::of(store);
+        cache.start_listening(store);
+        ChangeFeed {
+            tx: cache.pushes.tx.clone(),
+            pushed: cache.pushes.up.clone(),
         }
-        feed
     }
 
     /// A waiter that wakes on changes from now on; `poll` is how long it waits when the
@@ -166,65 +136,6 @@ impl ChangeFeed {
             pushed: self.pushed.clone(),
             poll,
         }
-    }
-}
-
-/// Forwards the database's notifications to the feed until no one listens any more or the
-/// store is gone.
-async fn listen(store: Weak<Store>, feed: Arc<ChangeFeed>) {
-    loop {
-        let Some(s) = store.upgrade() else { break };
-        let listener = s.change_listener().await;
-        drop(s);
-        let mut listener = match listener {
-            Ok(Some(l)) => l,
-            Ok(None) => break,
-            Err(e) => {
-                tracing::warn!(error = %e, "change feed: could not listen; retrying");
-                tokio::time::sleep(Duration::from_secs(1)).await;
-                if feed.tx.receiver_count() == 0 {
-                    break;
-                }
-                continue;
-            }
-        };
-        feed.pushed.store(true, Ordering::Release);
-        loop {
-            tokio::select! {
-                n = listener.try_recv() => match n {
-                    Ok(Some(n)) => {
-                        if let Some(c) = Change::parse(n.payload()) {
-                            let _ = feed.tx.send(c);
-                        }
-                    }
-                    // The connection dropped and was re-established: what was sent in the
-                    // gap is lost; waiters catch up by reading the tables within
-                    // `SAFETY_POLL`.
-                    Ok(None) => tracing::debug!("change feed: listener reconnected"),
-                    Err(e) => {
-                        tracing::warn!(error = %e, "change feed: listener stopped");
-                        break;
-                    }
-                },
-                _ = tokio::time::sleep(IDLE_CHECK) => {
-                    if feed.tx.receiver_count() == 0 || store.strong_count() == 0 {
-                        break;
-                    }
-                }
-            }
-        }
-        feed.pushed.store(false, Ordering::Release);
-        if feed.tx.receiver_count() == 0 || store.strong_count() == 0 {
-            break;
-        }
-    }
-    feed.pushed.store(false, Ordering::Release);
-    feed.listening.store(false, Ordering::Release);
-    // A subscriber that came while this task was stopping started no listener: restart.
-    if feed.tx.receiver_count() > 0
-        && let Some(s) = store.upgrade()
-    {
-        ChangeFeed::of(&s);
     }
 }
 
