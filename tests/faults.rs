@@ -522,6 +522,10 @@ async fn kill9_under_writers(url: &str, extra: &[&str]) {
             break;
         }
     }
+    assert!(
+        !snapshots.is_empty(),
+        "no snapshot was acknowledged before the kill"
+    );
     for id in &snapshots {
         assert!(
             stored.contains(id),
@@ -539,15 +543,9 @@ async fn kill9_under_writers(url: &str, extra: &[&str]) {
         )
         .await;
     assert_eq!(s, 200, "{models}");
-    if !snapshots.is_empty() {
-        assert!(models.to_string().contains("cup"), "{models}");
-    }
+    assert!(models.to_string().contains("cup"), "{models}");
     total += snapshots.len();
     assert!(total > 0, "nothing was acknowledged before the kill");
-    assert!(
-        !snapshots.is_empty(),
-        "no snapshot was acknowledged before the kill"
-    );
     eprintln!(
         "kill -9 under 8 writers ({url} {extra:?}): {total} acknowledged writes (sessions, placements, {} snapshots) all stored",
         snapshots.len()

@@ -38,8 +38,16 @@ const THESIS_71: [[f64; 10]; 5] = [
 ];
 const THESIS_71_N: [u32; 10] = [17387, 8748, 29118, 2477, 883, 4556, 17570, 1551, 79, 958];
 
-/// One trial for one generated user: accuracy per method (percent), training size.
-pub fn mobility_trial(cells: &[(Millis, usize)], trial_seed: u64) -> ([f64; METHODS.len()], usize) {
+/// One trial's sampling for one generated user: 10 % of the fixes for training, 10 % of
+/// the rest for testing, merged in time order. Every fix is one observation of the whole
+/// grid (seen in its cell, absent where it was marked present); a test fix is first
+/// answered by `on_test(env, t, truth)` with the past only, then applied track-only.
+/// Returns (training fixes, test fixes).
+pub(crate) fn replay(
+    cells: &[(Millis, usize)],
+    trial_seed: u64,
+    mut on_test: impl FnMut(&Environment, Millis, &str),
+) -> (usize, usize) {
     let mut rng = spat_core::rng::SplitMix64::derive(trial_seed, b"mobility-sample");
     let mut idx: Vec<usize> = (0..cells.len()).collect();
     rng.shuffle(&mut idx);
@@ -59,7 +67,6 @@ pub fn mobility_trial(cells: &[(Millis, usize)], trial_seed: u64) -> ([f64; METH
     visited.dedup();
     let refs: Vec<&str> = visited.iter().map(|&c| names[c].as_str()).collect();
     let mut env = Environment::new(trial_seed, &refs, Some(&["person"])).expect("grid");
-    let mut hits = [0u64; METHODS.len()];
     let sampler = spat_core::search::SeededSampler { seed: trial_seed };
     let user = vec!["person".to_string()];
     for (i, is_train) in events {
@@ -67,11 +74,7 @@ pub fn mobility_trial(cells: &[(Millis, usize)], trial_seed: u64) -> ([f64; METH
         let mode = if is_train {
             UpdateMode::Learn
         } else {
-            for (mi, (m, _)) in METHODS.iter().enumerate() {
-                if env.best("person", t, *m, trial_seed).as_deref() == Some(&names[cell]) {
-                    hits[mi] += 1;
-                }
-            }
+            on_test(&env, t, &names[cell]);
             UpdateMode::TrackOnly
         };
         // The whole grid is observed: seen in `cell`, absent where it was marked present.
@@ -95,6 +98,19 @@ pub fn mobility_trial(cells: &[(Millis, usize)], trial_seed: u64) -> ([f64; METH
             env.ingest_with(&empty, &sampler, mode).expect("valid");
         }
     }
+    (n_train, n_test)
+}
+
+/// One trial for one generated user: accuracy per method (percent), training size.
+pub fn mobility_trial(cells: &[(Millis, usize)], trial_seed: u64) -> ([f64; METHODS.len()], usize) {
+    let mut hits = [0u64; METHODS.len()];
+    let (n_train, n_test) = replay(cells, trial_seed, |env, t, truth| {
+        for (mi, (m, _)) in METHODS.iter().enumerate() {
+            if env.best("person", t, *m, trial_seed).as_deref() == Some(truth) {
+                hits[mi] += 1;
+            }
+        }
+    });
     (
         hits.map(|h| 100.0 * h as f64 / n_test.max(1) as f64),
         n_train,
@@ -236,62 +252,19 @@ pub(crate) mod explore {
     }
 
     fn trial(cells: &[(Millis, usize)], trial_seed: u64, variants: &[RoutineParams]) -> Vec<f64> {
-        let mut rng = spat_core::rng::SplitMix64::derive(trial_seed, b"mobility-sample");
-        let mut idx: Vec<usize> = (0..cells.len()).collect();
-        rng.shuffle(&mut idx);
-        let n_train = cells.len() / 10;
-        let n_test = (cells.len() - n_train) / 10;
-        let mut events: Vec<(usize, bool)> = idx[..n_train]
-            .iter()
-            .map(|&i| (i, true))
-            .chain(idx[n_train..n_train + n_test].iter().map(|&i| (i, false)))
-            .collect();
-        events.sort_unstable();
-        let names: Vec<String> = (0..100).map(|c| format!("cell {c:02}")).collect();
-        let mut visited: Vec<usize> = cells.iter().map(|c| c.1).collect();
-        visited.sort_unstable();
-        visited.dedup();
-        let refs: Vec<&str> = visited.iter().map(|&c| names[c].as_str()).collect();
-        let mut env = Environment::new(trial_seed, &refs, Some(&["person"])).expect("grid");
         let mut hits = vec![0u64; 2 + variants.len()];
-        let sampler = spat_core::search::SeededSampler { seed: trial_seed };
-        for (i, is_train) in events {
-            let (t, cell) = cells[i];
-            let mode = if is_train {
-                UpdateMode::Learn
-            } else {
-                for (mi, m) in [Strategy::LastSeen, Strategy::Tpm].iter().enumerate() {
-                    if env.best("person", t, *m, trial_seed).as_deref() == Some(&names[cell]) {
-                        hits[mi] += 1;
-                    }
+        let (_, n_test) = replay(cells, trial_seed, |env, t, truth| {
+            for (mi, m) in [Strategy::LastSeen, Strategy::Tpm].iter().enumerate() {
+                if env.best("person", t, *m, trial_seed).as_deref() == Some(truth) {
+                    hits[mi] += 1;
                 }
-                for (vi, v) in variants.iter().enumerate() {
-                    if argmax(&env, "person", t, v).as_deref() == Some(&names[cell]) {
-                        hits[2 + vi] += 1;
-                    }
-                }
-                UpdateMode::TrackOnly
-            };
-            let gone: Vec<String> = env
-                .item_pairs("person")
-                .filter(|p| p.present && p.surface != names[cell])
-                .map(|p| p.surface.clone())
-                .collect();
-            let seen = Snapshot {
-                surface: names[cell].clone(),
-                time: t,
-                items: vec!["person".into()],
-            };
-            env.ingest_with(&seen, &sampler, mode).expect("valid");
-            for g in gone {
-                let empty = Snapshot {
-                    surface: g,
-                    time: t,
-                    items: vec![],
-                };
-                env.ingest_with(&empty, &sampler, mode).expect("valid");
             }
-        }
+            for (vi, v) in variants.iter().enumerate() {
+                if argmax(env, "person", t, v).as_deref() == Some(truth) {
+                    hits[2 + vi] += 1;
+                }
+            }
+        });
         hits.iter()
             .map(|&h| 100.0 * h as f64 / n_test.max(1) as f64)
             .collect()
@@ -423,98 +396,54 @@ pub(crate) mod explore {
             let cells = discretise(&trajectory(&p, 1), 10);
             let mut c = [0u64; 9];
             for trial_seed in 1..=n {
-                let mut rng = spat_core::rng::SplitMix64::derive(trial_seed, b"mobility-sample");
-                let mut idx: Vec<usize> = (0..cells.len()).collect();
-                rng.shuffle(&mut idx);
-                let n_train = cells.len() / 10;
-                let n_test = (cells.len() - n_train) / 10;
-                let mut events: Vec<(usize, bool)> = idx[..n_train]
-                    .iter()
-                    .map(|&i| (i, true))
-                    .chain(idx[n_train..n_train + n_test].iter().map(|&i| (i, false)))
-                    .collect();
-                events.sort_unstable();
-                let names: Vec<String> = (0..100).map(|c| format!("cell {c:02}")).collect();
-                let mut visited: Vec<usize> = cells.iter().map(|c| c.1).collect();
-                visited.sort_unstable();
-                visited.dedup();
-                let refs: Vec<&str> = visited.iter().map(|&c| names[c].as_str()).collect();
-                let mut env = Environment::new(trial_seed, &refs, Some(&["person"])).expect("grid");
-                let sampler = spat_core::search::SeededSampler { seed: trial_seed };
-                for (i, is_train) in events {
-                    let (t, cell) = cells[i];
-                    let mode = if is_train {
-                        UpdateMode::Learn
-                    } else {
-                        let truth = names[cell].as_str();
-                        let ls = env.best("person", t, Strategy::LastSeen, trial_seed);
-                        let r = argmax(&env, "person", t, &prm);
-                        let ls_ok = ls.as_deref() == Some(truth);
-                        let r_ok = r.as_deref() == Some(truth);
-                        let rare = env.pair("person", truth).map_or(0, |p| p.observations) < 5;
-                        c[8] += 1;
-                        match (r_ok, ls_ok) {
-                            (false, true) => c[0] += 1,
-                            (true, false) => {
-                                c[2] += 1;
-                                c[3] += rare as u64;
-                            }
-                            (false, false) => {
-                                c[5] += 1;
-                                c[6] += rare as u64;
-                                c[7] += env.pair("person", truth).is_none() as u64;
-                                if std::env::var("SPAT_DETAIL").is_ok() && !rare {
-                                    let obs = |s: Option<&str>| {
-                                        s.and_then(|s| env.pair("person", s))
-                                            .map_or(0, |p| p.observations)
-                                    };
-                                    let age = env
-                                        .pair("person", ls.as_deref().unwrap_or(""))
-                                        .map_or(0, |p| (p.last_seen - p.first_seen) / 60_000);
-                                    let since = env
-                                        .pair("person", ls.as_deref().unwrap_or(""))
-                                        .map_or(0, |p| (t - p.last_seen) / 60_000);
-                                    let lsp = env.pair("person", ls.as_deref().unwrap_or(""));
-                                    println!(
-                                        "  detail {}: truth obs {} | LS obs {} age {age} min, {since} min ago mu {:?} rem {} | R {} obs {}",
-                                        p.name,
-                                        obs(Some(truth)),
-                                        obs(ls.as_deref()),
-                                        lsp.map(|p| (p.mu / 60_000.0).round()),
-                                        lsp.map_or(0, |p| p.removals),
-                                        if r == ls { "=LS" } else { "other" },
-                                        obs(r.as_deref())
-                                    );
-                                }
-                                c[4] += env
-                                    .pair("person", truth)
-                                    .is_some_and(|p| p.observations == 0)
-                                    as u64;
-                            }
-                            _ => {}
+                replay(&cells, trial_seed, |env, t, truth| {
+                    let ls = env.best("person", t, Strategy::LastSeen, trial_seed);
+                    let r = argmax(env, "person", t, &prm);
+                    let ls_ok = ls.as_deref() == Some(truth);
+                    let r_ok = r.as_deref() == Some(truth);
+                    let rare = env.pair("person", truth).map_or(0, |p| p.observations) < 5;
+                    c[8] += 1;
+                    match (r_ok, ls_ok) {
+                        (false, true) => c[0] += 1,
+                        (true, false) => {
+                            c[2] += 1;
+                            c[3] += rare as u64;
                         }
-                        UpdateMode::TrackOnly
-                    };
-                    let gone: Vec<String> = env
-                        .item_pairs("person")
-                        .filter(|p| p.present && p.surface != names[cell])
-                        .map(|p| p.surface.clone())
-                        .collect();
-                    let seen = Snapshot {
-                        surface: names[cell].clone(),
-                        time: t,
-                        items: vec!["person".into()],
-                    };
-                    env.ingest_with(&seen, &sampler, mode).expect("valid");
-                    for g in gone {
-                        let empty = Snapshot {
-                            surface: g,
-                            time: t,
-                            items: vec![],
-                        };
-                        env.ingest_with(&empty, &sampler, mode).expect("valid");
+                        (false, false) => {
+                            c[5] += 1;
+                            c[6] += rare as u64;
+                            c[7] += env.pair("person", truth).is_none() as u64;
+                            if std::env::var("SPAT_DETAIL").is_ok() && !rare {
+                                let obs = |s: Option<&str>| {
+                                    s.and_then(|s| env.pair("person", s))
+                                        .map_or(0, |p| p.observations)
+                                };
+                                let age = env
+                                    .pair("person", ls.as_deref().unwrap_or(""))
+                                    .map_or(0, |p| (p.last_seen - p.first_seen) / 60_000);
+                                let since = env
+                                    .pair("person", ls.as_deref().unwrap_or(""))
+                                    .map_or(0, |p| (t - p.last_seen) / 60_000);
+                                let lsp = env.pair("person", ls.as_deref().unwrap_or(""));
+                                println!(
+                                    "  detail {}: truth obs {} | LS obs {} age {age} min, {since} min ago mu {:?} rem {} | R {} obs {}",
+                                    p.name,
+                                    obs(Some(truth)),
+                                    obs(ls.as_deref()),
+                                    lsp.map(|p| (p.mu / 60_000.0).round()),
+                                    lsp.map_or(0, |p| p.removals),
+                                    if r == ls { "=LS" } else { "other" },
+                                    obs(r.as_deref())
+                                );
+                            }
+                            c[4] += env
+                                .pair("person", truth)
+                                .is_some_and(|p| p.observations == 0)
+                                as u64;
+                        }
+                        _ => {}
                     }
-                }
+                });
             }
             let f = |x: u64| x as f64 / n as f64;
             println!(
@@ -536,7 +465,7 @@ pub(crate) mod explore {
 /// Paired comparison of the served routine model with Last Seen and TPM over every
 /// user × trial pair, with deterministic bootstrap intervals, and the headroom of Last
 /// Seen's errors by how often the true cell was seen while learning. Not part of the
-/// report (`bench/RESULTS-search.md`, issue 14's "clearly").
+/// report (`bench/RESULTS-search.md`, "Is routine 'clearly' better on mobility?").
 #[cfg(test)]
 pub(crate) mod paired {
     use super::*;
@@ -546,61 +475,6 @@ pub(crate) mod paired {
     /// seen), seen only in track-only mode (0 learned sightings), 1–4 learned, ≥ 5 learned.
     pub(crate) const CLASSES: [&str; 4] =
         ["never seen", "only tracked", "1-4 learned", ">=5 learned"];
-
-    /// One trial (the sampling of [`mobility_trial`]): `on_test(env, t, truth)` is called
-    /// before each test fix is applied track-only.
-    pub(crate) fn replay(
-        cells: &[(Millis, usize)],
-        trial_seed: u64,
-        mut on_test: impl FnMut(&Environment, Millis, &str),
-    ) {
-        let mut rng = spat_core::rng::SplitMix64::derive(trial_seed, b"mobility-sample");
-        let mut idx: Vec<usize> = (0..cells.len()).collect();
-        rng.shuffle(&mut idx);
-        let n_train = cells.len() / 10;
-        let n_test = (cells.len() - n_train) / 10;
-        let mut events: Vec<(usize, bool)> = idx[..n_train]
-            .iter()
-            .map(|&i| (i, true))
-            .chain(idx[n_train..n_train + n_test].iter().map(|&i| (i, false)))
-            .collect();
-        events.sort_unstable();
-        let names: Vec<String> = (0..100).map(|c| format!("cell {c:02}")).collect();
-        let mut visited: Vec<usize> = cells.iter().map(|c| c.1).collect();
-        visited.sort_unstable();
-        visited.dedup();
-        let refs: Vec<&str> = visited.iter().map(|&c| names[c].as_str()).collect();
-        let mut env = Environment::new(trial_seed, &refs, Some(&["person"])).expect("grid");
-        let sampler = spat_core::search::SeededSampler { seed: trial_seed };
-        for (i, is_train) in events {
-            let (t, cell) = cells[i];
-            let mode = if is_train {
-                UpdateMode::Learn
-            } else {
-                on_test(&env, t, &names[cell]);
-                UpdateMode::TrackOnly
-            };
-            let gone: Vec<String> = env
-                .item_pairs("person")
-                .filter(|p| p.present && p.surface != names[cell])
-                .map(|p| p.surface.clone())
-                .collect();
-            let seen = Snapshot {
-                surface: names[cell].clone(),
-                time: t,
-                items: vec!["person".into()],
-            };
-            env.ingest_with(&seen, &sampler, mode).expect("valid");
-            for g in gone {
-                let empty = Snapshot {
-                    surface: g,
-                    time: t,
-                    items: vec![],
-                };
-                env.ingest_with(&empty, &sampler, mode).expect("valid");
-            }
-        }
-    }
 
     /// Per trial: test fixes, hits of [Last Seen, TPM, routine], errors per method and
     /// class of the true cell ([`CLASSES`]), and fixes where routine alone is right /
@@ -837,7 +711,6 @@ pub(crate) mod paired {
 /// Where routine's remaining mobility errors are: stay-or-leave decision or destination.
 #[cfg(test)]
 mod decisions {
-    use super::paired::replay;
     use super::*;
     use spat_core::search::PairState;
     use spat_core::search::routine::{RoutineParams, scores_with};
