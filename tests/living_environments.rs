@@ -13,6 +13,7 @@ use spat::app::persistence::{
 };
 use spat::store::{NewObservation, NewSnapshot, PersistenceState};
 use spat_core::search::PairState;
+use std::sync::Arc;
 
 const T0: i64 = 1_704_092_400_000;
 const M: i64 = 60_000;
@@ -631,21 +632,25 @@ async fn idempotent_writes(t: &TestApp) {
         learn: true,
         fingerprint: Some("another request".into()),
     };
-    let memo = PairMemo::default();
-    let model = BatchModel {
+    let model = Arc::new(BatchModel {
         seed: env.seed as u64,
         environment_id: env.id,
-        memo: &memo,
-    };
+        memo: Arc::new(PairMemo::default()),
+    });
     let r = t
         .store
-        .ingest_observations(&env, std::slice::from_ref(&o), &model, 24 * 3600 * 1000)
+        .ingest_observations(
+            &env,
+            std::slice::from_ref(&o),
+            model.clone(),
+            24 * 3600 * 1000,
+        )
         .await
         .unwrap();
     assert_eq!(r.reused, Some(0), "remembered within the TTL");
     let r = t
         .store
-        .ingest_observations(&env, std::slice::from_ref(&o), &model, 0)
+        .ingest_observations(&env, std::slice::from_ref(&o), model.clone(), 0)
         .await
         .unwrap();
     assert_eq!(
@@ -820,16 +825,20 @@ async fn patch_races_ingest(t: &TestApp) {
         learn: true,
         fingerprint: None,
     };
-    let memo = PairMemo::default();
-    let model = BatchModel {
+    let model = Arc::new(BatchModel {
         seed: stale.seed as u64,
         environment_id: stale.id,
-        memo: &memo,
-    };
+        memo: Arc::new(PairMemo::default()),
+    });
     let before = t.counts().await.snapshots;
     let r = t
         .store
-        .ingest_observations(&stale, std::slice::from_ref(&o), &model, 24 * 3600 * 1000)
+        .ingest_observations(
+            &stale,
+            std::slice::from_ref(&o),
+            model.clone(),
+            24 * 3600 * 1000,
+        )
         .await
         .unwrap();
     assert!(

@@ -288,3 +288,186 @@ async fn the_sqlite_synchronous_setting_reaches_the_pool() {
         assert_eq!(got, level, "{sync:?}");
     }
 }
+
+/// A database that the migrations before `0011_lean_snapshot_rows` made, with an
+/// environment, snapshots (one of them keyed) and one pair state in the named-object form
+/// stored before `app::stored_pair` existed; then opened by the store, which applies the
+/// rest. Everything stored reads back the same, the key still replays and still refuses
+/// another body, new ids follow the old ones, and the lean schema is in place.
+async fn upgrades_from_the_previous_schema(url: &str, backend: &str) {
+    use serde_json::json;
+    use spat::app::App;
+    use spat::app::auth::hash_token;
+    use spat::store::Pool;
+    const ADMIN: &str = "upgrade-admin-token";
+
+    // The migrations up to 0010 only, from a copy of the directory.
+    let older = tempfile::tempdir().unwrap();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("migrations")
+        .join(backend);
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let e = e.unwrap();
+        let name = e.file_name().into_string().unwrap();
+        if name.as_str() < "0011" {
+            std::fs::copy(e.path(), older.path().join(&name)).unwrap();
+        }
+    }
+    let migrator = sqlx::migrate::Migrator::new(older.path()).await.unwrap();
+    let pool = if backend == "sqlite" {
+        let p = sqlx::SqlitePool::connect(&format!("{url}?mode=rwc"))
+            .await
+            .unwrap();
+        migrator.run(&p).await.unwrap();
+        Pool::Sqlite(p)
+    } else {
+        let p = sqlx::PgPool::connect(url).await.unwrap();
+        migrator.run(&p).await.unwrap();
+        Pool::Postgres(p)
+    };
+    let old = App::new(
+        std::sync::Arc::new(Store::from_pool(pool, StoreConfig::default())),
+        hash_token(ADMIN),
+    );
+    let admin = old.admin(Some(ADMIN)).unwrap();
+    let created = old
+        .create_environment(
+            &admin,
+            serde_json::from_value(json!({"name": "flat", "surfaces": ["table", "shelf"],
+                "items": ["cup", "book"]}))
+            .unwrap(),
+        )
+        .await
+        .unwrap();
+    let (id, robot) = (created.environment.id, created.robot_token.clone());
+    let snap = |surface: &str, t: i64, items: &[&str]| -> spat::app::environments::SnapshotInput {
+        serde_json::from_value(json!({"surface": surface, "observed_at": t, "items": items}))
+            .unwrap()
+    };
+    let t0 = 1_700_000_000_000i64;
+    for (k, (s, items)) in [
+        ("table", vec!["cup"]),
+        ("shelf", vec!["book"]),
+        ("table", vec![]),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let key = (k == 1).then_some(b"shelf-1".as_slice());
+        old.ingest_snapshot(
+            Some(&robot),
+            id,
+            key,
+            snap(s, t0 + k as i64 * 60_000, &items),
+        )
+        .await
+        .unwrap();
+    }
+    // One state back in the named form it had before.
+    let rows = old.store.persistence_state(id).await.unwrap().pairs;
+    let first = &rows[0];
+    let named = serde_json::to_string(
+        &spat::app::stored_pair::decode(&first.item, &first.surface, &first.state).unwrap(),
+    )
+    .unwrap();
+    let sql = "UPDATE persistence_pairs SET state = $1 WHERE environment_id = $2 AND item = $3 \
+               AND surface = $4";
+    match old.store.pool() {
+        Pool::Sqlite(p) => {
+            let q = sqlx::query(sql)
+                .bind(&named)
+                .bind(id)
+                .bind(&first.item)
+                .bind(&first.surface);
+            assert_eq!(q.execute(p).await.unwrap().rows_affected(), 1);
+        }
+        Pool::Postgres(p) => {
+            let q = sqlx::query(sql)
+                .bind(&named)
+                .bind(id)
+                .bind(&first.item)
+                .bind(&first.surface);
+            assert_eq!(q.execute(p).await.unwrap().rows_affected(), 1);
+        }
+    }
+    let list = |app: App| async move {
+        let q = serde_json::from_value(json!({})).unwrap();
+        serde_json::to_value(app.list_snapshots(id, q).await.unwrap().items).unwrap()
+    };
+    let models = |app: App| async move {
+        serde_json::to_value(app.models(id, Default::default()).await.unwrap()).unwrap()
+    };
+    let (snapshots_before, models_before) = (list(old.clone()).await, models(old.clone()).await);
+    match old.store.pool() {
+        Pool::Sqlite(p) => p.close().await,
+        Pool::Postgres(p) => p.close().await,
+    }
+
+    let new = App::new(spat::store::connect(url).await.unwrap(), hash_token(ADMIN));
+    assert_eq!(list(new.clone()).await, snapshots_before);
+    assert_eq!(models(new.clone()).await, models_before);
+    let keyed = &snapshots_before.as_array().unwrap()[1];
+    let again = new
+        .ingest_snapshot(
+            Some(&robot),
+            id,
+            Some(b"shelf-1"),
+            snap("shelf", t0 + 60_000, &["book"]),
+        )
+        .await
+        .unwrap();
+    assert!(!again.created, "the stored key replays");
+    assert_eq!(again.snapshot.id, keyed["id"].as_i64().unwrap());
+    assert!(
+        new.ingest_snapshot(Some(&robot), id, Some(b"shelf-1"), snap("shelf", t0, &[]))
+            .await
+            .is_err(),
+        "the same key with another snapshot is refused"
+    );
+    let next = new
+        .ingest_snapshot(Some(&robot), id, None, snap("shelf", t0 + 600_000, &[]))
+        .await
+        .unwrap();
+    let newest_old = snapshots_before
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["id"].as_i64().unwrap())
+        .max()
+        .unwrap();
+    assert!(next.snapshot.id > newest_old);
+    if let Pool::Sqlite(p) = new.store.pool() {
+        let schema: Vec<(String,)> = sqlx::query_as(
+            "SELECT sql FROM sqlite_master WHERE tbl_name = 'snapshots' AND sql IS NOT NULL",
+        )
+        .fetch_all(p)
+        .await
+        .unwrap();
+        let schema: Vec<&str> = schema.iter().map(|s| s.0.as_str()).collect();
+        assert!(!schema[0].contains("AUTOINCREMENT"), "{schema:?}");
+        assert!(
+            schema
+                .iter()
+                .any(|s| s.contains("snapshots_env_key") && s.contains("IS NOT NULL"))
+        );
+        assert_eq!(
+            schema.len(),
+            5,
+            "the table and its four indexes: {schema:?}"
+        );
+    }
+}
+
+#[tokio::test]
+async fn a_sqlite_file_of_the_previous_schema_upgrades() {
+    let (_dir, path) = sqlite_file();
+    upgrades_from_the_previous_schema(&format!("sqlite://{path}"), "sqlite").await;
+}
+
+#[tokio::test]
+async fn a_postgres_database_of_the_previous_schema_upgrades() {
+    let Some(db) = common::fresh_pg().await else {
+        return;
+    };
+    upgrades_from_the_previous_schema(&db.url, "postgres").await;
+}

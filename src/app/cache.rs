@@ -73,7 +73,7 @@ pub struct ReadCache {
     envs: RwLock<HashMap<i64, Arc<EnvEntry>>>,
     tokens: RwLock<HashMap<String, Option<TokenRecord>>>,
     /// Decoded pair states by their stored text, for ingest and for parsing models.
-    pub(crate) pairs: PairMemo,
+    pub(crate) pairs: Arc<PairMemo>,
     /// What the listener hands on to the change feed of the store.
     pub(crate) pushes: Pushes,
 }

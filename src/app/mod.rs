@@ -24,6 +24,7 @@ pub mod learning;
 pub mod persistence;
 pub mod placement;
 pub mod search;
+pub mod stored_pair;
 pub mod sweeps; // transport: sweeps and bulk upload
 pub mod tasks;
 pub mod template_diff;

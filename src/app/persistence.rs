@@ -4,7 +4,8 @@
 //! * `environments.stats`: one [`EnvStats`] JSON: the TP Random gap statistics, one
 //!   [`SurfaceClock`] per surface (created on the first snapshot of the surface) and the
 //!   time of the newest applied robot move per surface;
-//! * `persistence_pairs.state`: one [`PairState`] JSON per (item, surface) pair.
+//! * `persistence_pairs.state`: one [`PairState`] per (item, surface) pair, in the compact
+//!   form of [`super::stored_pair`].
 //!
 //! Both are written by the update closures below, which the store runs inside the write
 //! transaction of the snapshot (or robot move) they belong to.
@@ -91,39 +92,24 @@ pub fn initial_stats() -> String {
     serde_json::to_string(&EnvStats::default()).unwrap_or_else(|_| "{}".into())
 }
 
-/// Decodes stored pair rows, checking that each state names its row's pair.
+/// Decodes stored pair rows ([`super::stored_pair`]), checking that each state names its
+/// row's pair.
 pub fn decode_pairs(rows: &[StoredPair]) -> Result<Vec<PairState>, String> {
     rows.iter()
-        .map(
-            |StoredPair {
-                 item,
-                 surface,
-                 state: json,
-             }| {
-                let p: PairState = serde_json::from_str(json)
-                    .map_err(|e| format!("stored state of {item}@{surface}: {e}"))?;
-                if &p.item != item || &p.surface != surface {
-                    return Err(format!(
-                        "stored state of {item}@{surface} names {}@{}",
-                        p.item, p.surface
-                    ));
-                }
-                Ok(p)
-            },
-        )
+        .map(|r| super::stored_pair::decode(&r.item, &r.surface, &r.state))
         .collect()
 }
 
-/// Decoded pair states by the stored JSON they were decoded from (or encoded to), so an
+/// Decoded pair states by the stored text they were decoded from (or encoded to), so an
 /// unchanged row is not parsed again: a sweep reads every pair of the surfaces it covers,
 /// and parsing their JSON (two 96-bin time-of-day arrays and the μ estimates each) was
-/// the largest part of its CPU after SQLite's own (docs/design.md, "Ingest path").
+/// the largest part of its CPU after SQLite's own (docs/design.md, "A snapshot").
 ///
 /// A hit needs the same environment, item and surface *and* byte-identical stored text,
 /// and decoding is a pure function of the text, so the memo can never give a state the
 /// row does not hold; an entry written for a transaction that then rolled back only stops
-/// matching. Entries written from [`encode`] rely on the JSON round trip being exact
-/// (`spat_core`'s `PairState` property tests). Bounded by [`PairMemo::KEPT`] entries.
+/// matching. Entries written from [`encode`] rely on the round trip of the stored form
+/// being exact (the property tests of [`super::stored_pair`]). Bounded by [`PairMemo::KEPT`] entries.
 #[derive(Default)]
 pub struct PairMemo {
     entries: Mutex<HashMap<u64, MemoEntry>>,
@@ -188,7 +174,7 @@ impl PairMemo {
         Ok(decoded)
     }
 
-    /// Notes that `text` is the stored JSON of `state` in environment `environment_id`.
+    /// Notes that `text` is the stored text of `state` in environment `environment_id`.
     pub fn remember(&self, environment_id: i64, text: &str, state: &PairState) {
         let slot = Self::slot(environment_id, &state.item, &state.surface);
         let mut memo = self.lock();
@@ -219,7 +205,7 @@ impl PairMemo {
 }
 
 fn encode(p: &PairState) -> Result<StoredPair, String> {
-    let state = serde_json::to_string(p).map_err(|e| e.to_string())?;
+    let state = super::stored_pair::encode(p)?;
     Ok(StoredPair {
         item: p.item.clone(),
         surface: p.surface.clone(),
@@ -413,11 +399,11 @@ pub fn move_update(
 /// from every observation time ([`GapStats::from_times`]; the store loads only the
 /// times). Either way the stored state is what in-order ingestion would have given. The stored `out_of_order` flag of an
 /// observation then only says that it arrived late.
-pub struct BatchModel<'m> {
+pub struct BatchModel {
     pub seed: u64,
     pub environment_id: i64,
     /// Where decoded states are looked up and the new ones noted.
-    pub memo: &'m PairMemo,
+    pub memo: Arc<PairMemo>,
 }
 
 /// For each fresh observation, whether it is older than the newest applied record of its
@@ -496,7 +482,7 @@ fn surface_events(surface: &str, history: &[HistoryEvent]) -> Vec<SurfaceEvent> 
     events
 }
 
-impl ObservationModel for BatchModel<'_> {
+impl ObservationModel for BatchModel {
     fn needs_history(&self, stats: &str, fresh: &[&NewObservation]) -> Result<HistoryNeed, String> {
         let stats = EnvStats::parse(stats)?;
         let (late, gaps_late) = lateness(&stats, fresh);
@@ -660,18 +646,31 @@ mod memo_tests {
     }
 
     #[test]
-    fn the_memo_keeps_the_name_check_and_its_bound() {
+    fn the_memo_keeps_pairs_apart_and_its_bound() {
         let memo = PairMemo::default();
         let a = pair("cup", "shelf", 10);
         let text = stored(&a).state;
         memo.remember(1, &text, &a);
-        // The same text in another pair's row is refused, as without the memo.
-        let wrong = StoredPair {
+        // The same text in another pair's row (the stored form names no pair) is that
+        // pair's state, as without the memo, never the remembered one.
+        let other = StoredPair {
             item: "book".into(),
             surface: "shelf".into(),
             state: text,
         };
-        assert!(memo.decode(1, &[wrong]).is_err());
+        let got = memo.decode(1, std::slice::from_ref(&other)).unwrap();
+        assert_eq!(got, decode_pairs(&[other]).unwrap());
+        assert_eq!(
+            (got[0].item.as_str(), got[0].surface.as_str()),
+            ("book", "shelf")
+        );
+        // A named state (the form stored before) in another pair's row is refused.
+        let named = StoredPair {
+            item: "book".into(),
+            surface: "shelf".into(),
+            state: serde_json::to_string(&a).unwrap(),
+        };
+        assert!(memo.decode(1, &[named]).is_err());
         for k in 0..(PairMemo::KEPT + 10) {
             let p = pair(&format!("item {k}"), "shelf", k as Millis);
             memo.remember(1, &stored(&p).state, &p);

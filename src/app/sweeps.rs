@@ -13,6 +13,7 @@ use crate::store::{
 };
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
+use std::sync::Arc;
 use utoipa::ToSchema;
 
 /// What a robot saw on each surface it looked at, at one time.
@@ -221,14 +222,14 @@ impl App {
         env: &EnvironmentRecord,
         batch: &[NewObservation],
     ) -> AppResult<ObservationsIngested> {
-        let model = persistence::BatchModel {
+        let model = Arc::new(persistence::BatchModel {
             seed: env.seed as u64,
             environment_id: env.id,
-            memo: &self.cache.pairs,
-        };
+            memo: self.cache.pairs.clone(),
+        });
         let r = self
             .store
-            .ingest_observations(env, batch, &model, KEY_TTL_MS)
+            .ingest_observations(env, batch, model, KEY_TTL_MS)
             .await?;
         if r.reused.is_some() {
             return Err(idempotency::reused());

@@ -1,7 +1,7 @@
 //! The SQLite side of [`super::Store::ingest_observations`]: the same transaction as the
-//! PostgreSQL side (lock, keys, pairs, history, model, writes), run synchronously on a
-//! locked pooled connection ([`super::sqlite_direct`]), so a snapshot costs one hand-off
-//! to sqlx's connection thread instead of one per statement.
+//! PostgreSQL side (lock, keys, pairs, history, model, writes), run synchronously through
+//! [`super::sqlite_direct`] on the file's writer connection or a locked pooled one, so a
+//! snapshot costs no hand-off to sqlx's connection thread per statement.
 //!
 //! `BEGIN IMMEDIATE` takes the database's write lock before anything is read, so the
 //! environment row, its pairs and its history are read under the lock (snapshots of one
@@ -20,7 +20,8 @@ use std::collections::{BTreeSet, HashMap};
 
 /// Runs `f`, which blocks on SQLite (its write lock, the WAL's fsync at commit), without
 /// stalling the other tasks of a multi-threaded runtime's worker (`block_in_place`); on a
-/// current-thread runtime (tests) it just runs.
+/// current-thread runtime (tests) it just runs. For the pooled connection, whose lock
+/// borrows the connection; the writer connection's transaction goes to `spawn_blocking`.
 pub(super) fn run_blocking<T>(f: impl FnOnce() -> T) -> T {
     use tokio::runtime::{Handle, RuntimeFlavor};
     match Handle::try_current().map(|h| h.runtime_flavor()) {

@@ -15,6 +15,7 @@ use super::{
     ObservationsIngested, Pool, SnapshotRecord, Store, StoreError, StoredPair, now_ms,
 };
 use std::collections::{BTreeSet, HashMap};
+use std::sync::Arc;
 
 /// The `kind` of an observation record and of a robot move record.
 const OBSERVATION_KIND: &str = "observation";
@@ -307,36 +308,47 @@ impl Store {
     /// batch is refused (`reused`, nothing written); a key older than the TTL is cleared
     /// from the old record and the observation is stored as new.
     ///
-    /// SQLite runs the transaction in this thread ([`super::ingest_sqlite`]) on the file's
-    /// own writer connection, or on a locked pooled connection where there is none;
-    /// PostgreSQL through sqlx.
+    /// SQLite runs the transaction on a thread of the blocking pool on the file's own writer
+    /// connection (the async worker stays free and keeps its queue, which costs less CPU
+    /// than handing the worker over with `block_in_place`: docs/design.md, "A snapshot"),
+    /// or in this thread on a locked pooled connection where there is none; PostgreSQL
+    /// through sqlx. Once started, a SQLite transaction runs to its end even if the caller
+    /// stops waiting, as a PostgreSQL one does once its COMMIT is sent.
     #[tracing::instrument(skip_all)]
     pub async fn ingest_observations(
         &self,
         env: &EnvironmentRecord,
         batch: &[NewObservation],
-        model: &dyn ObservationModel,
+        model: Arc<dyn ObservationModel>,
         key_ttl_ms: i64,
     ) -> Result<ObservationsIngested, StoreError> {
         let now = now_ms();
-        let r = match (&self.pool, self.writer.as_deref()) {
-            (Pool::Sqlite(_), Some(writer)) => super::ingest_sqlite::run_blocking(|| {
-                // A panic inside rolled its transaction back (`WriteTx`), so a poisoned
-                // lock still guards a connection in a clean state.
-                let mut conn = writer.lock().unwrap_or_else(|e| e.into_inner());
-                let mut db = conn.db();
-                super::ingest_sqlite::ingest(&mut db, env, batch, model, key_ttl_ms, now)
-            })?,
+        let r = match (&self.pool, &self.writer) {
+            (Pool::Sqlite(_), Some(writer)) => {
+                let (writer, env, batch) = (writer.clone(), env.clone(), batch.to_vec());
+                tokio::task::spawn_blocking(move || {
+                    // A panic inside rolled its transaction back (`WriteTx`), so a
+                    // poisoned lock still guards a connection in a clean state.
+                    let mut conn = writer.lock().unwrap_or_else(|e| e.into_inner());
+                    let mut db = conn.db();
+                    super::ingest_sqlite::ingest(&mut db, &env, &batch, &*model, key_ttl_ms, now)
+                })
+                .await
+                .map_err(|e| StoreError::Internal {
+                    what: "the ingest transaction's thread failed".into(),
+                    source: Some(Box::new(e)),
+                })??
+            }
             (Pool::Sqlite(p), None) => {
                 let mut conn = p.acquire().await?;
                 let mut handle = conn.lock_handle().await?;
                 super::ingest_sqlite::run_blocking(|| {
                     let mut db = super::sqlite_direct::Db::of(&mut handle);
-                    super::ingest_sqlite::ingest(&mut db, env, batch, model, key_ttl_ms, now)
+                    super::ingest_sqlite::ingest(&mut db, env, batch, &*model, key_ttl_ms, now)
                 })?
             }
             (Pool::Postgres(p), _) => {
-                self.ingest_postgres(p, env, batch, model, key_ttl_ms, now)
+                self.ingest_postgres(p, env, batch, &*model, key_ttl_ms, now)
                     .await?
             }
         };
