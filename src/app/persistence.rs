@@ -92,8 +92,8 @@ pub fn initial_stats() -> String {
     serde_json::to_string(&EnvStats::default()).unwrap_or_else(|_| "{}".into())
 }
 
-/// Decodes stored pair rows ([`super::stored_pair`]), checking that each state names its
-/// row's pair.
+/// Decodes stored pair rows ([`super::stored_pair`]); a state in the named form it was
+/// stored in before must name its row's pair.
 pub fn decode_pairs(rows: &[StoredPair]) -> Result<Vec<PairState>, String> {
     rows.iter()
         .map(|r| super::stored_pair::decode(&r.item, &r.surface, &r.state))
@@ -109,7 +109,8 @@ pub fn decode_pairs(rows: &[StoredPair]) -> Result<Vec<PairState>, String> {
 /// and decoding is a pure function of the text, so the memo can never give a state the
 /// row does not hold; an entry written for a transaction that then rolled back only stops
 /// matching. Entries written from [`encode`] rely on the round trip of the stored form
-/// being exact (the property tests of [`super::stored_pair`]). Bounded by [`PairMemo::KEPT`] entries.
+/// being exact (the property tests of [`super::stored_pair`]). Bounded by
+/// [`PairMemo::KEPT`] entries.
 #[derive(Default)]
 pub struct PairMemo {
     entries: Mutex<HashMap<u64, MemoEntry>>,

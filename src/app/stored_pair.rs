@@ -9,11 +9,13 @@
 //!  mu, mu_history, tod, left_tod]
 //! ```
 //!
-//! `mu` is `null` for ∞, `mu_weighted_sum_us` `null` when absent; a histogram `[-49,1,5,-46]`
-//! is 49 zeros, 1, 5 and 46 zeros, and `[]` an empty one. A state is a third of the size of
-//! the named JSON object (docs/design.md, "A snapshot"): each snapshot rewrites the states
-//! of its surface, so their size is what the commit writes. A state stored as the named
-//! object [`PairState`]'s serde form (before this form existed) still decodes.
+//! `mu` is `null` for ∞, `mu_weighted_sum_us` `null` when absent; a histogram `[-49,1,5,-45]`
+//! is 49 zeros, 1, 5 and 45 zeros, and `[]` an empty one. Each snapshot rewrites the
+//! states of its surface, so their size is what the commit writes (docs/design.md, "A
+//! snapshot"). While most time-of-day bins are empty, as in the first days of a robot, a
+//! state takes a third of the named JSON object; once every bin has counts, about 85 %.
+//! A state stored as the named object, [`PairState`]'s serde form (before this form
+//! existed), still decodes.
 
 use serde::{Deserialize, Serialize};
 use spat_core::search::{Millis, PairState, mu_serde};
