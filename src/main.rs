@@ -8,6 +8,11 @@ use spat_lab::eval::EvalOptions;
 use std::net::SocketAddr;
 use std::time::Duration;
 
+// Most of a request's allocations are small and short-lived; with glibc's malloc they
+// took about a seventh of a sweep's server CPU (docs/design.md, "A snapshot").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[derive(Parser)]
 #[command(
     name = "spat",
