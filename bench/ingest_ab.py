@@ -3,9 +3,11 @@
 
 This machine's speed drifts by ±20 % from one minute to the next, more than most changes
 being measured, so two runs of `ingest_cpu.py` one after the other do not compare. This
-script starts both servers at once, each on its own fresh SQLite file or PostgreSQL
+script starts the servers at once, each on its own fresh SQLite file or PostgreSQL
 database, and alternates short batches (single snapshots, then sweeps of 7) between
-them, so both see the same machine. It prints each side's server CPU per single
+them, so all see the same machine. Each side runs as two servers, started in the order
+A B B A: an A/A run with one server per side found the server started second 5–7 %
+slower, which the mirrored order cancels. It prints each side's server CPU per single
 snapshot and per sweep request, the sweep-vs-single ratio by CPU, and the B/A ratios
 with the spread over batches. Asserts nothing.
 
@@ -55,20 +57,25 @@ def main():
     envs = [dict(kv.split("=", 1) for kv in e) for e in (a.a_env, a.b_env)]
     with tempfile.TemporaryDirectory() as tmp:
         dropped = []
-        srvs = [server(b, e, a.backend, tmp, dropped) for b, e in zip((a.a, a.b), envs)]
+        bins = (a.a, a.b)
+        sides = (0, 1, 1, 0)  # start order A B B A
+        srvs = [server(bins[i], envs[i], a.backend, tmp, dropped) for i in sides]
         try:
             for s in srvs:  # warm-up
                 bench.run(s, "single", 10)
                 bench.run(s, "sweep", 10)
             per = {(i, m): [] for i in range(2) for m in ("single", "sweep")}
             for r in range(a.rounds):
-                order = (0, 1) if r % 2 == 0 else (1, 0)
+                order = range(4) if r % 2 == 0 else range(3, -1, -1)
                 for mode in ("single", "sweep"):
-                    for i in order:
+                    cost = [0.0, 0.0]
+                    for k in order:
                         n = a.batch if mode == "single" else 3 * a.batch
-                        snaps, _, cpu = bench.run(srvs[i], mode, n)[:3]
+                        snaps, _, cpu = bench.run(srvs[k], mode, n)[:3]
                         reqs = snaps if mode == "single" else snaps // 7
-                        per[(i, mode)].append(cpu * 1000 / reqs)
+                        cost[sides[k]] += cpu * 1000 / reqs / 2
+                    for i in range(2):
+                        per[(i, mode)].append(cost[i])
         finally:
             for s in srvs:
                 s.stop()
@@ -76,7 +83,7 @@ def main():
                 bench.subprocess.run(["psql", admin, "-q", "-c", f"DROP DATABASE IF EXISTS {name}"])
     med = {k: statistics.median(v) for k, v in per.items()}
     print(f"\n### Interleaved A/B ({a.backend}, {a.rounds} rounds; a round is {a.batch * 7} "
-          f"single snapshots and {3 * a.batch} sweeps per side)\n")
+          f"single snapshots and {3 * a.batch} sweeps per server, two servers per side)\n")
     print(f"A: `{a.a}` {' '.join(a.a_env)}\nB: `{a.b}` {' '.join(a.b_env)}\n")
     print("| figure (median over rounds) | A | B | B / A |")
     print("|---|---:|---:|---:|")

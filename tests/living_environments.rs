@@ -632,11 +632,11 @@ async fn idempotent_writes(t: &TestApp) {
         learn: true,
         fingerprint: Some("another request".into()),
     };
-    let model = Arc::new(BatchModel {
-        seed: env.seed as u64,
-        environment_id: env.id,
-        memo: Arc::new(PairMemo::default()),
-    });
+    let model = Arc::new(BatchModel::new(
+        env.seed as u64,
+        env.id,
+        Arc::new(PairMemo::default()),
+    ));
     let r = t
         .store
         .ingest_observations(
@@ -825,11 +825,11 @@ async fn patch_races_ingest(t: &TestApp) {
         learn: true,
         fingerprint: None,
     };
-    let model = Arc::new(BatchModel {
-        seed: stale.seed as u64,
-        environment_id: stale.id,
-        memo: Arc::new(PairMemo::default()),
-    });
+    let model = Arc::new(BatchModel::new(
+        stale.seed as u64,
+        stale.id,
+        Arc::new(PairMemo::default()),
+    ));
     let before = t.counts().await.snapshots;
     let r = t
         .store

@@ -405,6 +405,30 @@ pub struct BatchModel {
     pub environment_id: i64,
     /// Where decoded states are looked up and the new ones noted.
     pub memo: Arc<PairMemo>,
+    /// The statistics text [`ObservationModel::needs_history`] parsed, with what it parsed
+    /// to: `apply` in the same transaction is given the same text and takes these instead
+    /// of parsing it again.
+    parsed: Mutex<Option<(String, EnvStats)>>,
+}
+
+impl BatchModel {
+    pub fn new(seed: u64, environment_id: i64, memo: Arc<PairMemo>) -> BatchModel {
+        BatchModel {
+            seed,
+            environment_id,
+            memo,
+            parsed: Mutex::new(None),
+        }
+    }
+
+    /// `text` parsed, taken from `parsed` when it is the text parsed there.
+    fn stats(&self, text: &str) -> Result<EnvStats, String> {
+        let kept = self.parsed.lock().unwrap_or_else(|p| p.into_inner()).take();
+        match kept {
+            Some((t, stats)) if t == text => Ok(stats),
+            _ => EnvStats::parse(text),
+        }
+    }
 }
 
 /// For each fresh observation, whether it is older than the newest applied record of its
@@ -484,8 +508,8 @@ fn surface_events(surface: &str, history: &[HistoryEvent]) -> Vec<SurfaceEvent> 
 }
 
 impl ObservationModel for BatchModel {
-    fn needs_history(&self, stats: &str, fresh: &[&NewObservation]) -> Result<HistoryNeed, String> {
-        let stats = EnvStats::parse(stats)?;
+    fn needs_history(&self, text: &str, fresh: &[&NewObservation]) -> Result<HistoryNeed, String> {
+        let stats = EnvStats::parse(text)?;
         let (late, gaps_late) = lateness(&stats, fresh);
         let surfaces: BTreeSet<&str> = fresh
             .iter()
@@ -493,14 +517,16 @@ impl ObservationModel for BatchModel {
             .filter(|(_, l)| **l)
             .map(|(o, _)| o.snapshot.surface.as_str())
             .collect();
-        Ok(HistoryNeed {
+        let need = HistoryNeed {
             surfaces: surfaces.into_iter().map(str::to_string).collect(),
             times: gaps_late,
-        })
+        };
+        *self.parsed.lock().unwrap_or_else(|p| p.into_inner()) = Some((text.to_string(), stats));
+        Ok(need)
     }
 
     fn apply(&self, input: ObservationInput<'_>) -> Result<ObservationOutput, String> {
-        let mut stats = EnvStats::parse(&input.stats)?;
+        let mut stats = self.stats(&input.stats)?;
         let (late, gaps_late) = lateness(&stats, &input.fresh);
         let late_surfaces: BTreeSet<&str> = input
             .fresh

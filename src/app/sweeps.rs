@@ -222,11 +222,11 @@ impl App {
         env: &EnvironmentRecord,
         batch: &[NewObservation],
     ) -> AppResult<ObservationsIngested> {
-        let model = Arc::new(persistence::BatchModel {
-            seed: env.seed as u64,
-            environment_id: env.id,
-            memo: self.cache.pairs.clone(),
-        });
+        let model = Arc::new(persistence::BatchModel::new(
+            env.seed as u64,
+            env.id,
+            self.cache.pairs.clone(),
+        ));
         let r = self
             .store
             .ingest_observations(env, batch, model, KEY_TTL_MS)
