@@ -450,10 +450,35 @@ async fn upgrades_from_the_previous_schema(url: &str, backend: &str) {
                 .iter()
                 .any(|s| s.contains("snapshots_env_key") && s.contains("IS NOT NULL"))
         );
+        assert!(
+            schema
+                .iter()
+                .any(|s| s.contains("snapshots_env_kind_surface_time")),
+            "{schema:?}"
+        );
         assert_eq!(
             schema.len(),
-            5,
-            "the table and its four indexes: {schema:?}"
+            4,
+            "the table and its three indexes: {schema:?}"
+        );
+    }
+    if let Pool::Postgres(p) = new.store.pool() {
+        let mut names: Vec<(String,)> =
+            sqlx::query_as("SELECT indexname FROM pg_indexes WHERE tablename = 'snapshots'")
+                .fetch_all(p)
+                .await
+                .unwrap();
+        names.sort();
+        let names: Vec<&str> = names.iter().map(|n| n.0.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "snapshots_env_key",
+                "snapshots_env_kind_surface_time",
+                "snapshots_env_time",
+                "snapshots_pkey"
+            ],
+            "the key, kind and time indexes and the primary key"
         );
     }
 }

@@ -4,11 +4,26 @@
 use super::backend::Backend;
 use super::error::{conflict_on_unique, not_found};
 use super::query::decode_all;
-use super::sweeps::{KEYED_COLUMNS, KeyedSnapshot, LockedEnvironment, forget_keys};
+use super::sweeps::{
+    KEYED_COLUMNS, KeyedSnapshot, LockedEnvironment, OBSERVATION_KIND, ROBOT_MOVE_KIND, forget_keys,
+};
 use super::{
     EnvironmentRecord, NewSnapshot, Page, PersistenceInput, PersistenceState, PersistenceUpdate,
     RecordIngest, SnapshotRecord, Store, StoreError, StoredPair, now_ms, with_pool,
 };
+
+/// The newest time of any record on a surface (`$1` environment, `$2` surface). Snapshots
+/// are found by surface only through the index that leads with their kind, so the newest
+/// of each kind is looked up on its own (two index seeks) and the later one taken.
+static NEWEST_ON_SURFACE_SQL: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| {
+    format!(
+        "SELECT MAX(t) FROM (\
+         SELECT MAX(observed_at) AS t FROM snapshots \
+         WHERE environment_id = $1 AND kind = '{OBSERVATION_KIND}' AND surface = $2 \
+         UNION ALL SELECT MAX(observed_at) FROM snapshots \
+         WHERE environment_id = $1 AND kind = '{ROBOT_MOVE_KIND}' AND surface = $2) AS newest"
+    )
+});
 
 /// Writes one pair's persistence state (new or changed), as the Alg. 5 update produced it.
 pub(super) const UPSERT_PAIR_SQL: &str = "INSERT INTO persistence_pairs \
@@ -315,14 +330,11 @@ impl Store {
                     }
                 }
             }
-            let newest: Option<i64> = sqlx::query_scalar(
-                "SELECT MAX(observed_at) FROM snapshots \
-                 WHERE environment_id = $1 AND surface = $2",
-            )
-            .bind(environment_id)
-            .bind(&s.surface)
-            .fetch_one(&mut *tx)
-            .await?;
+            let newest: Option<i64> = sqlx::query_scalar(NEWEST_ON_SURFACE_SQL.as_str())
+                .bind(environment_id)
+                .bind(&s.surface)
+                .fetch_one(&mut *tx)
+                .await?;
             let out_of_order = newest.is_some_and(|n| s.observed_at < n);
             let mut pairs = Vec::new();
             for surface in touched_surfaces {

@@ -18,8 +18,8 @@ use std::collections::{BTreeSet, HashMap};
 use std::sync::Arc;
 
 /// The `kind` of an observation record and of a robot move record.
-const OBSERVATION_KIND: &str = "observation";
-const ROBOT_MOVE_KIND: &str = "robot_move";
+pub(super) const OBSERVATION_KIND: &str = "observation";
+pub(super) const ROBOT_MOVE_KIND: &str = "robot_move";
 
 /// An environment's row as the write transaction locks it: its model statistics and its
 /// active lists (JSON).
