@@ -559,3 +559,32 @@ async fn a_postgres_node_listens_on_one_connection() {
         assert!(woke, "a waiter was not woken by the snapshot");
     }
 }
+
+/// While a write announced with `Store::changing` is under way (a training job between its
+/// commit and the end of its call), nothing read is kept: a head read then may be the one the write
+/// replaces. Once the write is over, reads are kept again.
+#[tokio::test]
+async fn nothing_read_during_an_announced_write_is_kept() {
+    use spat::app::cache::ReadCache;
+    use spat::store::StoredChange;
+    use std::sync::Arc;
+    let t = common::sqlite().await;
+    let task = t.demo().await.tasks["napkin"];
+    let cache = ReadCache::of(&t.store);
+    let kept = |a: &Arc<_>, b: &Arc<_>| Arc::ptr_eq(a, b);
+
+    let announced = t.store.changing(StoredChange::Template(task));
+    let a = cache.task_head(&t.store, task).await.unwrap();
+    let b = cache.task_head(&t.store, task).await.unwrap();
+    assert!(!kept(&a, &b), "a head read during the write was kept");
+    // Another task's write being over does not end this one.
+    t.store.changed(StoredChange::Template(task + 1000));
+    let c = cache.task_head(&t.store, task).await.unwrap();
+    assert!(!kept(&b, &c), "kept while a write was still under way");
+    drop(announced);
+
+    let d = cache.task_head(&t.store, task).await.unwrap();
+    let e = cache.task_head(&t.store, task).await.unwrap();
+    assert!(kept(&d, &e), "reads are kept again once the write is over");
+    assert_eq!(d.version, a.version);
+}

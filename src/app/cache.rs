@@ -5,9 +5,11 @@
 //! in memory so a cached read costs no database round trip.
 //!
 //! Freshness:
-//! - **this process's writes**: every store write that changes one of these commits and
-//!   then calls [`Store::changed`]; the cache drops the entry before the write's answer is
-//!   sent, so the next request on this node reads the new rows;
+//! - **this process's writes**: every store write that changes one of these calls
+//!   [`Store::changed`] after its commit, or holds [`Store::changing`] across it where
+//!   another reader may see the commit before the writer's answer is sent (a job's state,
+//!   a snapshot on the change feed); the cache drops the entry before the write's answer
+//!   is sent, so the next request on this node reads the new rows;
 //! - **other nodes' writes** (PostgreSQL): the database announces every such change on
 //!   the change channel (migrations `change_notify` and `cache_notify`); a listener drops
 //!   the entries it names. While the listener is not connected (at start, after a dropped
@@ -15,8 +17,8 @@
 //!   SQLite serves one process, whose writes are all noted directly.
 //!
 //! A reader that loaded from the database stores its result only if no change was noted
-//! since it started reading (an epoch counter), so an entry read before a commit can never
-//! outlive the invalidation of that commit.
+//! since it started reading (an epoch counter) and no announced write is under way, so an
+//! entry read before a commit can never outlive the invalidation of that commit.
 
 use super::persistence::{EnvStats, PairMemo};
 use super::{AppError, AppResult};
@@ -64,6 +66,9 @@ pub struct Models {
 pub struct ReadCache {
     /// Bumped by every noted change.
     epoch: AtomicU64,
+    /// Writes of this process announced and not yet over: while any is, nothing read is
+    /// kept (it may be the state the write replaces).
+    writing: AtomicU64,
     /// The caches may be used (always on SQLite; on PostgreSQL while the listener is up).
     trusted: AtomicBool,
     /// A PostgreSQL listener task is running.
@@ -163,13 +168,51 @@ impl ReadCache {
             return;
         }
         let mut m = write(map);
-        if self.epoch.load(Ordering::Acquire) != epoch {
+        if !self.unchanged_since(epoch) {
             return;
         }
         if m.len() >= MAX_ENTRIES {
             m.clear();
         }
         m.insert(k, v);
+    }
+
+    /// No change was noted since `epoch` and no write is under way (checked under the write
+    /// lock of the map to fill, which every invalidation also takes).
+    fn unchanged_since(&self, epoch: u64) -> bool {
+        self.writing.load(Ordering::Acquire) == 0 && self.epoch.load(Ordering::Acquire) == epoch
+    }
+
+    /// Drops what `change` names and bumps the epoch, under the write lock of its map (so a
+    /// reader that read before cannot keep its result after).
+    fn drop_entries(&self, change: StoredChange) {
+        match change {
+            StoredChange::Template(id) | StoredChange::Task(id) => {
+                let mut m = write(&self.tasks);
+                self.epoch.fetch_add(1, Ordering::AcqRel);
+                m.remove(&id);
+            }
+            // New observations change the models, never the record: keep the entry (the
+            // ingest path reads it on every snapshot), drop its models.
+            StoredChange::Snapshots(id) => {
+                let m = write(&self.envs);
+                self.epoch.fetch_add(1, Ordering::AcqRel);
+                if let Some(e) = m.get(&id) {
+                    write(&e.models).clear();
+                }
+            }
+            StoredChange::Environment(id) => {
+                let mut m = write(&self.envs);
+                self.epoch.fetch_add(1, Ordering::AcqRel);
+                m.remove(&id);
+            }
+            StoredChange::Tokens => {
+                let mut m = write(&self.tokens);
+                self.epoch.fetch_add(1, Ordering::AcqRel);
+                m.clear();
+            }
+            StoredChange::Everything => self.clear(),
+        }
     }
 
     /// Drops every entry.
@@ -253,7 +296,7 @@ impl ReadCache {
         // Only into the entry the map still holds: a dropped entry is not revived.
         if self.trusted.load(Ordering::Acquire) {
             let envs = read(&self.envs);
-            if self.epoch.load(Ordering::Acquire) == epoch
+            if self.unchanged_since(epoch)
                 && envs
                     .get(&id)
                     .is_some_and(|e| std::ptr::eq(Arc::as_ptr(e), entry))
@@ -283,36 +326,19 @@ impl ReadCache {
 }
 
 impl ChangeObserver for ReadCache {
+    // While a write is under way nothing is kept, and its entries are dropped both before
+    // it commits (so none is served to a reader who already sees part of the write) and
+    // after (so none kept by a reader who read before the first drop survives). The epoch
+    // is bumped before the count goes down, so a reader who read the old rows and checks
+    // in between fails the epoch check.
+    fn changing(&self, change: StoredChange) {
+        self.writing.fetch_add(1, Ordering::AcqRel);
+        self.drop_entries(change);
+    }
+
     fn changed(&self, change: StoredChange) {
-        match change {
-            StoredChange::Template(id) | StoredChange::Task(id) => {
-                let mut m = write(&self.tasks);
-                self.epoch.fetch_add(1, Ordering::AcqRel);
-                m.remove(&id);
-            }
-            // New observations change the models, never the record: keep the entry (the
-            // ingest path reads it on every snapshot), drop its models. Under the map's
-            // write lock, as for a removal, so a model load that read before the commit
-            // cannot insert after this.
-            StoredChange::Snapshots(id) => {
-                let m = write(&self.envs);
-                self.epoch.fetch_add(1, Ordering::AcqRel);
-                if let Some(e) = m.get(&id) {
-                    write(&e.models).clear();
-                }
-            }
-            StoredChange::Environment(id) => {
-                let mut m = write(&self.envs);
-                self.epoch.fetch_add(1, Ordering::AcqRel);
-                m.remove(&id);
-            }
-            StoredChange::Tokens => {
-                let mut m = write(&self.tokens);
-                self.epoch.fetch_add(1, Ordering::AcqRel);
-                m.clear();
-            }
-            StoredChange::Everything => self.clear(),
-        }
+        self.drop_entries(change);
+        self.writing.fetch_sub(1, Ordering::AcqRel);
     }
 }
 
@@ -349,7 +375,7 @@ async fn listen(cache: Weak<ReadCache>, store: Weak<Store>) {
                     Ok(Some(n)) => {
                         let Some(c) = cache.upgrade() else { return };
                         if let Some(change) = StoredChange::parse(n.payload()) {
-                            c.changed(change);
+                            c.drop_entries(change);
                             // No subscriber is no error.
                             let _ = c.pushes.tx.send(change);
                         }

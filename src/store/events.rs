@@ -193,6 +193,10 @@ impl StoredChange {
 /// Whoever keeps state derived from the store in memory (the read caches of
 /// `crate::app::cache`) and must hear of this process's writes the moment they commit.
 pub trait ChangeObserver: Send + Sync {
+    /// A write of `change` is about to commit: what it changes must not be kept from reads
+    /// until the matching [`ChangeObserver::changed`].
+    fn changing(&self, change: StoredChange);
+    /// The write announced by `changing` committed (or gave up).
     fn changed(&self, change: StoredChange);
 }
 
@@ -223,14 +227,44 @@ impl Store {
     /// Tells the observers that a write committed `change` (called after the commit, so
     /// an observer that reads again sees the new rows).
     pub fn changed(&self, change: StoredChange) {
-        let v = self
-            .local
-            .observers
-            .read()
-            .unwrap_or_else(|p| p.into_inner());
-        for o in v.iter().filter_map(std::sync::Weak::upgrade) {
-            o.changed(change);
+        let _announced = self.changing(change);
+    }
+
+    /// Tells the observers that a write of `change` is about to commit; they hear that it
+    /// committed when the returned guard drops. Taken before the commit, so that a reader
+    /// who sees a row of the transaction (a job's state, a snapshot on the change feed)
+    /// before the guard drops cannot be served, or keep, what the write replaced.
+    pub fn changing(&self, change: StoredChange) -> Changing {
+        self.local.each(|o| o.changing(change));
+        Changing {
+            local: self.local.clone(),
+            change,
         }
+    }
+}
+
+impl LocalChanges {
+    fn each(&self, f: impl Fn(&dyn ChangeObserver)) {
+        let v = self.observers.read().unwrap_or_else(|p| p.into_inner());
+        for o in v.iter().filter_map(std::sync::Weak::upgrade) {
+            f(&*o);
+        }
+    }
+}
+
+/// A write announced by [`Store::changing`]; dropping it tells the observers the write is
+/// over. Owns what it needs, so it can go with a transaction to another thread and drop
+/// there right after the commit.
+#[must_use = "the observers hear that the write is over when this drops"]
+pub struct Changing {
+    local: std::sync::Arc<LocalChanges>,
+    change: StoredChange,
+}
+
+impl Drop for Changing {
+    fn drop(&mut self) {
+        let change = self.change;
+        self.local.each(|o| o.changed(change));
     }
 }
 

@@ -336,12 +336,11 @@ impl Store {
             }
             // A new version (or none): the task's newest version is read again. The job's
             // state commits with the version, and whoever polls the job may read the
-            // template the moment it sees `succeeded`, before the call after the commit
-            // has run; so the cached head is also dropped before the commit (a head
-            // cached in between is dropped by the second call).
-            self.changed(super::StoredChange::Template(task_id));
+            // template the moment it sees `succeeded`, so the change is announced before
+            // the commit and over after it.
+            let announced = self.changing(super::StoredChange::Template(task_id));
             tx.commit().await?;
-            self.changed(super::StoredChange::Template(task_id));
+            drop(announced);
             Ok(true)
         })
     }

@@ -13,7 +13,7 @@ pub mod backend;
 mod crowd;
 mod events; // rosbridge + SSE change feeds
 pub use events::TemplateVersionEvent;
-pub use events::{CHANGES_CHANNEL, ChangeObserver, LocalChanges, StoredChange};
+pub use events::{CHANGES_CHANNEL, ChangeObserver, Changing, LocalChanges, StoredChange};
 mod error;
 mod ingest_sqlite; // the SQLite side of the ingest transaction
 mod jobs;

@@ -384,8 +384,9 @@ impl Store {
             .fetch_one(&mut *tx)
             .await
             .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
+            let announced = self.changing(super::StoredChange::Snapshots(environment_id));
             tx.commit().await?;
-            self.changed(super::StoredChange::Snapshots(environment_id));
+            drop(announced);
             let record = SnapshotRecord {
                 id,
                 environment_id,

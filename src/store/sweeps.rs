@@ -323,6 +323,9 @@ impl Store {
         key_ttl_ms: i64,
     ) -> Result<ObservationsIngested, StoreError> {
         let now = now_ms();
+        // Announced before the commit: the change feed may show a stored snapshot before
+        // this call returns, and a reader who follows it must not get the cached models.
+        let announced = self.changing(super::StoredChange::Snapshots(env.id));
         let r = match (&self.pool, &self.writer) {
             (Pool::Sqlite(_), Some(writer)) => {
                 let (writer, env, batch) = (writer.clone(), env.clone(), batch.to_vec());
@@ -331,7 +334,13 @@ impl Store {
                     // poisoned lock still guards a connection in a clean state.
                     let mut conn = writer.lock().unwrap_or_else(|e| e.into_inner());
                     let mut db = conn.db();
-                    super::ingest_sqlite::ingest(&mut db, &env, &batch, &*model, key_ttl_ms, now)
+                    let r = super::ingest_sqlite::ingest(
+                        &mut db, &env, &batch, &*model, key_ttl_ms, now,
+                    );
+                    // Over on this thread, after the commit: the caller may have stopped
+                    // waiting (its client went away) while the transaction ran on.
+                    drop(announced);
+                    r
                 })
                 .await
                 .map_err(|e| StoreError::Internal {
@@ -342,19 +351,23 @@ impl Store {
             (Pool::Sqlite(p), None) => {
                 let mut conn = p.acquire().await?;
                 let mut handle = conn.lock_handle().await?;
-                super::ingest_sqlite::run_blocking(|| {
+                let r = super::ingest_sqlite::run_blocking(|| {
                     let mut db = super::sqlite_direct::Db::of(&mut handle);
                     super::ingest_sqlite::ingest(&mut db, env, batch, &*model, key_ttl_ms, now)
-                })?
+                });
+                drop(announced);
+                r?
             }
+            // Should the caller stop waiting after the COMMIT went out, the database's
+            // own announcement still reaches this node's listener.
             (Pool::Postgres(p), _) => {
-                self.ingest_postgres(p, env, batch, &*model, key_ttl_ms, now)
-                    .await?
+                let r = self
+                    .ingest_postgres(p, env, batch, &*model, key_ttl_ms, now)
+                    .await;
+                drop(announced);
+                r?
             }
         };
-        if r.created.iter().any(|&c| c) {
-            self.changed(super::StoredChange::Snapshots(env.id));
-        }
         Ok(r)
     }
 
