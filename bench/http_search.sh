@@ -48,8 +48,9 @@ cleanup() {
 }
 trap cleanup EXIT
 
+# No per-token rate limit: every request here carries the one robot token.
 RUST_LOG=warn SPAT_ADMIN_TOKEN=$ADMIN "$BIN" serve --database-url "$DB_URL" --bind 127.0.0.1:$PORT \
-    >"$TMP/server.log" 2>&1 &
+    --token-rate 1000000000 >"$TMP/server.log" 2>&1 &
 SERVER=$!
 for _ in $(seq 100); do curl -sf $BASE/readyz >/dev/null && break; sleep 0.1; done
 curl -sf $BASE/readyz >/dev/null || { cat "$TMP/server.log"; exit 1; }
@@ -97,19 +98,20 @@ EOF
 echo "== $BACKEND: $SURFACES surfaces, $ITEMS items; $DURATION each; $(nproc) cores"
 echo "-- ingest (POST /snapshots, 1 connection)"
 wrk -t1 -c1 -d"$DURATION" --latency -s "$TMP/ingest.lua" $BASE | grep -E "Requests/sec|50%|99%|Non-2xx|requests in"
-stored=$(curl -sf $BASE/api/v1/environments/$ENV | jq .snapshots)
-models=$(curl -sf "$BASE/api/v1/environments/$ENV/models" | jq -c '[(.pairs | length), (.pairs | map(.removals) | add)]')
+AUTH="authorization: Bearer $TOKEN"
+stored=$(curl -sf -H "$AUTH" $BASE/api/v1/environments/$ENV | jq .snapshots)
+models=$(curl -sf -H "$AUTH" "$BASE/api/v1/environments/$ENV/models" | jq -c '[(.pairs | length), (.pairs | map(.removals) | add)]')
 echo "   stored snapshots: $stored; [pairs, removals folded]: $models"
 
 echo "-- ingest (POST /snapshots, $CONNS connections)"
 wrk -t"$THREADS" -c"$CONNS" -d"$DURATION" --latency -s "$TMP/ingest.lua" $BASE -- 100000000 "$THREADS" | grep -E "Requests/sec|50%|99%|Non-2xx|requests in"
 
-stale=$(curl -sf "$BASE/api/v1/environments/$ENV/models" | jq '[.clocks[].stale] | add')
+stale=$(curl -sf -H "$AUTH" "$BASE/api/v1/environments/$ENV/models" | jq '[.clocks[].stale] | add')
 echo "   snapshots flagged out of order (concurrent commits): $stale"
 
 echo "-- search (GET /search?item=item 3&strategy=tpm, $CONNS connections)"
-wrk -t"$THREADS" -c"$CONNS" -d"$DURATION" --latency \
+wrk -t"$THREADS" -c"$CONNS" -d"$DURATION" --latency -H "$AUTH" \
     "$BASE/api/v1/environments/$ENV/search?item=item%203&at=1704196800000" | grep -E "Requests/sec|50%|75%|90%|99%|Non-2xx|requests in"
 echo "-- search, 1 connection"
-wrk -t1 -c1 -d"$DURATION" --latency \
+wrk -t1 -c1 -d"$DURATION" --latency -H "$AUTH" \
     "$BASE/api/v1/environments/$ENV/search?item=item%203&at=1704196800000" | grep -E "Requests/sec|50%|75%|90%|99%|Non-2xx"
