@@ -561,15 +561,17 @@ async fn a_postgres_node_listens_on_one_connection() {
 }
 
 /// While a write announced with `Store::changing` is under way (a training job between its
-/// commit and the end of its call), nothing read is kept: a head read then may be the one the write
-/// replaces. Once the write is over, reads are kept again.
+/// commit and the end of its call), nothing it may change is kept from reads: a head read
+/// then may be the one the write replaces. Other entries are kept, and once the write is
+/// over, reads are kept again.
 #[tokio::test]
 async fn nothing_read_during_an_announced_write_is_kept() {
     use spat::app::cache::ReadCache;
     use spat::store::StoredChange;
     use std::sync::Arc;
     let t = common::sqlite().await;
-    let task = t.demo().await.tasks["napkin"];
+    let demo = t.demo().await;
+    let (task, other) = (demo.tasks["napkin"], demo.tasks["table"]);
     let cache = ReadCache::of(&t.store);
     let kept = |a: &Arc<_>, b: &Arc<_>| Arc::ptr_eq(a, b);
 
@@ -577,10 +579,17 @@ async fn nothing_read_during_an_announced_write_is_kept() {
     let a = cache.task_head(&t.store, task).await.unwrap();
     let b = cache.task_head(&t.store, task).await.unwrap();
     assert!(!kept(&a, &b), "a head read during the write was kept");
-    // Another task's write being over does not end this one.
-    t.store.changed(StoredChange::Template(task + 1000));
+    // Another task's write being over does not end this one, and another task's head is
+    // kept meanwhile.
+    t.store.changed(StoredChange::Template(other));
     let c = cache.task_head(&t.store, task).await.unwrap();
     assert!(!kept(&b, &c), "kept while a write was still under way");
+    let o1 = cache.task_head(&t.store, other).await.unwrap();
+    let o2 = cache.task_head(&t.store, other).await.unwrap();
+    assert!(
+        kept(&o1, &o2),
+        "a write of one task kept another task's head from the cache"
+    );
     drop(announced);
 
     let d = cache.task_head(&t.store, task).await.unwrap();

@@ -17,8 +17,9 @@
 //!   SQLite serves one process, whose writes are all noted directly.
 //!
 //! A reader that loaded from the database stores its result only if no change was noted
-//! since it started reading (an epoch counter) and no announced write is under way, so an
-//! entry read before a commit can never outlive the invalidation of that commit.
+//! since it started reading (an epoch counter) and no announced write that may change it
+//! is under way, so an entry read before a commit can never outlive the invalidation of
+//! that commit.
 
 use super::persistence::{EnvStats, PairMemo};
 use super::{AppError, AppResult};
@@ -66,9 +67,9 @@ pub struct Models {
 pub struct ReadCache {
     /// Bumped by every noted change.
     epoch: AtomicU64,
-    /// Writes of this process announced and not yet over: while any is, nothing read is
-    /// kept (it may be the state the write replaces).
-    writing: AtomicU64,
+    /// Writes of this process announced and not yet over: while one is, nothing it may
+    /// change is kept from reads (it may be the state the write replaces).
+    writing: Mutex<Vec<StoredChange>>,
     /// The caches may be used (always on SQLite; on PostgreSQL while the listener is up).
     trusted: AtomicBool,
     /// A PostgreSQL listener task is running.
@@ -162,13 +163,21 @@ impl ReadCache {
         self.epoch.load(Ordering::Acquire)
     }
 
-    /// Stores `v` under `k` unless a change was noted since `epoch`.
-    fn keep<K: Eq + Hash, V>(&self, map: &RwLock<HashMap<K, V>>, epoch: u64, k: K, v: V) {
+    /// Stores `v` under `k` unless a change was noted since `epoch` or a write that
+    /// `touches` is under way.
+    fn keep<K: Eq + Hash, V>(
+        &self,
+        map: &RwLock<HashMap<K, V>>,
+        epoch: u64,
+        touches: impl Fn(StoredChange) -> bool,
+        k: K,
+        v: V,
+    ) {
         if !self.trusted.load(Ordering::Acquire) {
             return;
         }
         let mut m = write(map);
-        if !self.unchanged_since(epoch) {
+        if !self.unchanged_since(epoch, touches) {
             return;
         }
         if m.len() >= MAX_ENTRIES {
@@ -177,10 +186,17 @@ impl ReadCache {
         m.insert(k, v);
     }
 
-    /// No change was noted since `epoch` and no write is under way (checked under the write
-    /// lock of the map to fill, which every invalidation also takes).
-    fn unchanged_since(&self, epoch: u64) -> bool {
-        self.writing.load(Ordering::Acquire) == 0 && self.epoch.load(Ordering::Acquire) == epoch
+    /// No change was noted since `epoch` and no write that `touches` (or that may change
+    /// everything) is under way; checked under a lock of the map to fill, whose write lock
+    /// every invalidation takes.
+    fn unchanged_since(&self, epoch: u64, touches: impl Fn(StoredChange) -> bool) -> bool {
+        self.epoch.load(Ordering::Acquire) == epoch
+            && !self
+                .writing
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .iter()
+                .any(|&c| c == StoredChange::Everything || touches(c))
     }
 
     /// Drops what `change` names and bumps the epoch, under the write lock of its map (so a
@@ -243,7 +259,8 @@ impl ReadCache {
             pins: Arc::new(store.list_pins(id).await?),
             public: store.task_is_public(id).await?,
         });
-        self.keep(&self.tasks, epoch, id, head.clone());
+        let touches = |c| matches!(c, StoredChange::Template(t) | StoredChange::Task(t) if t == id);
+        self.keep(&self.tasks, epoch, touches, id, head.clone());
         Ok(head)
     }
 
@@ -263,7 +280,8 @@ impl ReadCache {
             env: store.get_environment(id).await?,
             models: RwLock::default(),
         });
-        self.keep(&self.envs, epoch, id, entry.clone());
+        let touches = |c| matches!(c, StoredChange::Environment(e) if e == id);
+        self.keep(&self.envs, epoch, touches, id, entry.clone());
         Ok(entry)
     }
 
@@ -296,7 +314,8 @@ impl ReadCache {
         // Only into the entry the map still holds: a dropped entry is not revived.
         if self.trusted.load(Ordering::Acquire) {
             let envs = read(&self.envs);
-            if self.unchanged_since(epoch)
+            let touches = |c| matches!(c, StoredChange::Snapshots(e) | StoredChange::Environment(e) if e == id);
+            if self.unchanged_since(epoch, touches)
                 && envs
                     .get(&id)
                     .is_some_and(|e| std::ptr::eq(Arc::as_ptr(e), entry))
@@ -320,25 +339,32 @@ impl ReadCache {
         }
         let epoch = self.begin();
         let t = store.token_by_hash(hash).await?;
-        self.keep(&self.tokens, epoch, hash.to_string(), t.clone());
+        let touches = |c| c == StoredChange::Tokens;
+        self.keep(&self.tokens, epoch, touches, hash.to_string(), t.clone());
         Ok(t)
     }
 }
 
 impl ChangeObserver for ReadCache {
-    // While a write is under way nothing is kept, and its entries are dropped both before
-    // it commits (so none is served to a reader who already sees part of the write) and
-    // after (so none kept by a reader who read before the first drop survives). The epoch
-    // is bumped before the count goes down, so a reader who read the old rows and checks
-    // in between fails the epoch check.
+    // While a write is under way nothing it may change is kept, and its entries are
+    // dropped both before it commits (so none is served to a reader who already sees part
+    // of the write) and after (so none kept by a reader who read before the first drop
+    // survives). The epoch is bumped before the write leaves the list, so a reader who
+    // read the old rows and checks in between fails the epoch check.
     fn changing(&self, change: StoredChange) {
-        self.writing.fetch_add(1, Ordering::AcqRel);
+        self.writing
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .push(change);
         self.drop_entries(change);
     }
 
     fn changed(&self, change: StoredChange) {
         self.drop_entries(change);
-        self.writing.fetch_sub(1, Ordering::AcqRel);
+        let mut w = self.writing.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some(i) = w.iter().position(|&c| c == change) {
+            w.swap_remove(i);
+        }
     }
 }
 
