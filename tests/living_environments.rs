@@ -966,3 +966,91 @@ both_backends!(
     scoped_robot_token_posts,
     tp_random_per_environment,
 );
+
+/// Many robots posting at once. On a SQLite file the writer runs the snapshots that wait for
+/// it as one group: one transaction, a savepoint each. Concurrent snapshots store the same
+/// models as the same snapshots posted one at a time. A reused key is refused without
+/// costing the others of its group their writes, and a replay stores nothing twice.
+async fn concurrent_snapshots_equal_serial(t: &TestApp) {
+    use futures::future::join_all;
+    let surfaces = ["s0", "s1", "s2", "s3", "s4", "s5", "s6"];
+    let items = ["a", "b", "c", "d"];
+    let conc = seeded(t, "concurrent", &surfaces, &items, 11).await;
+    let serial = seeded(t, "serial", &surfaces, &items, 11).await;
+    let snapshot = |k: i64, j: usize| {
+        let seen: Vec<&str> = items
+            .iter()
+            .copied()
+            .filter(|_| (k as usize + j).is_multiple_of(3))
+            .collect();
+        json!({"surface": surfaces[j], "observed_at": T0 + k * 60_000 + j as i64 * 1_000, "items": seen})
+    };
+    let (conc_uri, serial_uri) = (
+        format!("/api/v1/environments/{}/snapshots", conc.id),
+        format!("/api/v1/environments/{}/snapshots", serial.id),
+    );
+    let rounds = 12;
+    for k in 0..rounds {
+        // One robot per surface, all at once; in some rounds also a key reused with
+        // another body and a replay of an earlier snapshot.
+        let mut posts: Vec<(String, Value, u16)> = (0..surfaces.len())
+            .map(|j| (format!("k{k}-{j}"), snapshot(k, j), 201))
+            .collect();
+        if k == 5 {
+            posts.insert(3, ("k0-0".into(), snapshot(5, 6), 422));
+        }
+        if k == 7 {
+            posts.insert(2, ("k1-1".into(), snapshot(1, 1), 200));
+        }
+        let replies = join_all(
+            posts
+                .iter()
+                .map(|(key, body, _)| keyed(t, &conc.token, &conc_uri, key, body.clone())),
+        )
+        .await;
+        for ((key, _, want), r) in posts.iter().zip(&replies) {
+            assert_eq!(r.status, *want, "round {k}, key {key}: {}", r.text);
+        }
+    }
+    for k in 0..rounds {
+        for j in 0..surfaces.len() {
+            let r = keyed(
+                t,
+                &serial.token,
+                &serial_uri,
+                &format!("k{k}-{j}"),
+                snapshot(k, j),
+            )
+            .await;
+            assert_eq!(r.status, 201, "{}", r.text);
+        }
+    }
+    let stored = |e: &Env| {
+        let id = e.id;
+        async move {
+            t.get(&format!("/api/v1/environments/{id}/snapshots?limit=500"))
+                .await
+                .body["items"]
+                .as_array()
+                .map(Vec::len)
+        }
+    };
+    assert_eq!(stored(&conc).await, Some(rounds as usize * surfaces.len()));
+    assert_eq!(stored(&conc).await, stored(&serial).await);
+    assert_same_models(&state(t, &conc).await, &state(t, &serial).await);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn concurrent_snapshots_equal_serial_sqlite() {
+    let t = common::sqlite().await;
+    concurrent_snapshots_equal_serial(&t).await;
+    t.finish().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn concurrent_snapshots_equal_serial_postgres() {
+    if let Some(t) = common::postgres().await {
+        concurrent_snapshots_equal_serial(&t).await;
+        t.finish().await;
+    }
+}

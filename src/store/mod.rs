@@ -15,6 +15,7 @@ mod events; // rosbridge + SSE change feeds
 pub use events::TemplateVersionEvent;
 pub use events::{CHANGES_CHANNEL, ChangeObserver, Changing, LocalChanges, StoredChange};
 mod error;
+mod ingest_group; // group commit of SQLite ingest transactions
 mod ingest_sqlite; // the SQLite side of the ingest transaction
 mod jobs;
 mod query;
@@ -65,7 +66,7 @@ pub struct Store {
     /// A SQLite file's own writer connection for the ingest transaction
     /// ([`sqlite_direct::Connection`]); `None` on PostgreSQL, in memory, read-only, or
     /// over a pool opened elsewhere, where ingest locks a pooled connection instead.
-    writer: Option<Arc<std::sync::Mutex<sqlite_direct::Connection>>>,
+    writer: Option<Arc<ingest_group::Writer>>,
 }
 
 /// Whether the store can serve reads and writes now.
@@ -109,7 +110,7 @@ impl Store {
                 config.statement_timeout,
                 config.sqlite_synchronous.pragma(),
             ) {
-                Ok(c) => Some(Arc::new(std::sync::Mutex::new(c))),
+                Ok(c) => Some(Arc::new(ingest_group::Writer::new(c))),
                 Err(e) => {
                     tracing::warn!(error = %e, "SQLite writer connection not opened; ingest uses the pool");
                     None

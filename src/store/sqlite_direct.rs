@@ -68,7 +68,7 @@ fn unexpected(v: &Value, wanted: &str) -> StoreError {
 }
 
 /// What a failed call reports: SQLite's extended result code and message.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct SqliteFailure {
     pub code: c_int,
     pub message: String,
@@ -466,16 +466,33 @@ impl Statement {
 
 /// A write transaction (`BEGIN IMMEDIATE`): committed by [`WriteTx::commit`], rolled back
 /// when dropped otherwise (an error or a panic between the two leaves no transaction open
-/// on the pooled connection).
+/// on the pooled connection). Begun inside a transaction (a group of ingest transactions,
+/// `super::ingest_group`), it is a savepoint of it instead: `commit` releases it into the
+/// enclosing transaction, and a drop rolls back its own writes only.
 pub struct WriteTx<'d, 'a> {
     db: &'d mut Db<'a>,
     open: bool,
+    nested: bool,
 }
+
+// The savepoint of a nested [`WriteTx`] (one level deep).
+const SAVEPOINT: &str = "SAVEPOINT spat_write";
+const RELEASE: &str = "RELEASE spat_write";
+const ROLLBACK_TO: &str = "ROLLBACK TO spat_write";
 
 impl<'d, 'a> WriteTx<'d, 'a> {
     pub fn begin(db: &'d mut Db<'a>) -> Result<WriteTx<'d, 'a>, SqliteFailure> {
-        db.execute("BEGIN IMMEDIATE")?;
-        Ok(WriteTx { db, open: true })
+        let nested = db.in_transaction();
+        if nested {
+            db.execute(SAVEPOINT)?;
+        } else {
+            db.execute("BEGIN IMMEDIATE")?;
+        }
+        Ok(WriteTx {
+            db,
+            open: true,
+            nested,
+        })
     }
 
     pub fn db(&mut self) -> &mut Db<'a> {
@@ -483,6 +500,11 @@ impl<'d, 'a> WriteTx<'d, 'a> {
     }
 
     pub fn commit(mut self) -> Result<(), SqliteFailure> {
+        if self.nested {
+            let r = self.db.execute(RELEASE);
+            self.open = r.is_err();
+            return r;
+        }
         let r = self.db.execute("COMMIT");
         // A failed COMMIT may leave the transaction open; Drop rolls it back then.
         self.open = self.db.in_transaction();
@@ -492,7 +514,15 @@ impl<'d, 'a> WriteTx<'d, 'a> {
 
 impl Drop for WriteTx<'_, '_> {
     fn drop(&mut self) {
-        if self.open && self.db.in_transaction() {
+        if !self.open || !self.db.in_transaction() {
+            // Nothing to undo, or SQLite already rolled the whole transaction back (after
+            // some I/O errors it does); the enclosing group sees that.
+            return;
+        }
+        if self.nested {
+            let _ = self.db.execute(ROLLBACK_TO);
+            let _ = self.db.execute(RELEASE);
+        } else {
             let _ = self.db.execute("ROLLBACK");
         }
     }

@@ -311,9 +311,10 @@ impl Store {
     /// SQLite runs the transaction on a thread of the blocking pool on the file's own writer
     /// connection (the async worker stays free and keeps its queue, which costs less CPU
     /// than handing the worker over with `block_in_place`: docs/design.md, "A snapshot"),
-    /// or in this thread on a locked pooled connection where there is none; PostgreSQL
-    /// through sqlx. Once started, a SQLite transaction runs to its end even if the caller
-    /// stops waiting, as a PostgreSQL one does once its COMMIT is sent.
+    /// together with the requests that arrived meanwhile (`ingest_group`: one commit for
+    /// all, a savepoint each), or in this thread on a locked pooled connection where there
+    /// is none; PostgreSQL through sqlx. Once queued, a SQLite transaction runs to its end
+    /// even if the caller stops waiting, as a PostgreSQL one does once its COMMIT is sent.
     #[tracing::instrument(skip_all)]
     pub async fn ingest_observations(
         &self,
@@ -328,25 +329,9 @@ impl Store {
         let announced = self.changing(super::StoredChange::Snapshots(env.id));
         let r = match (&self.pool, &self.writer) {
             (Pool::Sqlite(_), Some(writer)) => {
-                let (writer, env, batch) = (writer.clone(), env.clone(), batch.to_vec());
-                tokio::task::spawn_blocking(move || {
-                    // A panic inside rolled its transaction back (`WriteTx`), so a
-                    // poisoned lock still guards a connection in a clean state.
-                    let mut conn = writer.lock().unwrap_or_else(|e| e.into_inner());
-                    let mut db = conn.db();
-                    let r = super::ingest_sqlite::ingest(
-                        &mut db, &env, &batch, &*model, key_ttl_ms, now,
-                    );
-                    // Over on this thread, after the commit: the caller may have stopped
-                    // waiting (its client went away) while the transaction ran on.
-                    drop(announced);
-                    r
-                })
-                .await
-                .map_err(|e| StoreError::Internal {
-                    what: "the ingest transaction's thread failed".into(),
-                    source: Some(Box::new(e)),
-                })??
+                writer
+                    .ingest(env, batch, model, key_ttl_ms, now, announced)
+                    .await?
             }
             (Pool::Sqlite(p), None) => {
                 let mut conn = p.acquire().await?;

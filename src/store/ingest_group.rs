@@ -1,0 +1,213 @@
+//! Group commit of the SQLite ingest transaction (docs/design.md, "A snapshot").
+//!
+//! Requests that arrive while the writer connection is busy wait in a queue. The thread that
+//! runs the writer takes every waiting request at once and runs them in one transaction,
+//! each in a savepoint of its own (`WriteTx` nests), so a request that is refused or fails
+//! rolls back only its own writes. One COMMIT, one fsync, then every request of the group
+//! gets its answer. A lone request runs alone, in its own transaction, as before. No answer
+//! is sent before the COMMIT that holds its writes has returned.
+
+use super::events::Changing;
+use super::sqlite_direct::{Connection, SqliteFailure, WriteTx};
+use super::{
+    EnvironmentRecord, NewObservation, ObservationModel, ObservationsIngested, StoreError,
+};
+use std::sync::{Arc, Mutex};
+use tokio::sync::oneshot;
+
+/// The file's writer connection and the requests waiting for it.
+#[derive(Debug)]
+pub struct Writer {
+    conn: Mutex<Connection>,
+    queue: Mutex<Queue>,
+}
+
+#[derive(Debug, Default)]
+struct Queue {
+    waiting: Vec<Request>,
+    /// A thread is taking requests from the queue.
+    draining: bool,
+}
+
+/// One ingest request: its arguments, its announcement to the read caches (over once its
+/// transaction committed or failed) and where its answer goes.
+struct Request {
+    env: EnvironmentRecord,
+    batch: Vec<NewObservation>,
+    model: Arc<dyn ObservationModel>,
+    key_ttl_ms: i64,
+    now: i64,
+    announced: Changing,
+    reply: oneshot::Sender<Result<ObservationsIngested, StoreError>>,
+}
+
+impl std::fmt::Debug for Request {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Request")
+            .field("environment", &self.env.id)
+            .field("observations", &self.batch.len())
+            .finish()
+    }
+}
+
+fn lost() -> StoreError {
+    StoreError::Internal {
+        what: "the ingest transaction's thread failed".into(),
+        source: None,
+    }
+}
+
+impl Writer {
+    pub fn new(conn: Connection) -> Writer {
+        Writer {
+            conn: Mutex::new(conn),
+            queue: Mutex::default(),
+        }
+    }
+
+    /// Stores `batch` as `Store::ingest_observations` describes, in a group with whatever
+    /// else is waiting; answers once the group's transaction committed. Once queued, a
+    /// request runs to its end even if the caller stops waiting.
+    pub async fn ingest(
+        self: &Arc<Self>,
+        env: &EnvironmentRecord,
+        batch: &[NewObservation],
+        model: Arc<dyn ObservationModel>,
+        key_ttl_ms: i64,
+        now: i64,
+        announced: Changing,
+    ) -> Result<ObservationsIngested, StoreError> {
+        let (reply, answer) = oneshot::channel();
+        let request = Request {
+            env: env.clone(),
+            batch: batch.to_vec(),
+            model,
+            key_ttl_ms,
+            now,
+            announced,
+            reply,
+        };
+        let start = {
+            let mut q = self.queue.lock().unwrap_or_else(|p| p.into_inner());
+            q.waiting.push(request);
+            !std::mem::replace(&mut q.draining, true)
+        };
+        if start {
+            let writer = self.clone();
+            tokio::task::spawn_blocking(move || writer.drain());
+        }
+        answer.await.unwrap_or_else(|_| Err(lost()))
+    }
+
+    /// Runs groups until no request waits.
+    fn drain(&self) {
+        loop {
+            let group = {
+                let mut q = self.queue.lock().unwrap_or_else(|p| p.into_inner());
+                if q.waiting.is_empty() {
+                    q.draining = false;
+                    return;
+                }
+                std::mem::take(&mut q.waiting)
+            };
+            // A panic inside rolled its transaction back (`WriteTx`) and dropped the
+            // group's reply senders, so its callers hear of a failure; the queue goes on.
+            let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                // A poisoned lock still guards a connection in a clean state (as above).
+                let mut conn = self.conn.lock().unwrap_or_else(|e| e.into_inner());
+                run_group(&mut conn, group);
+            }));
+        }
+    }
+}
+
+/// Runs `group` in one transaction (a lone request in its own) and answers every request.
+fn run_group(conn: &mut Connection, group: Vec<Request>) {
+    let mut db = conn.db();
+    if group.len() == 1 {
+        for r in group {
+            let answer = super::ingest_sqlite::ingest(
+                &mut db,
+                &r.env,
+                &r.batch,
+                &*r.model,
+                r.key_ttl_ms,
+                r.now,
+            );
+            answer_one(r, answer);
+        }
+        return;
+    }
+    let mut answers = Vec::with_capacity(group.len());
+    let committed = match WriteTx::begin(&mut db) {
+        Err(e) => Err(GroupFailed::Sqlite(e)),
+        Ok(mut tx) => {
+            let mut whole = true;
+            for r in &group {
+                answers.push(super::ingest_sqlite::ingest(
+                    tx.db(),
+                    &r.env,
+                    &r.batch,
+                    &*r.model,
+                    r.key_ttl_ms,
+                    r.now,
+                ));
+                // After some I/O errors SQLite rolls the whole transaction back: what the
+                // group wrote so far is gone, and the rest would run outside it.
+                if !tx.db().in_transaction() {
+                    whole = false;
+                    break;
+                }
+            }
+            if whole {
+                tx.commit().map_err(GroupFailed::Sqlite)
+            } else {
+                Err(GroupFailed::RolledBack)
+            }
+        }
+    };
+    let mut answers = answers.into_iter();
+    for r in group {
+        let own = answers.next();
+        let answer = match (&committed, own) {
+            (Ok(()), Some(a)) => a,
+            // A request whose own part failed keeps its own error; the others lost their
+            // writes with the group and get its error.
+            (Err(_), Some(Err(e))) => Err(e),
+            (Err(e), _) => Err(e.error()),
+            (Ok(()), None) => Err(lost()),
+        };
+        answer_one(r, answer);
+    }
+}
+
+/// Why a group's transaction did not commit.
+enum GroupFailed {
+    Sqlite(SqliteFailure),
+    /// SQLite rolled the transaction back by itself.
+    RolledBack,
+}
+
+impl GroupFailed {
+    /// The error every request of the group that lost its writes is answered with.
+    fn error(&self) -> StoreError {
+        match self {
+            GroupFailed::Sqlite(e) => e.clone().into_store_error(),
+            GroupFailed::RolledBack => StoreError::Internal {
+                what: "the ingest group's transaction was rolled back by SQLite".into(),
+                source: None,
+            },
+        }
+    }
+}
+
+/// Ends the request's announcement, then answers it (the caches drop what it changed
+/// before its caller can act on the answer).
+fn answer_one(r: Request, answer: Result<ObservationsIngested, StoreError>) {
+    let Request {
+        announced, reply, ..
+    } = r;
+    drop(announced);
+    // A caller that stopped waiting is no error.
+    let _ = reply.send(answer);
+}
