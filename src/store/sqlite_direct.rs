@@ -597,6 +597,55 @@ mod tests {
         assert_eq!(rows, vec![vec![Value::Int(2)]]);
     }
 
+    /// Inside a transaction a `WriteTx` is a savepoint: committed, its writes join the
+    /// enclosing transaction; dropped, only its own writes are undone; a failed statement
+    /// in it leaves the enclosing transaction open. Nothing is stored until the outer commit.
+    #[tokio::test]
+    async fn a_nested_transaction_is_a_savepoint_of_the_group() {
+        let mut c = conn().await;
+        let mut h = c.lock_handle().await.unwrap();
+        let mut db = Db::of(&mut h);
+        db.execute("CREATE TABLE t (v INTEGER UNIQUE)").unwrap();
+        db.execute("INSERT INTO t VALUES (0)").unwrap();
+        {
+            let mut group = WriteTx::begin(&mut db).unwrap();
+            {
+                let mut one = WriteTx::begin(group.db()).unwrap();
+                one.db().execute("INSERT INTO t VALUES (1)").unwrap();
+                one.commit().unwrap();
+            }
+            {
+                let mut two = WriteTx::begin(group.db()).unwrap();
+                two.db().execute("INSERT INTO t VALUES (2)").unwrap();
+                let dup = two.db().execute("INSERT INTO t VALUES (0)").unwrap_err();
+                assert!(dup.is_unique_violation(), "{dup}");
+                // Dropped without commit: its 2 goes, the 1 before it stays.
+            }
+            assert!(group.db().in_transaction());
+            {
+                let mut three = WriteTx::begin(group.db()).unwrap();
+                three.db().execute("INSERT INTO t VALUES (3)").unwrap();
+                three.commit().unwrap();
+            }
+            group.commit().unwrap();
+        }
+        assert!(!db.in_transaction());
+        let rows = db.query("SELECT v FROM t ORDER BY v", &[]).unwrap();
+        let v: Vec<_> = rows.into_iter().map(|r| r[0].clone()).collect();
+        assert_eq!(v, vec![Value::Int(0), Value::Int(1), Value::Int(3)]);
+        // A group dropped without its commit keeps nothing of its members.
+        {
+            let mut group = WriteTx::begin(&mut db).unwrap();
+            let mut one = WriteTx::begin(group.db()).unwrap();
+            one.db().execute("INSERT INTO t VALUES (4)").unwrap();
+            one.commit().unwrap();
+        }
+        assert_eq!(
+            db.query("SELECT count(*) FROM t", &[]).unwrap(),
+            vec![vec![Value::Int(3)]]
+        );
+    }
+
     #[tokio::test]
     async fn an_owned_connection_keeps_its_statements_and_sees_other_writers() {
         let dir = tempfile::tempdir().unwrap();
