@@ -50,6 +50,23 @@ impl std::fmt::Debug for Request {
     }
 }
 
+impl Request {
+    /// The request's ingest transaction on `db` (a savepoint when `db` is in a group's).
+    fn run(
+        &self,
+        db: &mut super::sqlite_direct::Db<'_>,
+    ) -> Result<ObservationsIngested, StoreError> {
+        super::ingest_sqlite::ingest(
+            db,
+            &self.env,
+            &self.batch,
+            &*self.model,
+            self.key_ttl_ms,
+            self.now,
+        )
+    }
+}
+
 fn lost() -> StoreError {
     StoreError::Internal {
         what: "the ingest transaction's thread failed".into(),
@@ -126,14 +143,7 @@ fn run_group(conn: &mut Connection, group: Vec<Request>) {
     let mut db = conn.db();
     if group.len() == 1 {
         for r in group {
-            let answer = super::ingest_sqlite::ingest(
-                &mut db,
-                &r.env,
-                &r.batch,
-                &*r.model,
-                r.key_ttl_ms,
-                r.now,
-            );
+            let answer = r.run(&mut db);
             answer_one(r, answer);
         }
         return;
@@ -144,14 +154,7 @@ fn run_group(conn: &mut Connection, group: Vec<Request>) {
         Ok(mut tx) => {
             let mut whole = true;
             for r in &group {
-                answers.push(super::ingest_sqlite::ingest(
-                    tx.db(),
-                    &r.env,
-                    &r.batch,
-                    &*r.model,
-                    r.key_ttl_ms,
-                    r.now,
-                ));
+                answers.push(r.run(tx.db()));
                 // After some I/O errors SQLite rolls the whole transaction back: what the
                 // group wrote so far is gone, and the rest would run outside it.
                 if !tx.db().in_transaction() {
