@@ -214,3 +214,134 @@ fn answer_one(r: Request, answer: Result<ObservationsIngested, StoreError>) {
     // A caller that stopped waiting is no error.
     let _ = reply.send(answer);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::sweeps::OBSERVATION_KIND;
+    use super::super::{NewSnapshot, Pool, Store, StoreConfig, StoredChange};
+    use super::*;
+    use crate::app::persistence::{BatchModel, PairMemo, initial_stats};
+    use std::time::Duration;
+
+    fn observation(surface: &str, at: i64) -> NewObservation {
+        NewObservation {
+            snapshot: NewSnapshot {
+                surface: surface.into(),
+                observed_at: at,
+                items: vec!["Cup".into()],
+                kind: OBSERVATION_KIND.into(),
+                idempotency_key: None,
+            },
+            learn: true,
+            fingerprint: None,
+        }
+    }
+
+    /// Waits until the queue holds `waiting` requests and a thread is draining it.
+    async fn queued(writer: &Writer, waiting: usize) {
+        for _ in 0..2_000 {
+            {
+                let q = writer.queue.lock().unwrap();
+                if q.draining && q.waiting.len() == waiting {
+                    return;
+                }
+            }
+            tokio::time::sleep(Duration::from_millis(1)).await;
+        }
+        panic!("the queue never held {waiting} requests");
+    }
+
+    /// A group whose COMMIT fails keeps none of its members' writes and answers each of
+    /// them with an error; the request before it (its own transaction) stays stored, and
+    /// the connection is clean for the next one. The COMMIT is made to fail by a deferred
+    /// foreign key that a trigger breaks when a snapshot of one surface is stored: SQLite
+    /// checks it only at COMMIT, after every member's savepoint was released.
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn a_group_whose_commit_fails_keeps_nothing_and_answers_every_member() {
+        let dir = tempfile::tempdir().unwrap();
+        let url = format!("sqlite://{}?mode=rwc", dir.path().join("g.db").display());
+        let store = Store::connect(&url, StoreConfig::default()).await.unwrap();
+        let writer = store.writer.clone().expect("a file has its own writer");
+        let surfaces = ["Table", "Shelf", "Poison"].map(String::from);
+        let env = store
+            .create_environment(
+                "group",
+                &surfaces,
+                &["Cup".into()],
+                "h",
+                7,
+                &initial_stats(),
+            )
+            .await
+            .unwrap();
+        let Pool::Sqlite(pool) = &store.pool else {
+            unreachable!()
+        };
+        sqlx::raw_sql(
+            "CREATE TABLE poison (environment_id INTEGER \
+                 REFERENCES environments(id) DEFERRABLE INITIALLY DEFERRED); \
+             CREATE TRIGGER poison_after_snapshot AFTER INSERT ON snapshots \
+                 WHEN NEW.surface = 'Poison' BEGIN INSERT INTO poison VALUES (-1); END;",
+        )
+        .execute(pool)
+        .await
+        .unwrap();
+        let model = Arc::new(BatchModel::new(7, env.id, Arc::new(PairMemo::default())));
+        let post = |surface: &'static str, at: i64| {
+            let (writer, env, model) = (writer.clone(), env.clone(), model.clone());
+            let announced = store.changing(StoredChange::Snapshots(env.id));
+            tokio::spawn(async move {
+                let batch = [observation(surface, at)];
+                writer
+                    .ingest(&env, &batch, model, 0, 1_000 + at, announced)
+                    .await
+            })
+        };
+        const T: i64 = 1_600_000_000_000;
+
+        // Hold the connection: the first request is taken alone and waits for it, the next
+        // three queue up behind it and then run as one group.
+        let (locked_tx, locked_rx) = std::sync::mpsc::channel();
+        let (release_tx, release_rx) = std::sync::mpsc::channel::<()>();
+        let holder = {
+            let writer = writer.clone();
+            std::thread::spawn(move || {
+                let _held = writer.conn.lock().unwrap();
+                locked_tx.send(()).unwrap();
+                let _ = release_rx.recv();
+            })
+        };
+        locked_rx.recv().unwrap();
+        let first = post("Table", T);
+        queued(&writer, 0).await;
+        let group = [
+            post("Shelf", T + 1),
+            post("Poison", T + 2),
+            post("Table", T + 3),
+        ];
+        queued(&writer, 3).await;
+        release_tx.send(()).unwrap();
+        holder.join().unwrap();
+
+        let first = first.await.unwrap();
+        assert_eq!(first.unwrap().created, vec![true]);
+        for member in group {
+            // The group's error (a broken foreign key reads as invalid input), for the
+            // member that broke it and for the two that only lost their writes with it.
+            let e = member.await.unwrap().unwrap_err();
+            assert!(matches!(e, StoreError::Invalid(_)), "{e:?}");
+        }
+        let counts = store.counts().await.unwrap();
+        assert_eq!(
+            counts.snapshots, 1,
+            "only the lone request's snapshot is stored"
+        );
+        let after = post("Shelf", T + 4).await.unwrap().unwrap();
+        assert_eq!(
+            after.created,
+            vec![true],
+            "the connection is clean afterwards"
+        );
+        assert_eq!(store.counts().await.unwrap().snapshots, 2);
+    }
+}
