@@ -36,8 +36,8 @@ use crate::store::{
 use serde::{Deserialize, Serialize};
 use spat_core::search::{
     GapStats, Millis, MoveOutcome, PairState, SearchError, SeededSampler, Snapshot,
-    SnapshotOutcome, SurfaceClock, SurfaceEvent, UpdateMode, apply_snapshot, rebuild_surface,
-    robot_moved,
+    SnapshotOutcome, SurfaceClock, SurfaceEvent, TimeNeighbors, UpdateMode, apply_snapshot,
+    rebuild_surface, robot_moved,
 };
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::sync::{Arc, Mutex};
@@ -396,10 +396,13 @@ pub fn move_update(
 /// own stored events (its observations and the robot moves from or to it; the store
 /// loads nothing of the other surfaces) plus the batch's observations of it, in time order
 /// ([`spat_core::search::rebuild_surface`]; every draw is seeded by (environment seed,
-/// item, surface, t_c), so the replay is exact), and the TP Random range is recomputed
-/// from every observation time ([`GapStats::from_times`]; the store loads only the
-/// times). Either way the stored state is what in-order ingestion would have given. The stored `out_of_order` flag of an
-/// observation then only says that it arrived late.
+/// item, surface, t_c), so the replay is exact). An observation older than the
+/// environment's newest changes the TP Random range (gaps between consecutive observation
+/// times): it is updated from the stored times next to each such observation
+/// ([`GapStats::with_times`], two index seeks each), or recomputed from every stored time
+/// ([`GapStats::from_times`]) for a batch of many or when a time splits the largest gap.
+/// Either way the stored state is what in-order ingestion would have given. The stored
+/// `out_of_order` flag of an observation then only says that it arrived late.
 pub struct BatchModel {
     pub seed: u64,
     pub environment_id: i64,
@@ -453,6 +456,15 @@ fn lateness(stats: &EnvStats, fresh: &[&NewObservation]) -> (Vec<bool>, bool) {
         })
         .collect();
     (late, gaps_late)
+}
+
+/// Most observations older than the environment's newest that a batch takes by their
+/// stored neighbours ([`GapStats::with_times`]); with more, every stored time is read.
+const GAP_SEEKS: usize = 16;
+
+/// The fresh observations' times, in batch order.
+fn times_of(fresh: &[&NewObservation]) -> Vec<Millis> {
+    fresh.iter().map(|o| o.snapshot.observed_at).collect()
 }
 
 fn mode_of(learn: bool) -> UpdateMode {
@@ -517,17 +529,47 @@ impl ObservationModel for BatchModel {
             .filter(|(_, l)| **l)
             .map(|(o, _)| o.snapshot.surface.as_str())
             .collect();
+        // The TP Random range takes a late time from its stored neighbours (two index seeks
+        // each) while there are few; a history upload reads every stored time instead.
+        let mut inside: Vec<i64> = Vec::new();
+        if gaps_late {
+            inside = fresh
+                .iter()
+                .map(|o| o.snapshot.observed_at)
+                .filter(|&t| stats.gaps.last_time.is_some_and(|newest| t < newest))
+                .collect::<BTreeSet<_>>()
+                .into_iter()
+                .collect();
+        }
+        let times = inside.len() > GAP_SEEKS;
         let need = HistoryNeed {
             surfaces: surfaces.into_iter().map(str::to_string).collect(),
-            times: gaps_late,
+            times,
+            gap_neighbors: if times { Vec::new() } else { inside },
         };
         *self.parsed.lock().unwrap_or_else(|p| p.into_inner()) = Some((text.to_string(), stats));
         Ok(need)
     }
 
+    fn needs_times(
+        &self,
+        text: &str,
+        fresh: &[&NewObservation],
+        neighbors: &[TimeNeighbors],
+    ) -> Result<bool, String> {
+        let parsed = self.parsed.lock().unwrap_or_else(|p| p.into_inner());
+        let gaps = match &*parsed {
+            Some((t, stats)) if t == text => stats.gaps.clone(),
+            _ => EnvStats::parse(text)?.gaps,
+        };
+        drop(parsed);
+        Ok(gaps.with_times(&times_of(fresh), neighbors).is_none())
+    }
+
     fn apply(&self, input: ObservationInput<'_>) -> Result<ObservationOutput, String> {
         let mut stats = self.stats(&input.stats)?;
         let (late, gaps_late) = lateness(&stats, &input.fresh);
+        let stored_gaps = gaps_late.then(|| stats.gaps.clone());
         let late_surfaces: BTreeSet<&str> = input
             .fresh
             .iter()
@@ -593,17 +635,20 @@ impl ObservationModel for BatchModel {
                 by_surface.insert(surface.to_string(), pairs);
             }
         }
-        if gaps_late {
-            let stored = input
-                .times
-                .as_deref()
-                .ok_or("late observations need the stored observation times")?;
-            let times: Vec<Millis> = stored
-                .iter()
-                .copied()
-                .chain(input.fresh.iter().map(|o| o.snapshot.observed_at))
-                .collect();
-            stats.gaps = GapStats::from_times(&times);
+        if let Some(stored_gaps) = stored_gaps {
+            stats.gaps = match input.times.as_deref() {
+                Some(stored) => {
+                    let times: Vec<Millis> = stored
+                        .iter()
+                        .copied()
+                        .chain(input.fresh.iter().map(|o| o.snapshot.observed_at))
+                        .collect();
+                    GapStats::from_times(&times)
+                }
+                None => stored_gaps
+                    .with_times(&times_of(&input.fresh), &input.gap_neighbors)
+                    .ok_or("late observations need the stored observation times")?,
+            };
         }
         let pairs = dirty
             .iter()

@@ -9,13 +9,14 @@
 
 use super::sqlite_direct::{Arg, Db, SqliteFailure, Value, WriteTx};
 use super::sweeps::{
-    CHUNK, HistoryRow, KEYED_COLUMNS, KeyPlan, KeyedSnapshot, LockedEnvironment, env_and_in,
-    history_sql, ingested, pairs_upsert_sql, plan_keys, records_insert_sql,
+    CHUNK, GAP_NEIGHBORS_SQL, HistoryRow, KEYED_COLUMNS, KeyPlan, KeyedSnapshot, LockedEnvironment,
+    env_and_in, history_sql, ingested, pairs_upsert_sql, plan_keys, records_insert_sql,
 };
 use super::{
     EnvironmentRecord, NewObservation, ObservationInput, ObservationModel, ObservationsIngested,
     StoreError, StoredPair,
 };
+use spat_core::search::TimeNeighbors;
 use std::collections::{BTreeSet, HashMap};
 
 /// Runs `f`, which blocks on SQLite (its write lock, the WAL's fsync at commit), without
@@ -63,6 +64,12 @@ impl Cols {
     }
     fn opt_text(&mut self) -> Result<Option<String>, StoreError> {
         self.next()?.opt_text()
+    }
+    fn opt_int(&mut self) -> Result<Option<i64>, StoreError> {
+        match self.next()? {
+            Value::Null => Ok(None),
+            v => v.int().map(Some),
+        }
     }
 }
 
@@ -214,7 +221,29 @@ pub(super) fn ingest(
         }
         Some(events)
     };
-    let times = if need.times {
+    let mut gap_neighbors = Vec::with_capacity(need.gap_neighbors.len());
+    for &at in &need.gap_neighbors {
+        let row = db
+            .query(GAP_NEIGHBORS_SQL, &[Arg::Int(environment_id), Arg::Int(at)])
+            .map_err(db_err)?
+            .pop()
+            .ok_or_else(|| StoreError::Internal {
+                what: "no row from the neighbouring-times query".into(),
+                source: None,
+            })?;
+        let mut c = Cols::of(row);
+        gap_neighbors.push(TimeNeighbors {
+            at,
+            before: c.opt_int()?,
+            after: c.opt_int()?,
+        });
+    }
+    let all_times = need.times
+        || (!gap_neighbors.is_empty()
+            && model
+                .needs_times(&stats, &fresh, &gap_neighbors)
+                .map_err(StoreError::Invalid)?);
+    let times = if all_times {
         let rows = db
             .query(
                 "SELECT observed_at FROM snapshots WHERE environment_id = ? AND kind = 'observation'",
@@ -237,6 +266,7 @@ pub(super) fn ingest(
             fresh,
             history,
             times,
+            gap_neighbors,
         })
         .map_err(StoreError::Invalid)?;
     if out.out_of_order.len() != n_fresh {

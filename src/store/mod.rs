@@ -16,6 +16,7 @@ pub use events::TemplateVersionEvent;
 pub use events::{CHANGES_CHANNEL, ChangeObserver, Changing, LocalChanges, StoredChange};
 mod error;
 mod ingest_group; // group commit of SQLite ingest transactions
+mod ingest_group_pg; // group commit of PostgreSQL ingest transactions, per environment
 mod ingest_sqlite; // the SQLite side of the ingest transaction
 mod jobs;
 mod query;
@@ -67,6 +68,8 @@ pub struct Store {
     /// ([`sqlite_direct::Connection`]); `None` on PostgreSQL, in memory, read-only, or
     /// over a pool opened elsewhere, where ingest locks a pooled connection instead.
     writer: Option<Arc<ingest_group::Writer>>,
+    /// PostgreSQL's ingest requests waiting behind another of the same environment.
+    pg_groups: Arc<ingest_group_pg::Groups>,
 }
 
 /// Whether the store can serve reads and writes now.
@@ -129,6 +132,7 @@ impl Store {
             config,
             local: Arc::default(),
             writer: None,
+            pg_groups: Arc::default(),
         }
     }
 

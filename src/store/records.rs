@@ -395,6 +395,8 @@ pub struct ObservationInput<'a> {
     /// When the model asked for them: the times of every stored observation of the
     /// environment (any order), for the TP Random range.
     pub times: Option<Vec<i64>>,
+    /// For each of `HistoryNeed::gap_neighbors`: the stored observation times next to it.
+    pub gap_neighbors: Vec<spat_core::search::TimeNeighbors>,
 }
 
 /// What of the stored history the model of a batch needs (late data).
@@ -402,8 +404,12 @@ pub struct ObservationInput<'a> {
 pub struct HistoryNeed {
     /// Surfaces with a late observation in the batch: their events are replayed.
     pub surfaces: Vec<String>,
-    /// The environment's observation times (an observation older than its newest).
+    /// Every stored observation time of the environment: many observations older than its
+    /// newest in the batch (a history upload), for the TP Random range.
     pub times: bool,
+    /// Otherwise, the times of the observations older than the environment's newest whose
+    /// nearest stored observation times the range needs (`ObservationInput::gap_neighbors`).
+    pub gap_neighbors: Vec<i64>,
 }
 
 /// What the model of a batch wants written back.
@@ -420,6 +426,14 @@ pub struct ObservationOutput {
 pub trait ObservationModel: Send + Sync {
     /// What of the stored history [`ObservationModel::apply`] needs (late data).
     fn needs_history(&self, stats: &str, fresh: &[&NewObservation]) -> Result<HistoryNeed, String>;
+    /// Whether the TP Random range needs every stored observation time after all, given the
+    /// neighbours of `HistoryNeed::gap_neighbors` (a late time splits the largest gap).
+    fn needs_times(
+        &self,
+        stats: &str,
+        fresh: &[&NewObservation],
+        neighbors: &[spat_core::search::TimeNeighbors],
+    ) -> Result<bool, String>;
     fn apply(&self, input: ObservationInput<'_>) -> Result<ObservationOutput, String>;
 }
 

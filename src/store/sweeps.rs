@@ -14,8 +14,17 @@ use super::{
     EnvironmentRecord, HistoryEvent, NewObservation, ObservationInput, ObservationModel,
     ObservationsIngested, Pool, SnapshotRecord, Store, StoreError, StoredPair, now_ms,
 };
+use spat_core::search::TimeNeighbors;
 use std::collections::{BTreeSet, HashMap};
 use std::sync::Arc;
+
+/// The stored observation times next to `$2` in environment `$1`: the latest at or before
+/// it and the earliest after it (a seek of the time index each; both backends).
+pub(super) const GAP_NEIGHBORS_SQL: &str = "SELECT \
+     (SELECT observed_at FROM snapshots WHERE environment_id = $1 AND observed_at <= $2 \
+      AND kind = 'observation' ORDER BY observed_at DESC LIMIT 1), \
+     (SELECT observed_at FROM snapshots WHERE environment_id = $1 AND observed_at > $2 \
+      AND kind = 'observation' ORDER BY observed_at LIMIT 1)";
 
 /// The `kind` of an observation record and of a robot move record.
 pub(super) const OBSERVATION_KIND: &str = "observation";
@@ -346,185 +355,244 @@ impl Store {
             // Should the caller stop waiting after the COMMIT went out, the database's
             // own announcement still reaches this node's listener.
             (Pool::Postgres(p), _) => {
-                let r = self
-                    .ingest_postgres(p, env, batch, &*model, key_ttl_ms, now)
-                    .await;
-                drop(announced);
-                r?
+                self.pg_groups
+                    .ingest(p, env, batch, model, key_ttl_ms, now, announced)
+                    .await?
             }
         };
         Ok(r)
     }
+}
 
-    async fn ingest_postgres(
-        &self,
-        p: &sqlx::PgPool,
-        env: &EnvironmentRecord,
-        batch: &[NewObservation],
-        model: &dyn ObservationModel,
-        key_ttl_ms: i64,
-        now: i64,
-    ) -> Result<ObservationsIngested, StoreError> {
-        let environment_id = env.id;
-        let mut tx = p.begin_write().await?;
-        // The lock must precede the pairs read: a read in the locking statement would use
-        // the snapshot taken before the lock wait.
-        let locked: Option<LockedEnvironment> = sqlx::query_as(p.lock_environment_sql())
+/// The PostgreSQL ingest transaction on `conn`, as [`Store::ingest_observations`]
+/// describes: a transaction of its own, or a savepoint of the group's when `conn` is
+/// already in one (`ingest_group_pg`; sqlx begins a savepoint at depth > 0).
+pub(super) async fn ingest_postgres(
+    conn: &mut sqlx::PgConnection,
+    env: &EnvironmentRecord,
+    batch: &[NewObservation],
+    model: &dyn ObservationModel,
+    key_ttl_ms: i64,
+    now: i64,
+) -> Result<ObservationsIngested, StoreError> {
+    let environment_id = env.id;
+    let mut tx = sqlx::Connection::begin(conn).await?;
+    // The lock must precede the pairs read: a read in the locking statement would use
+    // the snapshot taken before the lock wait.
+    let locked: Option<LockedEnvironment> =
+        sqlx::query_as(<sqlx::PgPool as Backend>::LOCK_ENVIRONMENT)
             .bind(environment_id)
             .fetch_optional(&mut *tx)
             .await?;
-        let locked = locked.ok_or_else(|| not_found("environment", environment_id))?;
-        if !locked.lists_are(env)? {
-            // A change of the environment committed after the batch was checked.
-            tx.rollback().await?;
-            return Ok(ObservationsIngested {
-                lists_changed: true,
-                ..Default::default()
-            });
-        }
-        let stats = locked.stats;
+    let locked = locked.ok_or_else(|| not_found("environment", environment_id))?;
+    if !locked.lists_are(env)? {
+        // A change of the environment committed after the batch was checked.
+        tx.rollback().await?;
+        return Ok(ObservationsIngested {
+            lists_changed: true,
+            ..Default::default()
+        });
+    }
+    let stats = locked.stats;
 
-        // Idempotency keys, in chunks.
-        let keyed: Vec<&str> = batch
-            .iter()
-            .filter_map(|o| o.snapshot.idempotency_key.as_deref())
-            .collect();
-        let mut prior: HashMap<String, KeyedSnapshot> = HashMap::new();
-        for chunk in keyed.chunks(CHUNK) {
-            let sql = format!(
-                "SELECT {KEYED_COLUMNS} FROM snapshots WHERE {}",
-                env_and_in("idempotency_key", chunk.len(), false)
-            );
-            let mut q =
-                sqlx::query_as::<_, KeyedSnapshot>(sqlx::AssertSqlSafe(sql)).bind(environment_id);
-            for k in chunk {
-                q = q.bind(*k);
-            }
-            for row in q.fetch_all(&mut *tx).await? {
-                if let Some(k) = row.idempotency_key.clone() {
-                    prior.insert(k, row);
-                }
+    // Idempotency keys, in chunks.
+    let keyed: Vec<&str> = batch
+        .iter()
+        .filter_map(|o| o.snapshot.idempotency_key.as_deref())
+        .collect();
+    let mut prior: HashMap<String, KeyedSnapshot> = HashMap::new();
+    for chunk in keyed.chunks(CHUNK) {
+        let sql = format!(
+            "SELECT {KEYED_COLUMNS} FROM snapshots WHERE {}",
+            env_and_in("idempotency_key", chunk.len(), false)
+        );
+        let mut q =
+            sqlx::query_as::<_, KeyedSnapshot>(sqlx::AssertSqlSafe(sql)).bind(environment_id);
+        for k in chunk {
+            q = q.bind(*k);
+        }
+        for row in q.fetch_all(&mut *tx).await? {
+            if let Some(k) = row.idempotency_key.clone() {
+                prior.insert(k, row);
             }
         }
-        let KeyPlan { replays, forgotten } =
-            match plan_keys(environment_id, batch, &prior, now, key_ttl_ms)? {
-                Ok(plan) => plan,
-                Err(i) => {
-                    tx.rollback().await?;
-                    return Ok(ObservationsIngested {
-                        reused: Some(i),
-                        ..Default::default()
-                    });
-                }
-            };
-        forget_keys(&mut tx, &forgotten).await?;
-        let fresh: Vec<&NewObservation> = batch
-            .iter()
-            .zip(&replays)
-            .filter(|(_, r)| r.is_none())
-            .map(|(o, _)| o)
-            .collect();
-        if fresh.is_empty() {
-            tx.commit().await?;
-            return Ok(ingested(environment_id, batch, replays, &[], &[], now));
-        }
-
-        // The pairs of every surface observed, and the history if the model needs it.
-        let surfaces: Vec<&str> = fresh
-            .iter()
-            .map(|o| o.snapshot.surface.as_str())
-            .collect::<BTreeSet<_>>()
-            .into_iter()
-            .collect();
-        let mut pairs: Vec<StoredPair> = Vec::new();
-        for chunk in surfaces.chunks(CHUNK) {
-            let sql = format!(
-                "SELECT item, surface, state FROM persistence_pairs WHERE {} \
-                 ORDER BY surface, item",
-                env_and_in("surface", chunk.len(), false)
-            );
-            let mut q =
-                sqlx::query_as::<_, StoredPair>(sqlx::AssertSqlSafe(sql)).bind(environment_id);
-            for s in chunk {
-                q = q.bind(*s);
+    }
+    let KeyPlan { replays, forgotten } =
+        match plan_keys(environment_id, batch, &prior, now, key_ttl_ms)? {
+            Ok(plan) => plan,
+            Err(i) => {
+                tx.rollback().await?;
+                return Ok(ObservationsIngested {
+                    reused: Some(i),
+                    ..Default::default()
+                });
             }
-            pairs.extend(q.fetch_all(&mut *tx).await?);
-        }
-        let need = model
-            .needs_history(&stats, &fresh)
-            .map_err(StoreError::Invalid)?;
-        let history = if need.surfaces.is_empty() {
-            None
-        } else {
-            let sql = history_sql(need.surfaces.len(), false);
-            let mut q =
-                sqlx::query_as::<_, HistoryRow>(sqlx::AssertSqlSafe(sql)).bind(environment_id);
-            for s in &need.surfaces {
-                q = q.bind(s.as_str());
-            }
-            let rows = q.fetch_all(&mut *tx).await?;
-            Some(
-                rows.into_iter()
-                    .map(HistoryRow::event)
-                    .collect::<Result<Vec<_>, _>>()?,
-            )
         };
-        let times = if need.times {
-            let t: Vec<i64> = sqlx::query_scalar(
-                "SELECT observed_at FROM snapshots \
-                 WHERE environment_id = $1 AND kind = 'observation'",
-            )
+    forget_keys(&mut tx, &forgotten).await?;
+    let fresh: Vec<&NewObservation> = batch
+        .iter()
+        .zip(&replays)
+        .filter(|(_, r)| r.is_none())
+        .map(|(o, _)| o)
+        .collect();
+    if fresh.is_empty() {
+        tx.commit().await?;
+        return Ok(ingested(environment_id, batch, replays, &[], &[], now));
+    }
+
+    // The pairs of every surface observed, and the history if the model needs it.
+    let surfaces: Vec<&str> = fresh
+        .iter()
+        .map(|o| o.snapshot.surface.as_str())
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    let mut pairs: Vec<StoredPair> = Vec::new();
+    for chunk in surfaces.chunks(CHUNK) {
+        let sql = format!(
+            "SELECT item, surface, state FROM persistence_pairs WHERE {} \
+             ORDER BY surface, item",
+            env_and_in("surface", chunk.len(), false)
+        );
+        let mut q = sqlx::query_as::<_, StoredPair>(sqlx::AssertSqlSafe(sql)).bind(environment_id);
+        for s in chunk {
+            q = q.bind(*s);
+        }
+        pairs.extend(q.fetch_all(&mut *tx).await?);
+    }
+    let need = model
+        .needs_history(&stats, &fresh)
+        .map_err(StoreError::Invalid)?;
+    let history = if need.surfaces.is_empty() {
+        None
+    } else {
+        let sql = history_sql(need.surfaces.len(), false);
+        let mut q = sqlx::query_as::<_, HistoryRow>(sqlx::AssertSqlSafe(sql)).bind(environment_id);
+        for s in &need.surfaces {
+            q = q.bind(s.as_str());
+        }
+        let rows = q.fetch_all(&mut *tx).await?;
+        Some(
+            rows.into_iter()
+                .map(HistoryRow::event)
+                .collect::<Result<Vec<_>, _>>()?,
+        )
+    };
+    let mut gap_neighbors = Vec::with_capacity(need.gap_neighbors.len());
+    for &at in &need.gap_neighbors {
+        let (before, after): (Option<i64>, Option<i64>) = sqlx::query_as(GAP_NEIGHBORS_SQL)
+            .bind(environment_id)
+            .bind(at)
+            .fetch_one(&mut *tx)
+            .await?;
+        gap_neighbors.push(TimeNeighbors { at, before, after });
+    }
+    let all_times = need.times
+        || (!gap_neighbors.is_empty()
+            && model
+                .needs_times(&stats, &fresh, &gap_neighbors)
+                .map_err(StoreError::Invalid)?);
+    let times = if all_times {
+        let t: Vec<i64> = sqlx::query_scalar(
+            "SELECT observed_at FROM snapshots \
+             WHERE environment_id = $1 AND kind = 'observation'",
+        )
+        .bind(environment_id)
+        .fetch_all(&mut *tx)
+        .await?;
+        Some(t)
+    } else {
+        None
+    };
+    let n_fresh = fresh.len();
+    let out = model
+        .apply(ObservationInput {
+            stats,
+            pairs,
+            fresh,
+            history,
+            times,
+            gap_neighbors,
+        })
+        .map_err(StoreError::Invalid)?;
+    if out.out_of_order.len() != n_fresh {
+        return Err(StoreError::Invalid(format!(
+            "the model flagged {} of {n_fresh} observations",
+            out.out_of_order.len()
+        )));
+    }
+
+    // Records, in order, many rows per statement; ids come back in insert order.
+    let fresh_idx: Vec<usize> = (0..batch.len()).filter(|&i| replays[i].is_none()).collect();
+    let mut ids: Vec<i64> = Vec::with_capacity(n_fresh);
+    let mut encoded_items = Vec::with_capacity(n_fresh);
+    for &i in &fresh_idx {
+        encoded_items.push(serde_json::to_string(&batch[i].snapshot.items)?);
+    }
+    if n_fresh <= SMALL_ROWS && out.pairs.len() <= SMALL_PAIRS {
+        // A single snapshot or a sweep: records, pairs and statistics in one statement
+        // with data-modifying CTEs, one trip instead of three.
+        let sql = small_write_sql(n_fresh, out.pairs.len());
+        let mut q = sqlx::query_scalar::<_, i64>(sqlx::AssertSqlSafe(sql));
+        for (k, &i) in fresh_idx.iter().enumerate() {
+            let o = &batch[i];
+            q = q
+                .bind(environment_id)
+                .bind(&o.snapshot.surface)
+                .bind(o.snapshot.observed_at)
+                .bind(&encoded_items[k])
+                .bind(&o.snapshot.kind)
+                .bind(out.out_of_order[k] as i64)
+                .bind(&o.snapshot.idempotency_key)
+                .bind(now)
+                .bind(o.learn as i64)
+                .bind(&o.fingerprint);
+        }
+        for pair in &out.pairs {
+            q = q
+                .bind(environment_id)
+                .bind(&pair.item)
+                .bind(&pair.surface)
+                .bind(&pair.state)
+                .bind(now);
+        }
+        let mut got = q
+            .bind(&out.stats)
             .bind(environment_id)
             .fetch_all(&mut *tx)
-            .await?;
-            Some(t)
-        } else {
-            None
-        };
-        let n_fresh = fresh.len();
-        let out = model
-            .apply(ObservationInput {
-                stats,
-                pairs,
-                fresh,
-                history,
-                times,
-            })
-            .map_err(StoreError::Invalid)?;
-        if out.out_of_order.len() != n_fresh {
-            return Err(StoreError::Invalid(format!(
-                "the model flagged {} of {n_fresh} observations",
-                out.out_of_order.len()
-            )));
-        }
-
-        // Records, in order, many rows per statement; ids come back in insert order.
-        let fresh_idx: Vec<usize> = (0..batch.len()).filter(|&i| replays[i].is_none()).collect();
-        let mut ids: Vec<i64> = Vec::with_capacity(n_fresh);
-        let mut encoded_items = Vec::with_capacity(n_fresh);
-        for &i in &fresh_idx {
-            encoded_items.push(serde_json::to_string(&batch[i].snapshot.items)?);
-        }
-        if n_fresh <= SMALL_ROWS && out.pairs.len() <= SMALL_PAIRS {
-            // A single snapshot or a sweep: records, pairs and statistics in one statement
-            // with data-modifying CTEs, one trip instead of three.
-            let sql = small_write_sql(n_fresh, out.pairs.len());
+            .await
+            .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
+        got.sort_unstable();
+        ids.extend(got);
+    } else {
+        for (c, chunk) in fresh_idx.chunks(CHUNK).enumerate() {
+            let sql = records_insert_sql(chunk.len(), false);
             let mut q = sqlx::query_scalar::<_, i64>(sqlx::AssertSqlSafe(sql));
-            for (k, &i) in fresh_idx.iter().enumerate() {
+            for (k, &i) in chunk.iter().enumerate() {
                 let o = &batch[i];
                 q = q
                     .bind(environment_id)
                     .bind(&o.snapshot.surface)
                     .bind(o.snapshot.observed_at)
-                    .bind(&encoded_items[k])
+                    .bind(&encoded_items[c * CHUNK + k])
                     .bind(&o.snapshot.kind)
-                    .bind(out.out_of_order[k] as i64)
+                    .bind(out.out_of_order[c * CHUNK + k] as i64)
                     .bind(&o.snapshot.idempotency_key)
                     .bind(now)
                     .bind(o.learn as i64)
                     .bind(&o.fingerprint);
             }
-            for pair in &out.pairs {
+            let mut got = q
+                .fetch_all(&mut *tx)
+                .await
+                .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
+            got.sort_unstable();
+            ids.extend(got);
+        }
+        for chunk in out.pairs.chunks(CHUNK) {
+            let sql = pairs_upsert_sql(chunk.len(), 1, false);
+            let mut q = sqlx::query(sqlx::AssertSqlSafe(sql));
+            for pair in chunk {
                 q = q
                     .bind(environment_id)
                     .bind(&pair.item)
@@ -532,66 +600,21 @@ impl Store {
                     .bind(&pair.state)
                     .bind(now);
             }
-            let mut got = q
-                .bind(&out.stats)
-                .bind(environment_id)
-                .fetch_all(&mut *tx)
-                .await
-                .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
-            got.sort_unstable();
-            ids.extend(got);
-        } else {
-            for (c, chunk) in fresh_idx.chunks(CHUNK).enumerate() {
-                let sql = records_insert_sql(chunk.len(), false);
-                let mut q = sqlx::query_scalar::<_, i64>(sqlx::AssertSqlSafe(sql));
-                for (k, &i) in chunk.iter().enumerate() {
-                    let o = &batch[i];
-                    q = q
-                        .bind(environment_id)
-                        .bind(&o.snapshot.surface)
-                        .bind(o.snapshot.observed_at)
-                        .bind(&encoded_items[c * CHUNK + k])
-                        .bind(&o.snapshot.kind)
-                        .bind(out.out_of_order[c * CHUNK + k] as i64)
-                        .bind(&o.snapshot.idempotency_key)
-                        .bind(now)
-                        .bind(o.learn as i64)
-                        .bind(&o.fingerprint);
-                }
-                let mut got = q
-                    .fetch_all(&mut *tx)
-                    .await
-                    .map_err(|e| conflict_on_unique(e, || "idempotency key already used".into()))?;
-                got.sort_unstable();
-                ids.extend(got);
-            }
-            for chunk in out.pairs.chunks(CHUNK) {
-                let sql = pairs_upsert_sql(chunk.len(), 1, false);
-                let mut q = sqlx::query(sqlx::AssertSqlSafe(sql));
-                for pair in chunk {
-                    q = q
-                        .bind(environment_id)
-                        .bind(&pair.item)
-                        .bind(&pair.surface)
-                        .bind(&pair.state)
-                        .bind(now);
-                }
-                q.execute(&mut *tx).await?;
-            }
-            sqlx::query("UPDATE environments SET stats = $2 WHERE id = $1")
-                .bind(environment_id)
-                .bind(&out.stats)
-                .execute(&mut *tx)
-                .await?;
+            q.execute(&mut *tx).await?;
         }
-        tx.commit().await?;
-        Ok(ingested(
-            environment_id,
-            batch,
-            replays,
-            &ids,
-            &out.out_of_order,
-            now,
-        ))
+        sqlx::query("UPDATE environments SET stats = $2 WHERE id = $1")
+            .bind(environment_id)
+            .bind(&out.stats)
+            .execute(&mut *tx)
+            .await?;
     }
+    tx.commit().await?;
+    Ok(ingested(
+        environment_id,
+        batch,
+        replays,
+        &ids,
+        &out.out_of_order,
+        now,
+    ))
 }

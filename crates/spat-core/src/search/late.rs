@@ -117,4 +117,71 @@ impl GapStats {
         }
         g
     }
+
+    /// `self`, the TP Random range over a set S of times ([`GapStats::from_times`] of S),
+    /// with `times` added: `from_times` of S and `times` together, without S itself.
+    ///
+    /// A time inside S's span splits the gap between its neighbours in S (and those added
+    /// before it) in two; `neighbors` gives the neighbours in S of every such time. The
+    /// smallest gap is always known afterwards (the two parts are no larger than the gap
+    /// they replace); the largest is not when the split gap is as long as the largest, since
+    /// another gap as long may or may not exist. Then, or when a time inside the span has
+    /// no entry in `neighbors`, the answer is `None` and S is needed. O(k²) in the k times.
+    pub fn with_times(&self, times: &[Millis], neighbors: &[TimeNeighbors]) -> Option<GapStats> {
+        let mut g = self.clone();
+        let mut added: Vec<Millis> = Vec::with_capacity(times.len());
+        for &t in times {
+            // The neighbours of t in S: none above when t is not below S's newest.
+            let (mut before, mut after) = match self.last_time {
+                Some(newest) if t < newest => {
+                    let n = neighbors.iter().find(|n| n.at == t)?;
+                    (n.before, n.after)
+                }
+                newest => (newest, None),
+            };
+            for &a in &added {
+                if a <= t {
+                    before = Some(before.map_or(a, |b| b.max(a)));
+                } else {
+                    after = Some(after.map_or(a, |b| b.min(a)));
+                }
+            }
+            match (before, after) {
+                (_, None) => g.record(t),
+                (None, Some(s)) => {
+                    g.snapshots += 1;
+                    g.fold_gap(s - t);
+                }
+                (Some(p), Some(s)) => {
+                    g.snapshots += 1;
+                    if t > p {
+                        if g.max_gap == Some(s - p) {
+                            return None;
+                        }
+                        g.fold_gap(t - p);
+                        g.fold_gap(s - t);
+                    }
+                }
+            }
+            added.push(t);
+        }
+        Some(g)
+    }
+
+    /// Counts a positive gap into the smallest and largest.
+    fn fold_gap(&mut self, gap: Millis) {
+        if gap > 0 {
+            self.min_gap = Some(self.min_gap.map_or(gap, |g| g.min(gap)));
+            self.max_gap = Some(self.max_gap.map_or(gap, |g| g.max(gap)));
+        }
+    }
+}
+
+/// The nearest stored times around `at` ([`GapStats::with_times`]): the latest at or
+/// before it and the earliest after it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TimeNeighbors {
+    pub at: Millis,
+    pub before: Option<Millis>,
+    pub after: Option<Millis>,
 }

@@ -77,7 +77,7 @@ pub mod update;
 mod tests;
 
 pub use env::Environment;
-pub use late::{SurfaceEvent, rebuild_surface};
+pub use late::{SurfaceEvent, TimeNeighbors, rebuild_surface};
 pub use model::{
     FixedSampler, MU_HISTORY_KEPT, Millis, PairState, RemovalSampler, SeededSampler, mu_opt_serde,
     mu_serde, probability, removal_sample, weighted_mu, weighted_mu_of_sum,

@@ -689,3 +689,81 @@ fn duplicate_items_in_a_snapshot_count_once() {
     assert_eq!(a.pairs, b.pairs);
     assert_eq!(a.pair("cup", "t").unwrap().observations, 1);
 }
+
+/// The neighbours in `stored` of every time in `times` below `stored`'s newest, found by
+/// looking at every stored time (what the store's two index seeks per time return).
+fn neighbors_in(stored: &[Millis], times: &[Millis]) -> Vec<TimeNeighbors> {
+    times
+        .iter()
+        .map(|&at| TimeNeighbors {
+            at,
+            before: stored.iter().copied().filter(|&s| s <= at).max(),
+            after: stored.iter().copied().filter(|&s| s > at).min(),
+        })
+        .collect()
+}
+
+/// Adding times to a range by their neighbours gives the range of all times, and refuses
+/// only where a split gap is as long as the largest.
+#[test]
+fn gap_stats_with_times_by_hand() {
+    let stored = [0, 10, 30, 31, 60];
+    let g = GapStats::from_times(&stored);
+    assert_eq!((g.min_gap, g.max_gap), (Some(1), Some(29)));
+    // 20 splits 10..30 (20 long, not the largest) into 10 and 10.
+    let with = g.with_times(&[20], &neighbors_in(&stored, &[20])).unwrap();
+    assert_eq!(with, GapStats::from_times(&[0, 10, 20, 30, 31, 60]));
+    // 45 splits 31..60, the largest gap: whether another is as long needs every time.
+    assert_eq!(g.with_times(&[45], &neighbors_in(&stored, &[45])), None);
+    // A time already stored changes nothing but the count; one before all adds a gap.
+    let with = g
+        .with_times(&[30, -5], &neighbors_in(&stored, &[30, -5]))
+        .unwrap();
+    assert_eq!(with, GapStats::from_times(&[-5, 0, 10, 30, 30, 31, 60]));
+    // Newer times need no neighbours; a time inside the span without them is refused.
+    let with = g.with_times(&[70, 65], &[]).unwrap();
+    assert_eq!(with, GapStats::from_times(&[0, 10, 30, 31, 60, 65, 70]));
+    assert_eq!(g.with_times(&[5], &[]), None);
+    // Nothing stored yet.
+    let empty = GapStats::default();
+    let with = empty.with_times(&[7, 3, 3, 12], &[]).unwrap();
+    assert_eq!(with, GapStats::from_times(&[7, 3, 3, 12]));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    /// For any stored times and any added times (repeats, ties, before, inside and after
+    /// the span), `with_times` is `from_times` of both, or `None` only when some added time
+    /// splits a gap as long as the largest one then.
+    #[test]
+    fn gap_stats_with_times_equals_from_times(
+        stored in proptest::collection::vec(-50i64..50, 0..30),
+        added in proptest::collection::vec(-60i64..60, 0..8),
+    ) {
+        let g = GapStats::from_times(&stored);
+        let neighbors = neighbors_in(&stored, &added);
+        let mut all = stored.clone();
+        all.extend(&added);
+        match g.with_times(&added, &neighbors) {
+            Some(with) => prop_assert_eq!(with, GapStats::from_times(&all)),
+            None => {
+                // Replay by hand: some added time must split a gap as long as the largest.
+                let mut so_far = stored.clone();
+                let mut split_largest = false;
+                for &t in &added {
+                    let before = so_far.iter().copied().filter(|&s| s <= t).max();
+                    let after = so_far.iter().copied().filter(|&s| s > t).min();
+                    if let (Some(p), Some(s)) = (before, after)
+                        && t > p
+                        && GapStats::from_times(&so_far).max_gap == Some(s - p)
+                    {
+                        split_largest = true;
+                    }
+                    so_far.push(t);
+                }
+                prop_assert!(split_largest, "refused without a split of the largest gap");
+            }
+        }
+    }
+}
