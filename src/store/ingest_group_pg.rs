@@ -259,3 +259,207 @@ fn answer_one(r: Request, answer: Result<ObservationsIngested, StoreError>) {
     // A caller that stopped waiting is no error.
     let _ = reply.send(answer);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::sweeps::OBSERVATION_KIND;
+    use super::super::{NewSnapshot, Pool, Store, StoreConfig, StoredChange};
+    use super::*;
+    use crate::app::persistence::{BatchModel, PairMemo, initial_stats};
+    use sqlx::Connection as _;
+    use std::time::Duration;
+
+    fn admin_url() -> String {
+        std::env::var("SPAT_TEST_PG")
+            .unwrap_or_else(|_| "postgres://postgres@127.0.0.1:5432/postgres".into())
+    }
+
+    /// A database of its own on the test server, dropped with this value.
+    struct TestDatabase {
+        url: String,
+        name: String,
+    }
+
+    impl TestDatabase {
+        /// None (said aloud) when no server answers, unless under `CI`.
+        async fn new() -> Option<TestDatabase> {
+            let admin = admin_url();
+            let mut conn = match sqlx::PgConnection::connect(&admin).await {
+                Ok(c) => c,
+                Err(e) if std::env::var_os("CI").is_none() => {
+                    eprintln!("\n!!! SKIPPING PostgreSQL test: {admin} unreachable ({e}) !!!\n");
+                    return None;
+                }
+                Err(e) => panic!("CI is set but PostgreSQL at {admin} is unreachable: {e}"),
+            };
+            let name = format!("spat_u_{}_{}", std::process::id(), crate::store::now_ms());
+            sqlx::query(sqlx::AssertSqlSafe(format!("CREATE DATABASE {name}")))
+                .execute(&mut conn)
+                .await
+                .unwrap();
+            let base = admin.rsplit_once('/').unwrap().0;
+            Some(TestDatabase {
+                url: format!("{base}/{name}"),
+                name,
+            })
+        }
+    }
+
+    impl Drop for TestDatabase {
+        fn drop(&mut self) {
+            let name = std::mem::take(&mut self.name);
+            // Drop runs inside the test's runtime, so it drops on a thread of its own.
+            let _ = std::thread::spawn(move || {
+                let rt = tokio::runtime::Builder::new_current_thread()
+                    .enable_all()
+                    .build()
+                    .unwrap();
+                rt.block_on(async {
+                    if let Ok(mut c) = sqlx::PgConnection::connect(&admin_url()).await {
+                        let sql = format!("DROP DATABASE IF EXISTS {name} WITH (FORCE)");
+                        let _ = sqlx::query(sqlx::AssertSqlSafe(sql)).execute(&mut c).await;
+                    }
+                });
+            })
+            .join();
+        }
+    }
+
+    fn observation(surface: &str, at: i64) -> NewObservation {
+        NewObservation {
+            snapshot: NewSnapshot {
+                surface: surface.into(),
+                observed_at: at,
+                items: vec!["Cup".into()],
+                kind: OBSERVATION_KIND.into(),
+                idempotency_key: None,
+            },
+            learn: true,
+            fingerprint: None,
+        }
+    }
+
+    /// Waits until `waiting` requests of the environment are queued.
+    async fn queued(groups: &Groups, environment_id: i64, waiting: usize) {
+        for _ in 0..2_000 {
+            if groups.lock().get(&environment_id).map(Vec::len) == Some(waiting) {
+                return;
+            }
+            tokio::time::sleep(Duration::from_millis(1)).await;
+        }
+        panic!("the queue never held {waiting} requests");
+    }
+
+    /// In a group, a member whose statement fails (a foreign key a trigger breaks at once)
+    /// rolls back only its own savepoint and the others are stored; when the COMMIT fails
+    /// (a deferred key, checked only then), no member's writes are kept and each is answered
+    /// with an error. Afterwards the environment is idle and a lone request is stored.
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn a_group_keeps_its_members_apart_and_fails_whole_with_its_commit() {
+        let Some(db) = TestDatabase::new().await else {
+            return;
+        };
+        let store = Store::connect(&db.url, StoreConfig::default())
+            .await
+            .unwrap();
+        let Pool::Postgres(pool) = &store.pool else {
+            unreachable!()
+        };
+        let surfaces = ["Table", "Shelf", "Broken", "Poison"].map(String::from);
+        let env = store
+            .create_environment(
+                "group",
+                &surfaces,
+                &["Cup".into()],
+                "h",
+                7,
+                &initial_stats(),
+            )
+            .await
+            .unwrap();
+        sqlx::raw_sql(
+            "CREATE TABLE broken (environment_id BIGINT REFERENCES environments(id)); \
+             CREATE TABLE poison (environment_id BIGINT \
+                 REFERENCES environments(id) DEFERRABLE INITIALLY DEFERRED); \
+             CREATE FUNCTION spat_test_break() RETURNS trigger LANGUAGE plpgsql AS $$ \
+             BEGIN \
+                 IF NEW.surface = 'Broken' THEN INSERT INTO broken VALUES (-1); END IF; \
+                 IF NEW.surface = 'Poison' THEN INSERT INTO poison VALUES (-1); END IF; \
+                 RETURN NEW; \
+             END $$; \
+             CREATE TRIGGER spat_test_break AFTER INSERT ON snapshots \
+                 FOR EACH ROW EXECUTE FUNCTION spat_test_break();",
+        )
+        .execute(pool)
+        .await
+        .unwrap();
+        let groups = store.pg_groups.clone();
+        let model = Arc::new(BatchModel::new(7, env.id, Arc::new(PairMemo::default())));
+        let post = |surface: &'static str, at: i64| {
+            let (groups, pool, env, model) =
+                (groups.clone(), pool.clone(), env.clone(), model.clone());
+            let announced = store.changing(StoredChange::Snapshots(env.id));
+            tokio::spawn(async move {
+                let batch = [observation(surface, at)];
+                groups
+                    .ingest(&pool, &env, &batch, model, 0, 1_000 + at, announced)
+                    .await
+            })
+        };
+        // While a request of the environment runs here, the next ones wait; its end (the
+        // `Leading` guard dropped) starts their group.
+        let group_of = |surfaces: [&'static str; 3], from: i64| {
+            groups.lock().insert(env.id, Vec::new());
+            surfaces
+                .iter()
+                .enumerate()
+                .map(|(k, s)| post(s, from + k as i64))
+                .collect::<Vec<_>>()
+        };
+        let lead_ends = || {
+            drop(Leading {
+                groups: groups.clone(),
+                pool: pool.clone(),
+                environment_id: env.id,
+            })
+        };
+        const T: i64 = 1_600_000_000_000;
+
+        let members = group_of(["Shelf", "Broken", "Table"], T);
+        queued(&groups, env.id, 3).await;
+        lead_ends();
+        let mut answers = Vec::new();
+        for m in members {
+            answers.push(m.await.unwrap());
+        }
+        assert_eq!(answers[0].as_ref().unwrap().created, vec![true]);
+        assert!(answers[1].is_err(), "{:?}", answers[1]);
+        assert_eq!(answers[2].as_ref().unwrap().created, vec![true]);
+        assert_eq!(store.counts().await.unwrap().snapshots, 2);
+
+        let members = group_of(["Shelf", "Poison", "Table"], T + 10);
+        queued(&groups, env.id, 3).await;
+        lead_ends();
+        for m in members {
+            let e = m.await.unwrap().unwrap_err();
+            assert!(matches!(e, StoreError::Internal { .. }), "{e:?}");
+        }
+        assert_eq!(
+            store.counts().await.unwrap().snapshots,
+            2,
+            "the group kept nothing"
+        );
+
+        for _ in 0..2_000 {
+            if groups.lock().is_empty() {
+                break;
+            }
+            tokio::time::sleep(Duration::from_millis(1)).await;
+        }
+        assert!(groups.lock().is_empty(), "the environment is idle again");
+        let lone = post("Shelf", T + 20).await.unwrap().unwrap();
+        assert_eq!(lone.created, vec![true]);
+        assert_eq!(store.counts().await.unwrap().snapshots, 3);
+        assert!(groups.lock().is_empty());
+    }
+}
