@@ -7,11 +7,13 @@ single snapshots, as sweeps and as NDJSON bulk uploads over one keep-alive conne
 and reads the server process's user+system CPU from /proc/<pid>/stat before and after
 each run, so only the server's CPU is counted (PostgreSQL's own CPU is not). Also
 measures late snapshots (one snapshot older than the newest of its surface) against
-histories of growing length. Prints a table, the goals (issue "Measured": ≤ 0.3 ms
+histories of growing length, and with --behind snapshots older than the environment's
+newest but in order for their own surface (robots posting at once). Prints a table, the goals (issue "Measured": ≤ 0.3 ms
 per single snapshot, sweeps ≥ 5× the single rate, bulk ≥ 50 000/s SQLite, ≥ 20 000/s
 PostgreSQL) and the ratios. Asserts nothing.
 
-    python3 bench/ingest_cpu.py --spat target/release/spat [--backend sqlite|postgres|both]
+    python3 bench/ingest_cpu.py --spat target/release/spat [--backend sqlite|postgres|both] \
+        [--late 300,3000,30000] [--behind 300,3000,30000]
 """
 
 import argparse
@@ -166,7 +168,33 @@ def late_cost(srv, history_sweeps, n_late=20):
     return (time.perf_counter() - w0) / n_late * 1000, (srv.cpu() - c0) / n_late * 1000
 
 
-def bench(spat, backend, url, n_single, n_sweep, n_bulk, late):
+def behind_cost(srv, history_sweeps, n_behind=20):
+    """Server CPU per snapshot that is older than the environment's newest but in order for
+    its own surface (what robots posting at once send), after a bulk-loaded history of
+    `history_sweeps` sweeps of every surface but the last."""
+    c = srv.client
+    eid, tok = new_env(c, f"behind {history_sweeps} {uuid.uuid4().hex[:6]}")
+    k = 0
+    while k < history_sweeps:
+        end = min(k + 20_000 // 6, history_sweeps)
+        lines = [json.dumps({"surface": s, "observed_at": T0 + kk * 60_000, "items": seen(kk, j)})
+                 for kk in range(k, end) for j, s in enumerate(SURFACES[:-1])]
+        st, raw = c.call("POST", f"/api/v1/environments/{eid}/snapshots/bulk", tok,
+                         "\n".join(lines) + "\n", ctype="application/x-ndjson")
+        assert st == 200, raw
+        k = end
+    w0, c0 = time.perf_counter(), srv.cpu()
+    for i in range(n_behind):
+        # Inside the history, newer than the last surface's own newest: not late for it.
+        t = T0 + (history_sweeps // 2 + i) * 60_000 + 30_000
+        body = {"surface": SURFACES[-1], "observed_at": t, "items": ["a"]}
+        st, raw = c.call("POST", f"/api/v1/environments/{eid}/snapshots", tok, body)
+        assert st == 201, raw
+        assert json.loads(raw)["out_of_order"] is False, raw
+    return (time.perf_counter() - w0) / n_behind * 1000, (srv.cpu() - c0) / n_behind * 1000
+
+
+def bench(spat, backend, url, n_single, n_sweep, n_bulk, late, behind=()):
     srv = Server(spat, url)
     try:
         # Idle CPU of the server (background tasks), for reference.
@@ -210,6 +238,12 @@ def bench(spat, backend, url, n_single, n_sweep, n_bulk, late):
             for h in late:
                 w, cpu = late_cost(srv, h)
                 print(f"| {h * 7} | {w:.2f} | {cpu:.3f} |")
+        if behind:
+            print("\n| history (snapshots) | behind-the-newest snapshot wall ms | server CPU ms |")
+            print("|---:|---:|---:|")
+            for h in behind:
+                w, cpu = behind_cost(srv, h)
+                print(f"| {h * 6} | {w:.2f} | {cpu:.3f} |")
     finally:
         srv.stop()
 
@@ -230,16 +264,21 @@ def main():
     ap.add_argument("--bulk", type=int, default=3000)
     ap.add_argument("--late", default="300,3000,30000",
                     help="history lengths in sweeps for the late-snapshot cost ('' skips)")
+    ap.add_argument("--behind", default="",
+                    help="history lengths in sweeps for the cost of a snapshot older than the "
+                         "environment's newest, in order for its surface ('' skips)")
     a = ap.parse_args()
     late = [int(x) for x in a.late.split(",") if x]
+    behind = [int(x) for x in a.behind.split(",") if x]
     print("uptime:", subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip())
     if a.backend in ("sqlite", "both"):
         with tempfile.TemporaryDirectory() as d:
-            bench(a.spat, "sqlite", f"sqlite://{d}/bench.db", a.single, a.sweep, a.bulk, late)
+            bench(a.spat, "sqlite", f"sqlite://{d}/bench.db", a.single, a.sweep, a.bulk, late,
+                  behind)
     if a.backend in ("postgres", "both"):
         url, admin, name = pg_url()
         try:
-            bench(a.spat, "postgres", url, a.single, a.sweep, a.bulk, late)
+            bench(a.spat, "postgres", url, a.single, a.sweep, a.bulk, late, behind)
         finally:
             subprocess.run(["psql", admin, "-q", "-c", f"DROP DATABASE IF EXISTS {name}"])
     print("uptime:", subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip())

@@ -64,6 +64,10 @@ pub(super) fn lists_kept_changing() -> AppError {
 /// Largest number of snapshots in one bulk batch transaction.
 pub const BULK_BATCH: usize = 5000;
 
+/// Snapshots stored by one history upload after which the store's planner statistics are
+/// refreshed ([`crate::store::Store::refresh_snapshot_statistics`]).
+const STATISTICS_AFTER: usize = 10_000;
+
 /// What an idempotency fingerprint covers of one observation: the validated request, with
 /// the time as the client sent it (`None`: "now", so a retry later is the same request).
 #[derive(Serialize)]
@@ -395,6 +399,9 @@ impl App {
             start = end;
         }
         crate::metrics::snapshots_ingested("bulk", result.stored as u64);
+        if result.stored >= STATISTICS_AFTER {
+            self.store.refresh_snapshot_statistics();
+        }
         Ok(result)
     }
 }

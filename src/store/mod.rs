@@ -70,6 +70,9 @@ pub struct Store {
     writer: Option<Arc<ingest_group::Writer>>,
     /// PostgreSQL's ingest requests waiting behind another of the same environment.
     pg_groups: Arc<ingest_group_pg::Groups>,
+    /// When this process last asked PostgreSQL to refresh the snapshot table's statistics
+    /// (epoch ms; [`Store::refresh_snapshot_statistics`]).
+    analyzed_at: Arc<std::sync::atomic::AtomicI64>,
 }
 
 /// Whether the store can serve reads and writes now.
@@ -133,6 +136,7 @@ impl Store {
             local: Arc::default(),
             writer: None,
             pg_groups: Arc::default(),
+            analyzed_at: Arc::default(),
         }
     }
 
@@ -182,6 +186,35 @@ impl Store {
                 reason: Some("the database did not answer in time".into()),
             },
         }
+    }
+
+    /// After a large history upload: refreshes PostgreSQL's planner statistics of the
+    /// snapshot table (`ANALYZE`) in the background, at most once in 10 s per process.
+    /// Until autovacuum gets to it, the planner takes a freshly loaded table for a small one
+    /// and seeks the neighbouring times of a snapshot (and a late surface's history) through
+    /// the wrong index, reading the whole history (docs/design.md, "A snapshot"). SQLite
+    /// picks the same indexes without statistics, so there this does nothing.
+    pub fn refresh_snapshot_statistics(&self) {
+        use std::sync::atomic::Ordering;
+        let Pool::Postgres(p) = &self.pool else {
+            return;
+        };
+        let now = now_ms();
+        let last = self.analyzed_at.load(Ordering::Relaxed);
+        if now - last < 10_000
+            || self
+                .analyzed_at
+                .compare_exchange(last, now, Ordering::Relaxed, Ordering::Relaxed)
+                .is_err()
+        {
+            return;
+        }
+        let p = p.clone();
+        tokio::spawn(async move {
+            if let Err(e) = sqlx::query("ANALYZE snapshots").execute(&p).await {
+                tracing::warn!(error = %e, "refreshing the snapshot statistics failed");
+            }
+        });
     }
 
     /// Rows stored, for dashboards and metrics.

@@ -123,10 +123,11 @@ impl GapStats {
     ///
     /// A time inside S's span splits the gap between its neighbours in S (and those added
     /// before it) in two; `neighbors` gives the neighbours in S of every such time. The
-    /// smallest gap is always known afterwards (the two parts are no larger than the gap
-    /// they replace); the largest is not when the split gap is as long as the largest, since
-    /// another gap as long may or may not exist. Then, or when a time inside the span has
-    /// no entry in `neighbors`, the answer is `None` and S is needed. O(k²) in the k times.
+    /// smallest gap is always known afterwards (the two parts are shorter than the gap they
+    /// replace), and so is the largest, from `max_gaps`, unless the split gap was the only
+    /// one as long as the largest (or that count is unknown). Then, or when a time inside
+    /// the span has no entry in `neighbors`, the answer is `None` and S is needed. O(k²) in
+    /// the k times.
     pub fn with_times(&self, times: &[Millis], neighbors: &[TimeNeighbors]) -> Option<GapStats> {
         let mut g = self.clone();
         let mut added: Vec<Millis> = Vec::with_capacity(times.len());
@@ -156,7 +157,10 @@ impl GapStats {
                     g.snapshots += 1;
                     if t > p {
                         if g.max_gap == Some(s - p) {
-                            return None;
+                            match g.max_gaps {
+                                Some(n) if n > 1 => g.max_gaps = Some(n - 1),
+                                _ => return None,
+                            }
                         }
                         g.fold_gap(t - p);
                         g.fold_gap(s - t);
@@ -166,14 +170,6 @@ impl GapStats {
             added.push(t);
         }
         Some(g)
-    }
-
-    /// Counts a positive gap into the smallest and largest.
-    fn fold_gap(&mut self, gap: Millis) {
-        if gap > 0 {
-            self.min_gap = Some(self.min_gap.map_or(gap, |g| g.min(gap)));
-            self.max_gap = Some(self.max_gap.map_or(gap, |g| g.max(gap)));
-        }
     }
 }
 

@@ -704,7 +704,7 @@ fn neighbors_in(stored: &[Millis], times: &[Millis]) -> Vec<TimeNeighbors> {
 }
 
 /// Adding times to a range by their neighbours gives the range of all times, and refuses
-/// only where a split gap is as long as the largest.
+/// only where the split gap was the only one as long as the largest.
 #[test]
 fn gap_stats_with_times_by_hand() {
     let stored = [0, 10, 30, 31, 60];
@@ -713,8 +713,26 @@ fn gap_stats_with_times_by_hand() {
     // 20 splits 10..30 (20 long, not the largest) into 10 and 10.
     let with = g.with_times(&[20], &neighbors_in(&stored, &[20])).unwrap();
     assert_eq!(with, GapStats::from_times(&[0, 10, 20, 30, 31, 60]));
-    // 45 splits 31..60, the largest gap: whether another is as long needs every time.
+    // 45 splits 31..60, the only gap that long: the next largest needs every time.
     assert_eq!(g.with_times(&[45], &neighbors_in(&stored, &[45])), None);
+    // A regular schedule: every gap is the largest, and splitting one leaves the others.
+    let regular = [0, 60, 120, 180];
+    let r = GapStats::from_times(&regular);
+    assert_eq!((r.max_gap, r.max_gaps), (Some(60), Some(3)));
+    let with = r
+        .with_times(&[90, 30], &neighbors_in(&regular, &[90, 30]))
+        .unwrap();
+    assert_eq!(with, GapStats::from_times(&[0, 30, 60, 90, 120, 180]));
+    assert_eq!(with.max_gaps, Some(1));
+    // Splitting the last of them too leaves the largest unknown.
+    let three = [90, 30, 150];
+    assert_eq!(r.with_times(&three, &neighbors_in(&regular, &three)), None);
+    // Statistics stored before the count was kept: unknown, so every time is needed.
+    let old = GapStats {
+        max_gaps: None,
+        ..r.clone()
+    };
+    assert_eq!(old.with_times(&[90], &neighbors_in(&regular, &[90])), None);
     // A time already stored changes nothing but the count; one before all adds a gap.
     let with = g
         .with_times(&[30, -5], &neighbors_in(&stored, &[30, -5]))
@@ -735,7 +753,7 @@ proptest! {
 
     /// For any stored times and any added times (repeats, ties, before, inside and after
     /// the span), `with_times` is `from_times` of both, or `None` only when some added time
-    /// splits a gap as long as the largest one then.
+    /// splits the only gap as long as the largest one then.
     #[test]
     fn gap_stats_with_times_equals_from_times(
         stored in proptest::collection::vec(-50i64..50, 0..30),
@@ -757,6 +775,7 @@ proptest! {
                     if let (Some(p), Some(s)) = (before, after)
                         && t > p
                         && GapStats::from_times(&so_far).max_gap == Some(s - p)
+                        && GapStats::from_times(&so_far).max_gaps == Some(1)
                     {
                         split_largest = true;
                     }

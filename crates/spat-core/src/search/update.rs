@@ -55,6 +55,12 @@ pub struct GapStats {
     pub last_time: Option<Millis>,
     pub min_gap: Option<Millis>,
     pub max_gap: Option<Millis>,
+    /// How many gaps are as long as `max_gap`, so that a late snapshot splitting one of
+    /// them can tell whether the largest changes ([`GapStats::with_times`]). Absent from
+    /// statistics stored before it was counted: unknown until a larger gap appears or the
+    /// range is recomputed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_gaps: Option<u64>,
 }
 
 impl GapStats {
@@ -63,13 +69,26 @@ impl GapStats {
     pub fn record(&mut self, t: Millis) {
         self.snapshots += 1;
         if let Some(prev) = self.last_time {
-            let gap = t - prev;
-            if gap > 0 {
-                self.min_gap = Some(self.min_gap.map_or(gap, |g| g.min(gap)));
-                self.max_gap = Some(self.max_gap.map_or(gap, |g| g.max(gap)));
-            }
+            self.fold_gap(t - prev);
         }
         self.last_time = Some(self.last_time.map_or(t, |p| p.max(t)));
+    }
+
+    /// Counts a gap into the smallest, the largest and how many are as long (a gap that is
+    /// not positive counts for nothing).
+    pub(crate) fn fold_gap(&mut self, gap: Millis) {
+        if gap <= 0 {
+            return;
+        }
+        self.min_gap = Some(self.min_gap.map_or(gap, |g| g.min(gap)));
+        match self.max_gap {
+            Some(m) if gap < m => {}
+            Some(m) if gap == m => self.max_gaps = self.max_gaps.map(|n| n + 1),
+            _ => {
+                self.max_gap = Some(gap);
+                self.max_gaps = Some(1);
+            }
+        }
     }
 }
 

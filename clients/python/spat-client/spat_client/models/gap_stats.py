@@ -29,12 +29,17 @@ class GapStats:
             snapshots (int):
             last_time (int | None | Unset):
             max_gap (int | None | Unset):
+            max_gaps (int | None | Unset): How many gaps are as long as `max_gap`, so that a late snapshot splitting one of
+                them can tell whether the largest changes ([`GapStats::with_times`]). Absent from
+                statistics stored before it was counted: unknown until a larger gap appears or the
+                range is recomputed.
             min_gap (int | None | Unset):
      """
 
     snapshots: int
     last_time: int | None | Unset = UNSET
     max_gap: int | None | Unset = UNSET
+    max_gaps: int | None | Unset = UNSET
     min_gap: int | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -57,6 +62,12 @@ class GapStats:
         else:
             max_gap = self.max_gap
 
+        max_gaps: int | None | Unset
+        if isinstance(self.max_gaps, Unset):
+            max_gaps = UNSET
+        else:
+            max_gaps = self.max_gaps
+
         min_gap: int | None | Unset
         if isinstance(self.min_gap, Unset):
             min_gap = UNSET
@@ -73,6 +84,8 @@ class GapStats:
             field_dict["last_time"] = last_time
         if max_gap is not UNSET:
             field_dict["max_gap"] = max_gap
+        if max_gaps is not UNSET:
+            field_dict["max_gaps"] = max_gaps
         if min_gap is not UNSET:
             field_dict["min_gap"] = min_gap
 
@@ -105,6 +118,16 @@ class GapStats:
         max_gap = _parse_max_gap(d.pop("max_gap", UNSET))
 
 
+        def _parse_max_gaps(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        max_gaps = _parse_max_gaps(d.pop("max_gaps", UNSET))
+
+
         def _parse_min_gap(data: object) -> int | None | Unset:
             if data is None:
                 return data
@@ -119,6 +142,7 @@ class GapStats:
             snapshots=snapshots,
             last_time=last_time,
             max_gap=max_gap,
+            max_gaps=max_gaps,
             min_gap=min_gap,
         )
 
