@@ -400,7 +400,8 @@ pub fn move_update(
 /// environment's newest changes the TP Random range (gaps between consecutive observation
 /// times): it is updated from the stored times next to each such observation
 /// ([`GapStats::with_times`], two index seeks each), or recomputed from every stored time
-/// ([`GapStats::from_times`]) for a batch of many or when a time splits the largest gap.
+/// ([`GapStats::from_times`]) for a batch of many or when a time splits the only gap as
+/// long as the largest.
 /// Either way the stored state is what in-order ingestion would have given. The stored
 /// `out_of_order` flag of an observation then only says that it arrived late.
 pub struct BatchModel {

@@ -427,7 +427,8 @@ pub trait ObservationModel: Send + Sync {
     /// What of the stored history [`ObservationModel::apply`] needs (late data).
     fn needs_history(&self, stats: &str, fresh: &[&NewObservation]) -> Result<HistoryNeed, String>;
     /// Whether the TP Random range needs every stored observation time after all, given the
-    /// neighbours of `HistoryNeed::gap_neighbors` (a late time splits the largest gap).
+    /// neighbours of `HistoryNeed::gap_neighbors` (a late time splits the only gap as long
+    /// as the largest).
     fn needs_times(
         &self,
         stats: &str,

@@ -322,8 +322,10 @@ impl Store {
     /// than handing the worker over with `block_in_place`: docs/design.md, "A snapshot"),
     /// together with the requests that arrived meanwhile (`ingest_group`: one commit for
     /// all, a savepoint each), or in this thread on a locked pooled connection where there
-    /// is none; PostgreSQL through sqlx. Once queued, a SQLite transaction runs to its end
-    /// even if the caller stops waiting, as a PostgreSQL one does once its COMMIT is sent.
+    /// is none; PostgreSQL through sqlx, grouped the same way per environment while another
+    /// request of it runs in this process (`ingest_group_pg`). Once queued, a transaction
+    /// runs to its end even if the caller stops waiting, as a PostgreSQL one does once its
+    /// COMMIT is sent.
     #[tracing::instrument(skip_all)]
     pub async fn ingest_observations(
         &self,
