@@ -90,7 +90,7 @@ impl Groups {
         now: i64,
         announced: Changing,
     ) -> Result<ObservationsIngested, StoreError> {
-        let answer = {
+        let turn = {
             let mut running = self.lock();
             match running.get_mut(&env.id) {
                 Some(queue) => {
@@ -104,17 +104,17 @@ impl Groups {
                         announced,
                         reply,
                     });
-                    Err(answer)
+                    Turn::Wait(answer)
                 }
                 None => {
                     running.insert(env.id, Vec::new());
-                    Ok((model, announced))
+                    Turn::Lead(model, announced)
                 }
             }
         };
-        let (model, announced) = match answer {
-            Err(answer) => return answer.await.unwrap_or_else(|_| Err(lost())),
-            Ok(own) => own,
+        let (model, announced) = match turn {
+            Turn::Wait(answer) => return answer.await.unwrap_or_else(|_| Err(lost())),
+            Turn::Lead(model, announced) => (model, announced),
         };
         // Whoever queued while this runs is run after it, also if this caller stops
         // waiting: `Leading` hands the queue on when it is dropped.
@@ -132,6 +132,12 @@ impl Groups {
         drop(leading);
         r
     }
+}
+
+/// Whether a request waits for a group's answer or runs at once (and leads).
+enum Turn {
+    Wait(oneshot::Receiver<Result<ObservationsIngested, StoreError>>),
+    Lead(Arc<dyn ObservationModel>, Changing),
 }
 
 /// The request running outside a group for an environment; dropped, it starts the group
