@@ -29,16 +29,17 @@ struct Queue {
     draining: bool,
 }
 
-/// One ingest request: its arguments, its announcement to the read caches (over once its
-/// transaction committed or failed) and where its answer goes.
-struct Request {
-    env: EnvironmentRecord,
-    batch: Vec<NewObservation>,
-    model: Arc<dyn ObservationModel>,
-    key_ttl_ms: i64,
-    now: i64,
-    announced: Changing,
-    reply: oneshot::Sender<Result<ObservationsIngested, StoreError>>,
+/// One waiting ingest request (here and in `super::ingest_group_pg`): its arguments, its
+/// announcement to the read caches (over once its transaction committed or failed) and
+/// where its answer goes.
+pub(super) struct Request {
+    pub env: EnvironmentRecord,
+    pub batch: Vec<NewObservation>,
+    pub model: Arc<dyn ObservationModel>,
+    pub key_ttl_ms: i64,
+    pub now: i64,
+    pub announced: Changing,
+    pub reply: oneshot::Sender<Result<ObservationsIngested, StoreError>>,
 }
 
 impl std::fmt::Debug for Request {
@@ -52,7 +53,7 @@ impl std::fmt::Debug for Request {
 
 impl Request {
     /// The request's ingest transaction on `db` (a savepoint when `db` is in a group's).
-    fn run(
+    fn run_sqlite(
         &self,
         db: &mut super::sqlite_direct::Db<'_>,
     ) -> Result<ObservationsIngested, StoreError> {
@@ -143,8 +144,8 @@ fn run_group(conn: &mut Connection, group: Vec<Request>) {
     let mut db = conn.db();
     if group.len() == 1 {
         for r in group {
-            let answer = r.run(&mut db);
-            answer_one(r, answer);
+            let answer = r.run_sqlite(&mut db);
+            r.answer(answer);
         }
         return;
     }
@@ -154,7 +155,7 @@ fn run_group(conn: &mut Connection, group: Vec<Request>) {
         Ok(mut tx) => {
             let mut whole = true;
             for r in &group {
-                answers.push(r.run(tx.db()));
+                answers.push(r.run_sqlite(tx.db()));
                 // After some I/O errors SQLite rolls the whole transaction back: what the
                 // group wrote so far is gone, and the rest would run outside it.
                 if !tx.db().in_transaction() {
@@ -169,18 +170,30 @@ fn run_group(conn: &mut Connection, group: Vec<Request>) {
             }
         }
     };
+    answer_group(group, answers, &committed, GroupFailed::error);
+}
+
+/// Answers every request of a group after its transaction: with its own answer once the
+/// group committed; else with its own error if its part failed, and with the group's
+/// (`lost_with`) if it only lost its writes with the group.
+pub(super) fn answer_group<E>(
+    group: Vec<Request>,
+    answers: Vec<Result<ObservationsIngested, StoreError>>,
+    committed: &Result<(), E>,
+    lost_with: impl Fn(&E) -> StoreError,
+) {
     let mut answers = answers.into_iter();
     for r in group {
-        let own = answers.next();
-        let answer = match (&committed, own) {
+        let answer = match (committed, answers.next()) {
             (Ok(()), Some(a)) => a,
-            // A request whose own part failed keeps its own error; the others lost their
-            // writes with the group and get its error.
             (Err(_), Some(Err(e))) => Err(e),
-            (Err(e), _) => Err(e.error()),
-            (Ok(()), None) => Err(lost()),
+            (Err(e), _) => Err(lost_with(e)),
+            (Ok(()), None) => Err(StoreError::Internal {
+                what: "a request of the ingest group was not run".into(),
+                source: None,
+            }),
         };
-        answer_one(r, answer);
+        r.answer(answer);
     }
 }
 
@@ -204,15 +217,17 @@ impl GroupFailed {
     }
 }
 
-/// Ends the request's announcement, then answers it (the caches drop what it changed
-/// before its caller can act on the answer).
-fn answer_one(r: Request, answer: Result<ObservationsIngested, StoreError>) {
-    let Request {
-        announced, reply, ..
-    } = r;
-    drop(announced);
-    // A caller that stopped waiting is no error.
-    let _ = reply.send(answer);
+impl Request {
+    /// Ends the request's announcement, then answers it (the caches drop what it changed
+    /// before its caller can act on the answer).
+    pub(super) fn answer(self, answer: Result<ObservationsIngested, StoreError>) {
+        let Request {
+            announced, reply, ..
+        } = self;
+        drop(announced);
+        // A caller that stopped waiting is no error.
+        let _ = reply.send(answer);
+    }
 }
 
 #[cfg(test)]

@@ -12,6 +12,7 @@
 //! meet on the row lock.
 
 use super::events::Changing;
+use super::ingest_group::{Request, answer_group};
 use super::sweeps::ingest_postgres;
 use super::{
     EnvironmentRecord, NewObservation, ObservationModel, ObservationsIngested, StoreError,
@@ -28,29 +29,13 @@ pub struct Groups {
     running: Mutex<HashMap<i64, Vec<Request>>>,
 }
 
-/// A waiting request: its arguments, its announcement to the read caches (over once its
-/// transaction committed or failed) and where its answer goes.
-struct Request {
-    env: EnvironmentRecord,
-    batch: Vec<NewObservation>,
-    model: Arc<dyn ObservationModel>,
-    key_ttl_ms: i64,
-    now: i64,
-    announced: Changing,
-    reply: oneshot::Sender<Result<ObservationsIngested, StoreError>>,
-}
-
-impl std::fmt::Debug for Request {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Request")
-            .field("environment", &self.env.id)
-            .field("observations", &self.batch.len())
-            .finish()
-    }
-}
-
 impl Request {
-    async fn run(&self, conn: &mut sqlx::PgConnection) -> Result<ObservationsIngested, StoreError> {
+    /// The request's ingest transaction on `conn` (a savepoint when `conn` is in a
+    /// group's transaction).
+    async fn run_postgres(
+        &self,
+        conn: &mut sqlx::PgConnection,
+    ) -> Result<ObservationsIngested, StoreError> {
         ingest_postgres(
             conn,
             &self.env,
@@ -210,10 +195,10 @@ async fn run_group(pool: &PgPool, group: Vec<Request>) {
         for r in group {
             let answer = async {
                 let mut conn = pool.acquire().await?;
-                r.run(&mut conn).await
+                r.run_postgres(&mut conn).await
             }
             .await;
-            answer_one(r, answer);
+            r.answer(answer);
         }
         return;
     }
@@ -221,24 +206,13 @@ async fn run_group(pool: &PgPool, group: Vec<Request>) {
     let committed: Result<(), StoreError> = async {
         let mut tx = pool.begin().await?;
         for r in &group {
-            answers.push(r.run(&mut tx).await);
+            answers.push(r.run_postgres(&mut tx).await);
         }
         tx.commit().await?;
         Ok(())
     }
     .await;
-    let mut answers = answers.into_iter();
-    for r in group {
-        let answer = match (&committed, answers.next()) {
-            (Ok(()), Some(a)) => a,
-            // A request whose own part failed keeps its own error; the others lost their
-            // writes with the group and get its error.
-            (Err(_), Some(Err(e))) => Err(e),
-            (Err(e), _) => Err(lost_with(e)),
-            (Ok(()), None) => Err(lost()),
-        };
-        answer_one(r, answer);
-    }
+    answer_group(group, answers, &committed, lost_with);
 }
 
 /// The error a request that lost its writes with the group's transaction is answered with:
@@ -253,17 +227,6 @@ fn lost_with(e: &StoreError) -> StoreError {
             source: None,
         },
     }
-}
-
-/// Ends the request's announcement, then answers it (the caches drop what it changed
-/// before its caller can act on the answer).
-fn answer_one(r: Request, answer: Result<ObservationsIngested, StoreError>) {
-    let Request {
-        announced, reply, ..
-    } = r;
-    drop(announced);
-    // A caller that stopped waiting is no error.
-    let _ = reply.send(answer);
 }
 
 #[cfg(test)]

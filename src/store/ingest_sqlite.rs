@@ -10,7 +10,8 @@
 use super::sqlite_direct::{Arg, Db, SqliteFailure, Value, WriteTx};
 use super::sweeps::{
     CHUNK, GAP_NEIGHBORS_SQL, HistoryRow, KEYED_COLUMNS, KeyPlan, KeyedSnapshot, LockedEnvironment,
-    env_and_in, history_sql, ingested, pairs_upsert_sql, plan_keys, records_insert_sql,
+    env_and_in, history_sql, ingested, needs_all_times, pairs_upsert_sql, plan_keys,
+    records_insert_sql,
 };
 use super::{
     EnvironmentRecord, NewObservation, ObservationInput, ObservationModel, ObservationsIngested,
@@ -238,11 +239,7 @@ pub(super) fn ingest(
             after: c.opt_int()?,
         });
     }
-    let all_times = need.times
-        || (!gap_neighbors.is_empty()
-            && model
-                .needs_times(&stats, &fresh, &gap_neighbors)
-                .map_err(StoreError::Invalid)?);
+    let all_times = needs_all_times(&need, model, &stats, &fresh, &gap_neighbors)?;
     let times = if all_times {
         let rows = db
             .query(

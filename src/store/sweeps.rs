@@ -11,8 +11,9 @@
 use super::backend::Backend;
 use super::error::{conflict_on_unique, not_found};
 use super::{
-    EnvironmentRecord, HistoryEvent, NewObservation, ObservationInput, ObservationModel,
-    ObservationsIngested, Pool, SnapshotRecord, Store, StoreError, StoredPair, now_ms,
+    EnvironmentRecord, HistoryEvent, HistoryNeed, NewObservation, ObservationInput,
+    ObservationModel, ObservationsIngested, Pool, SnapshotRecord, Store, StoreError, StoredPair,
+    now_ms,
 };
 use spat_core::search::TimeNeighbors;
 use std::collections::{BTreeSet, HashMap};
@@ -25,6 +26,22 @@ pub(super) const GAP_NEIGHBORS_SQL: &str = "SELECT \
       AND kind = 'observation' ORDER BY observed_at DESC LIMIT 1), \
      (SELECT observed_at FROM snapshots WHERE environment_id = $1 AND observed_at > $2 \
       AND kind = 'observation' ORDER BY observed_at LIMIT 1)";
+
+/// Whether `model` needs every stored observation time: it asked for them, or the stored
+/// times next to its late ones (`neighbors`) do not settle the TP Random range.
+pub(super) fn needs_all_times(
+    need: &HistoryNeed,
+    model: &dyn ObservationModel,
+    stats: &str,
+    fresh: &[&NewObservation],
+    neighbors: &[TimeNeighbors],
+) -> Result<bool, StoreError> {
+    Ok(need.times
+        || (!neighbors.is_empty()
+            && model
+                .needs_times(stats, fresh, neighbors)
+                .map_err(StoreError::Invalid)?))
+}
 
 /// The `kind` of an observation record and of a robot move record.
 pub(super) const OBSERVATION_KIND: &str = "observation";
@@ -489,11 +506,7 @@ pub(super) async fn ingest_postgres(
             .await?;
         gap_neighbors.push(TimeNeighbors { at, before, after });
     }
-    let all_times = need.times
-        || (!gap_neighbors.is_empty()
-            && model
-                .needs_times(&stats, &fresh, &gap_neighbors)
-                .map_err(StoreError::Invalid)?);
+    let all_times = needs_all_times(&need, model, &stats, &fresh, &gap_neighbors)?;
     let times = if all_times {
         let t: Vec<i64> = sqlx::query_scalar(
             "SELECT observed_at FROM snapshots \
